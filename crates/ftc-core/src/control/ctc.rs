@@ -1,0 +1,42 @@
+//! Computed-torque control (ref. [40]): `tau = M (q_d'' - Kd e' - Kp e) + C q' + G`.
+
+use nalgebra::SVector;
+use serde::{Deserialize, Serialize};
+
+use super::{Controller, Reference};
+use crate::plant::JointState;
+use crate::robot::DynamicsTerms;
+
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CtcParams {
+    pub kp: f64,
+    pub kd: f64,
+}
+
+impl Default for CtcParams {
+    fn default() -> Self {
+        Self { kp: 200.0, kd: 10.0 }
+    }
+}
+
+#[derive(Clone, Debug)]
+pub struct ComputedTorque {
+    pub p: CtcParams,
+}
+
+impl<const N: usize> Controller<N> for ComputedTorque {
+    fn name(&self) -> &'static str {
+        "ctc"
+    }
+
+    fn uses_compensation(&self) -> bool {
+        false
+    }
+
+    fn torque(&mut self, x: &JointState<N>, r: &Reference<N>, d: &DynamicsTerms<N>, _c: &SVector<f64, N>) -> SVector<f64, N> {
+        let e = x.q - r.q;
+        let ed = x.qd - r.qd;
+        d.m * (r.qdd - ed * self.p.kd - e * self.p.kp) + d.cqd + d.g
+    }
+}

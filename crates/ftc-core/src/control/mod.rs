@@ -1,0 +1,33 @@
+//! Controllers of section 4 and the two baselines of section 5, all producing joint torque.
+
+pub mod ctc;
+pub mod gfxtsmc;
+pub mod nftsmc;
+
+use nalgebra::SVector;
+
+pub use ctc::{ComputedTorque, CtcParams};
+pub use gfxtsmc::{GfxtsmcParams, NonsingularFixedTimeSmc};
+pub use nftsmc::{NftsmcParams, NonsingularFastTerminalSmc};
+
+use crate::plant::JointState;
+use crate::robot::DynamicsTerms;
+
+/// Desired joint trajectory at one instant.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Reference<const N: usize> {
+    pub q: SVector<f64, N>,
+    pub qd: SVector<f64, N>,
+    pub qdd: SVector<f64, N>,
+}
+
+/// A controller block. Inputs: the sampled state, the reference, the nominal model at the
+/// sampled state and the driving observer's compensation (zero if none); output: tau.
+pub trait Controller<const N: usize>: Send {
+    fn name(&self) -> &'static str;
+
+    /// Whether the law subtracts an observer's compensation (only then can one drive it).
+    fn uses_compensation(&self) -> bool;
+
+    fn torque(&mut self, x: &JointState<N>, r: &Reference<N>, nominal: &DynamicsTerms<N>, compensation: &SVector<f64, N>) -> SVector<f64, N>;
+}

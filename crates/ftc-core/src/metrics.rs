@@ -1,0 +1,149 @@
+//! Numbers that stand for the paper's figures: RMS/max tracking error per window, estimation
+//! RMS, control effort and chatter, detection times (SPEC section 7).
+
+use std::collections::BTreeMap;
+
+use serde::{Deserialize, Serialize};
+
+use crate::scenario::{RunSpec, Scenario, N};
+use crate::sim::{SimResult, StopReason};
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct DetectionMetrics {
+    /// First alarm at or after the joint's true fault time, s.
+    pub time: Vec<Option<f64>>,
+    /// Alarms raised before the true fault time (or at all, on a joint without fault).
+    pub false_alarms: Vec<u32>,
+}
+
+/// One run's entry of `metrics.json` (schema 1).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RunMetrics {
+    pub id: String,
+    pub scenario: String,
+    pub controller: String,
+    pub observer: Option<String>,
+    pub monitors: Vec<String>,
+    pub completed: bool,
+    /// Time of the last recorded sample, s.
+    pub t_end: f64,
+    pub stop: Option<StopReason>,
+    pub windows: Vec<[f64; 2]>,
+    /// rad, [joint][window].
+    pub tracking_rms: Vec<Vec<Option<f64>>>,
+    pub tracking_max: Vec<Vec<Option<f64>>>,
+    /// m, per window: RMS of |p - p_d| of the wrist centre.
+    pub cartesian_rms: Vec<Option<f64>>,
+    /// rad/s^2, observer -> [joint][window] RMS of Omega_hat - Omega.
+    pub estimation_rms: BTreeMap<String, Vec<Vec<Option<f64>>>>,
+    /// N m per joint, whole run.
+    pub torque_rms: Vec<f64>,
+    pub torque_max: Vec<f64>,
+    /// RMS of the sample-to-sample torque difference, N m per joint.
+    pub torque_chatter: Vec<f64>,
+    pub detection: BTreeMap<String, DetectionMetrics>,
+}
+
+/// Row ranges of each window: [start, end), the last window closed at its end.
+fn window_rows(t: &[f64], windows: &[[f64; 2]]) -> Vec<Option<(usize, usize)>> {
+    windows
+        .iter()
+        .enumerate()
+        .map(|(w, &[a, b])| {
+            let last = w + 1 == windows.len();
+            let lo = t.partition_point(|&x| x < a);
+            let hi = if last { t.partition_point(|&x| x <= b) } else { t.partition_point(|&x| x < b) };
+            (hi > lo).then_some((lo, hi))
+        })
+        .collect()
+}
+
+fn rms(v: impl Iterator<Item = f64>) -> f64 {
+    let (s, n) = v.fold((0.0, 0usize), |(s, n), x| (s + x * x, n + 1));
+    if n == 0 { 0.0 } else { (s / n as f64).sqrt() }
+}
+
+fn max_abs(v: impl Iterator<Item = f64>) -> f64 {
+    v.fold(0.0, |m, x| m.max(x.abs()))
+}
+
+fn col(result: &SimResult<N>, name: &str) -> Vec<f64> {
+    result.recording.column(name).unwrap_or_default()
+}
+
+pub fn compute(run: &RunSpec, scenario: &Scenario, result: &SimResult<N>) -> RunMetrics {
+    let t = col(result, "t");
+    let wins = window_rows(&t, &scenario.windows);
+    let per_window = |x: &[f64], f: &dyn Fn(&[f64]) -> f64| -> Vec<Option<f64>> { wins.iter().map(|w| w.map(|(a, b)| f(&x[a..b]))).collect() };
+    let joints = |prefix: &str| -> Vec<Vec<f64>> { (1..=N).map(|i| col(result, &format!("{prefix}{i}"))).collect() };
+
+    let e = joints("e");
+    let tracking_rms = e.iter().map(|x| per_window(x, &|s| rms(s.iter().copied()))).collect();
+    let tracking_max = e.iter().map(|x| per_window(x, &|s| max_abs(s.iter().copied()))).collect();
+
+    let cart: Vec<Vec<f64>> = ["x", "y", "z", "x_d", "y_d", "z_d"].iter().map(|c| col(result, c)).collect();
+    let dist: Vec<f64> = (0..t.len()).map(|k| ((0..3).map(|a| (cart[a][k] - cart[a + 3][k]).powi(2)).sum::<f64>()).sqrt()).collect();
+    let cartesian_rms = per_window(&dist, &|s| rms(s.iter().copied()));
+
+    let omega = joints("omega");
+    let mut estimation_rms = BTreeMap::new();
+    let mut detection = BTreeMap::new();
+    for (name, summary) in &result.detection {
+        let est = joints(&format!("{name}.omega_hat"));
+        let err: Vec<Vec<Option<f64>>> = (0..N)
+            .map(|i| {
+                let d: Vec<f64> = est[i].iter().zip(&omega[i]).map(|(a, b)| a - b).collect();
+                per_window(&d, &|s| rms(s.iter().copied()))
+            })
+            .collect();
+        estimation_rms.insert(name.to_string(), err);
+        detection.insert(name.to_string(), DetectionMetrics { time: summary.detection_time.to_vec(), false_alarms: summary.false_alarms.to_vec() });
+    }
+
+    let tau = joints("tau");
+    let torque_rms = tau.iter().map(|x| rms(x.iter().copied())).collect();
+    let torque_max = tau.iter().map(|x| max_abs(x.iter().copied())).collect();
+    let torque_chatter = tau.iter().map(|x| rms(x.windows(2).map(|w| w[1] - w[0]))).collect();
+
+    RunMetrics {
+        id: run.id.clone(),
+        scenario: run.scenario.clone(),
+        controller: run.controller.clone(),
+        observer: run.observer.clone(),
+        monitors: run.monitors.clone(),
+        completed: result.stop.is_none(),
+        t_end: t.last().copied().unwrap_or(0.0),
+        stop: result.stop.clone(),
+        windows: scenario.windows.clone(),
+        tracking_rms,
+        tracking_max,
+        cartesian_rms,
+        estimation_rms,
+        torque_rms,
+        torque_max,
+        torque_chatter,
+        detection,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn windows_are_half_open_except_the_last() {
+        let t: Vec<f64> = (0..=40).map(|k| k as f64).collect();
+        let w = window_rows(&t, &[[0.0, 10.0], [10.0, 20.0], [20.0, 40.0], [50.0, 60.0]]);
+        assert_eq!(w[0], Some((0, 10)));
+        assert_eq!(w[1], Some((10, 20)));
+        assert_eq!(w[3], None);
+        let w = window_rows(&t, &[[0.0, 10.0], [20.0, 40.0]]);
+        assert_eq!(w[1], Some((20, 41)));
+    }
+
+    #[test]
+    fn rms_and_max() {
+        assert!((rms([3.0, -4.0].into_iter()) - (12.5f64).sqrt()).abs() < 1e-15);
+        assert_eq!(max_abs([1.0, -7.0, 2.0].into_iter()), 7.0);
+    }
+}

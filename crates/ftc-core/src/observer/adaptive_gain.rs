@@ -1,0 +1,95 @@
+//! Two-layer adaptive gain (26), with the spec's reading of nu1 and the dead zone of
+//! Edwards & Shtessel (Automatica 2016).
+
+use nalgebra::SVector;
+use serde::{Deserialize, Serialize};
+
+use crate::math::sign;
+
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AdaptiveGainParams {
+    pub nu0: f64,
+    /// Multiplies |w_eq| (SPEC erratum: the paper prints 1/nu1).
+    pub nu1: f64,
+    pub rho0: f64,
+    pub beta: f64,
+    /// Dead zone on |delta| below which rho stops growing.
+    pub delta0: f64,
+    /// Time constant of the low-pass filter giving w_eq, s.
+    pub tau_w: f64,
+    /// k(0).
+    pub k0: f64,
+    /// Floor on k.
+    pub k_min: f64,
+}
+
+impl Default for AdaptiveGainParams {
+    fn default() -> Self {
+        Self { nu0: 3.0, nu1: 1.9, rho0: 3.0, beta: 5.0, delta0: 0.2, tau_w: 0.01, k0: 3.0, k_min: 0.1 }
+    }
+}
+
+/// Per-joint state (k, rho, w_eq) of (26).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AdaptiveGain<const N: usize> {
+    pub params: AdaptiveGainParams,
+    pub k: SVector<f64, N>,
+    pub rho: SVector<f64, N>,
+    pub w_eq: SVector<f64, N>,
+}
+
+impl<const N: usize> AdaptiveGain<N> {
+    pub fn new(params: AdaptiveGainParams) -> Self {
+        Self { params, k: SVector::repeat(params.k0), rho: SVector::zeros(), w_eq: SVector::zeros() }
+    }
+
+    pub fn reset(&mut self) {
+        *self = Self::new(self.params);
+    }
+
+    /// One explicit Euler step of length dt for joint i, given the injection
+    /// (`k sign(e_o)` or `(k + eps) sign(e_o)`) that w_eq filters. Uses the state at the start
+    /// of the step, as do the other observer states stepped alongside.
+    #[inline(always)]
+    pub fn euler_step(&mut self, i: usize, injection: f64, dt: f64) {
+        let p = &self.params;
+        let (k, rho, w) = (self.k[i], self.rho[i], self.w_eq[i]);
+        let delta = k - p.nu1 * w.abs() - p.nu0;
+        let dk = -(p.rho0 + rho) * sign(delta);
+        let drho = if delta.abs() > p.delta0 { p.beta * delta.abs() } else { 0.0 };
+        let dw = (injection - w) / p.tau_w;
+        self.k[i] = (k + dt * dk).max(p.k_min);
+        self.rho[i] = rho + dt * drho;
+        self.w_eq[i] = w + dt * dw;
+    }
+
+    pub fn is_finite(&self) -> bool {
+        self.k.iter().chain(self.rho.iter()).chain(self.w_eq.iter()).all(|v| v.is_finite())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// With a constant injection of magnitude W, the gain settles where
+    /// k = nu1 |w_eq| + nu0 and w_eq = W.
+    #[test]
+    fn gain_settles_at_the_dead_zone_equilibrium() {
+        let mut g = AdaptiveGain::<1>::new(AdaptiveGainParams::default());
+        let dt = 1e-4;
+        for _ in 0..200_000 {
+            g.euler_step(0, 4.0, dt);
+        }
+        let want = 1.9 * 4.0 + 3.0;
+        assert!((g.k[0] - want).abs() < 0.05, "k = {}", g.k[0]);
+        assert!((g.w_eq[0] - 4.0).abs() < 1e-9);
+        // rho froze once |delta| entered the dead zone
+        let rho = g.rho[0];
+        for _ in 0..10_000 {
+            g.euler_step(0, 4.0, dt);
+        }
+        assert_eq!(g.rho[0], rho);
+    }
+}

@@ -1,0 +1,92 @@
+//! Fault detection of Remark 3: joint i is flagged when |Omega_hat_i| stays above its
+//! threshold for a dwell time.
+
+use nalgebra::SVector;
+
+/// Per joint: the first alarm at or after the true fault time, and alarms raised before it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DetectionSummary<const N: usize> {
+    pub detection_time: [Option<f64>; N],
+    pub false_alarms: [u32; N],
+}
+
+/// Online threshold-and-dwell detector. It allocates nothing per sample.
+#[derive(Clone, Debug)]
+pub struct FaultDetector<const N: usize> {
+    threshold: SVector<f64, N>,
+    dwell: f64,
+    /// True fault time per joint (None: the joint never faults, every alarm is false).
+    fault_time: [Option<f64>; N],
+    above_since: [Option<f64>; N],
+    alarm: [bool; N],
+    summary: DetectionSummary<N>,
+}
+
+impl<const N: usize> FaultDetector<N> {
+    pub fn new(threshold: SVector<f64, N>, dwell: f64, fault_time: [Option<f64>; N]) -> Self {
+        Self {
+            threshold,
+            dwell,
+            fault_time,
+            above_since: [None; N],
+            alarm: [false; N],
+            summary: DetectionSummary { detection_time: [None; N], false_alarms: [0; N] },
+        }
+    }
+
+    /// Feeds the estimate at sample time t; returns the alarm flags after this sample.
+    pub fn update(&mut self, t: f64, estimate: &SVector<f64, N>) -> [bool; N] {
+        for i in 0..N {
+            if estimate[i].abs() > self.threshold[i] {
+                let since = *self.above_since[i].get_or_insert(t);
+                if !self.alarm[i] && t - since >= self.dwell - 1e-12 {
+                    self.alarm[i] = true;
+                    match self.fault_time[i] {
+                        Some(tf) if t >= tf => {
+                            if self.summary.detection_time[i].is_none() {
+                                self.summary.detection_time[i] = Some(t);
+                            }
+                        }
+                        _ => self.summary.false_alarms[i] += 1,
+                    }
+                }
+            } else {
+                self.above_since[i] = None;
+                self.alarm[i] = false;
+            }
+        }
+        self.alarm
+    }
+
+    pub fn summary(&self) -> &DetectionSummary<N> {
+        &self.summary
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Vector1;
+
+    #[test]
+    fn dwell_filters_short_spikes_and_counts_false_alarms() {
+        let mut d = FaultDetector::<1>::new(Vector1::new(2.0), 0.02, [Some(10.0)]);
+        let h = 1e-3;
+        let mut t = 0.0;
+        let mut step = |d: &mut FaultDetector<1>, v: f64, n: usize| {
+            for _ in 0..n {
+                d.update(t, &Vector1::new(v));
+                t += h;
+            }
+        };
+        step(&mut d, 3.0, 10); // 10 ms spike: shorter than the dwell
+        step(&mut d, 0.0, 100);
+        step(&mut d, -3.0, 50); // 50 ms excursion before the fault: a false alarm
+        step(&mut d, 0.0, 9840);
+        step(&mut d, 5.0, 100); // the fault, from t = 10.0
+        let s = d.summary();
+        assert_eq!(s.false_alarms[0], 1);
+        let td = s.detection_time[0].unwrap();
+        assert!((td - 10.02).abs() < 1.5e-3, "detected at {td}");
+    }
+}

@@ -1,0 +1,239 @@
+//! Sampled controller and observers with zero-order hold, RK4 plant sub-steps (SPEC section 3).
+
+use nalgebra::SVector;
+use serde::{Deserialize, Serialize};
+
+use super::recording::{ColumnSpec, Recording};
+use crate::control::Controller;
+use crate::observer::{DetectionSummary, FaultDetector, Observer};
+use crate::plant::{FaultyPlant, JointState};
+use crate::robot::RobotModel;
+use crate::trajectory::Trajectory;
+
+/// Rates and duration of a run.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Timing {
+    /// Controller and observer period h, s.
+    pub sample_period: f64,
+    /// RK4 steps of the plant per sample.
+    pub plant_substeps: usize,
+    /// Simulated time, s.
+    pub duration: f64,
+}
+
+impl Default for Timing {
+    fn default() -> Self {
+        Self { sample_period: 1e-3, plant_substeps: 10, duration: 40.0 }
+    }
+}
+
+impl Timing {
+    /// Number of sample intervals; samples are taken at k h for k = 0..=intervals.
+    pub fn intervals(&self) -> usize {
+        (self.duration / self.sample_period).round() as usize
+    }
+}
+
+/// Divergence guard: a run stops when the state leaves these bounds.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Limits {
+    /// rad.
+    pub max_abs_position: f64,
+    /// rad/s.
+    pub max_abs_velocity: f64,
+}
+
+impl Default for Limits {
+    fn default() -> Self {
+        Self { max_abs_position: 100.0, max_abs_velocity: 1000.0 }
+    }
+}
+
+/// Whether an observer's compensation drives the controller or it only watches.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Role {
+    Driver,
+    Monitor,
+}
+
+pub struct ObserverSlot<const N: usize> {
+    pub observer: Box<dyn Observer<N>>,
+    pub detector: FaultDetector<N>,
+    pub role: Role,
+}
+
+/// Why a run ended before its duration.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct StopReason {
+    /// Sample time at which the problem was seen, s.
+    pub time: f64,
+    /// Signal name as in the recording, e.g. `qd2`, `tau3`, `fxtsosmo`.
+    pub signal: String,
+    pub value: f64,
+    pub message: String,
+}
+
+pub struct SimResult<const N: usize> {
+    pub recording: Recording,
+    pub stop: Option<StopReason>,
+    /// Per observer, in slot order: its name and detection summary.
+    pub detection: Vec<(&'static str, DetectionSummary<N>)>,
+}
+
+struct Layout {
+    width: usize,
+    obs_base: usize,
+    cart_base: usize,
+}
+
+const JOINT_GROUPS: [(&str, &str); 6] =
+    [("q", "rad"), ("q_d", "rad"), ("e", "rad"), ("qd", "rad/s"), ("tau", "N m"), ("omega", "rad/s^2")];
+
+fn columns<const N: usize>(observers: &[ObserverSlot<N>]) -> (Vec<ColumnSpec>, Layout) {
+    let mut cols = vec![ColumnSpec { name: "t".into(), unit: "s" }];
+    let joint = |cols: &mut Vec<ColumnSpec>, prefix: &str, unit: &'static str| {
+        for i in 1..=N {
+            cols.push(ColumnSpec { name: format!("{prefix}{i}"), unit });
+        }
+    };
+    for (p, u) in JOINT_GROUPS {
+        joint(&mut cols, p, u);
+    }
+    let obs_base = cols.len();
+    for slot in observers {
+        let n = slot.observer.name();
+        joint(&mut cols, &format!("{n}.omega_hat"), "rad/s^2");
+        joint(&mut cols, &format!("{n}.k"), slot_gain_unit(n));
+        joint(&mut cols, &format!("{n}.alarm"), "1");
+    }
+    let cart_base = cols.len();
+    for c in ["x", "y", "z", "x_d", "y_d", "z_d"] {
+        cols.push(ColumnSpec { name: c.into(), unit: "m" });
+    }
+    let width = cols.len();
+    (cols, Layout { width, obs_base, cart_base })
+}
+
+/// k multiplies sign(e_o) in v' for the FxTSMO (acceleration) and in xi' for the FxTSOSMO.
+fn slot_gain_unit(name: &str) -> &'static str {
+    if name == "fxtsosmo" {
+        "rad/s^3"
+    } else {
+        "rad/s^2"
+    }
+}
+
+fn check_state<const N: usize>(t: f64, x: &JointState<N>, lim: &Limits) -> Option<StopReason> {
+    for i in 0..N {
+        for (name, v, bound) in [("q", x.q[i], lim.max_abs_position), ("qd", x.qd[i], lim.max_abs_velocity)] {
+            if !v.is_finite() || v.abs() > bound {
+                let signal = format!("{name}{}", i + 1);
+                let what = if v.is_finite() { format!("left the bound |{signal}| <= {bound}") } else { "is not finite".into() };
+                return Some(StopReason { time: t, message: format!("state diverged at t = {t:.4} s: {signal} = {v:e} {what}"), signal, value: v });
+            }
+        }
+    }
+    None
+}
+
+/// Runs the closed loop from x0 and records every control sample.
+///
+/// Order within sample t_k: measure; controller from the driver's current compensation;
+/// observers advance over [t_k, t_k + h] with q'(t_k), tau_k held; plant RK4 over the same
+/// interval with tau_k held. Stops at the first non-finite or out-of-bound signal, keeping
+/// every sample before it.
+#[allow(clippy::too_many_arguments)]
+pub fn simulate<R: RobotModel<N>, M: RobotModel<N> + ?Sized, const N: usize>(
+    plant: &FaultyPlant<R, N>,
+    nominal: &M,
+    trajectory: &dyn Trajectory<N>,
+    controller: &mut dyn Controller<N>,
+    observers: &mut [ObserverSlot<N>],
+    timing: &Timing,
+    limits: &Limits,
+    x0: JointState<N>,
+) -> SimResult<N> {
+    let (cols, lay) = columns(observers);
+    let intervals = timing.intervals();
+    let mut rec = Recording::with_capacity(cols, intervals + 1);
+    let h = timing.sample_period;
+    let dt = h / timing.plant_substeps as f64;
+    let driver = observers.iter().position(|s| s.role == Role::Driver);
+    for s in observers.iter_mut() {
+        s.observer.reset(&x0.qd);
+    }
+    let mut x = x0;
+    let mut stop = None;
+
+    for k in 0..=intervals {
+        let t = k as f64 * h;
+        if let Some(s) = check_state(t, &x, limits) {
+            stop = Some(s);
+            break;
+        }
+        let r = trajectory.at(t);
+        let d = nominal.dynamics(&x.q, &x.qd);
+        let comp = match driver {
+            Some(j) => observers[j].observer.compensation(&x.qd),
+            None => SVector::zeros(),
+        };
+        let tau = controller.torque(&x, &r, &d, &comp);
+        if let Some(i) = tau.iter().position(|v| !v.is_finite()) {
+            let signal = format!("tau{}", i + 1);
+            stop = Some(StopReason { time: t, message: format!("controller {} produced {signal} = {} at t = {t:.4} s", controller.name(), tau[i]), signal, value: tau[i] });
+            break;
+        }
+        let Some(a_nom) = d.nominal_acceleration(&tau) else {
+            stop = Some(StopReason { time: t, message: format!("nominal mass matrix is not positive definite at t = {t:.4} s"), signal: "M".into(), value: f64::NAN });
+            break;
+        };
+        let omega = plant.acceleration(t, &x, &tau) - a_nom;
+
+        let row = rec.push_row();
+        row[0] = t;
+        for i in 0..N {
+            let vals = [x.q[i], r.q[i], x.q[i] - r.q[i], x.qd[i], tau[i], omega[i]];
+            for (g, v) in vals.iter().enumerate() {
+                row[1 + g * N + i] = *v;
+            }
+        }
+        for (j, slot) in observers.iter_mut().enumerate() {
+            let est = slot.observer.estimate();
+            let gain = slot.observer.gain();
+            let alarm = slot.detector.update(t, &est);
+            let base = lay.obs_base + j * 3 * N;
+            for i in 0..N {
+                row[base + i] = est[i];
+                row[base + N + i] = gain[i];
+                row[base + 2 * N + i] = if alarm[i] { 1.0 } else { 0.0 };
+            }
+        }
+        let p = plant.robot.tool_position(&x.q);
+        let pd = plant.robot.tool_position(&r.q);
+        row[lay.cart_base..lay.cart_base + 3].copy_from_slice(p.as_slice());
+        row[lay.cart_base + 3..lay.width].copy_from_slice(pd.as_slice());
+
+        if k == intervals {
+            break;
+        }
+        for slot in observers.iter_mut() {
+            slot.observer.advance(h, &x.qd, &a_nom);
+            if !slot.observer.is_finite() {
+                let name = slot.observer.name();
+                stop = Some(StopReason { time: t, message: format!("observer {name} state turned non-finite over [{t:.4}, {:.4}] s", t + h), signal: name.into(), value: f64::NAN });
+                break;
+            }
+        }
+        if stop.is_some() {
+            break;
+        }
+        for m in 0..timing.plant_substeps {
+            x = plant.rk4_step(t + m as f64 * dt, &x, &tau, dt);
+        }
+    }
+    let detection = observers.iter().map(|s| (s.observer.name(), s.detector.summary().clone())).collect();
+    SimResult { recording: rec, stop, detection }
+}
