@@ -1,1 +1,71 @@
-fn main(){}
+//! Speed of the hot path: plant right-hand side, one control sample, one 40 s run.
+
+use std::hint::black_box;
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use ftc_core::control::{Controller, Reference};
+use ftc_core::plant::JointState;
+use ftc_core::robot::RobotModel;
+use ftc_core::scenario::{RunSpec, Scenario};
+use ftc_core::sim::simulate;
+use ftc_core::trajectory::Trajectory;
+use nalgebra::Vector3;
+
+fn spec(id: &str) -> RunSpec {
+    RunSpec::paper_runs().into_iter().find(|r| r.id == id).expect("paper run")
+}
+
+fn plant_rhs(c: &mut Criterion) {
+    let x = JointState { q: Vector3::new(0.3, -0.7, 1.1), qd: Vector3::new(0.4, -0.2, 0.9) };
+    let tau = Vector3::new(3.0, -20.0, 7.0);
+    for (name, id) in [("paper-fault", "fault-gfxtsmc"), ("paper-lumped", "lumped-gfxtsmc")] {
+        let s = Scenario::builtin(name).unwrap();
+        let run = s.build(&spec(id)).unwrap();
+        // t = 25 s: every fault of the scenario is active.
+        c.bench_function(&format!("plant_rhs/{name}"), |b| b.iter(|| run.plant.acceleration(black_box(25.0), black_box(&x), black_box(&tau))));
+    }
+    let robot = ftc_core::robot::Puma560Akb::new();
+    c.bench_function("dynamics/puma560-akb", |b| b.iter(|| robot.dynamics(black_box(&x.q), black_box(&x.qd))));
+}
+
+fn control_sample(c: &mut Criterion) {
+    let s = Scenario::paper_fault();
+    let mut run = s.build(&RunSpec { monitors: vec![], ..spec("fault-gfxtsmc") }).unwrap();
+    let x = JointState { q: Vector3::new(0.3, -0.7, 1.1), qd: Vector3::new(0.4, -0.2, 0.9) };
+    run.observers[0].observer.reset(&x.qd);
+    let r: Reference<3> = run.trajectory.at(12.0);
+    c.bench_function("control_sample/fxtsosmo+gfxtsmc", |b| {
+        b.iter(|| {
+            let d = run.nominal.dynamics(&x.q, &x.qd);
+            let obs = &mut run.observers[0].observer;
+            let comp = obs.compensation(&x.qd);
+            let tau = run.controller.torque(black_box(&x), &r, &d, &comp);
+            let a = d.nominal_acceleration(&tau).unwrap();
+            obs.advance(1e-3, &x.qd, &a);
+            tau
+        })
+    });
+    let mut ctl = ftc_core::control::NonsingularFixedTimeSmc::new(s.controllers.gfxtsmc);
+    let d = run.nominal.dynamics(&x.q, &x.qd);
+    c.bench_function("controller/gfxtsmc", |b| b.iter(|| ctl.torque(black_box(&x), &r, &d, &Vector3::zeros())));
+}
+
+fn full_run(c: &mut Criterion) {
+    let mut g = c.benchmark_group("run_40s");
+    g.sample_size(10);
+    for id in ["fault-gfxtsmc", "fault-ctc", "lumped-gfxtsmc"] {
+        let sp = spec(id);
+        let s = Scenario::builtin(&sp.scenario).unwrap();
+        g.bench_function(id, |b| {
+            b.iter(|| {
+                let mut p = s.build(&sp).unwrap();
+                simulate(&p.plant, &p.nominal, &p.trajectory, p.controller.as_mut(), &mut p.observers, &p.timing, &p.limits, p.x0).recording.rows()
+            })
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, plant_rhs, control_sample, full_run);
+criterion_main!(benches);
+

@@ -1,0 +1,41 @@
+//! Runs RunSpecs (in parallel across cores) and keeps what each produced.
+
+use std::time::Instant;
+
+use ftc_core::metrics::{self, RunMetrics};
+use ftc_core::scenario::{RunSpec, Scenario, ScenarioError, N};
+use ftc_core::sim::{simulate, SimResult};
+use rayon::prelude::*;
+
+pub struct RunOutput {
+    pub spec: RunSpec,
+    pub scenario: Scenario,
+    pub result: SimResult<N>,
+    pub metrics: RunMetrics,
+    pub wall_seconds: f64,
+}
+
+/// Builds every run first, so that a bad name or value fails before any simulation starts.
+pub fn run_all(specs: &[RunSpec], scenarios: &dyn Fn(&str) -> Result<Scenario, ScenarioError>) -> Result<Vec<RunOutput>, ScenarioError> {
+    let mut prepared = Vec::with_capacity(specs.len());
+    for spec in specs {
+        let scenario = scenarios(&spec.scenario)?;
+        let run = scenario.build(spec)?;
+        prepared.push((spec.clone(), scenario, run));
+    }
+    Ok(prepared
+        .into_par_iter()
+        .map(|(spec, scenario, mut p)| {
+            let start = Instant::now();
+            let result = simulate(&p.plant, &p.nominal, &p.trajectory, p.controller.as_mut(), &mut p.observers, &p.timing, &p.limits, p.x0);
+            let wall_seconds = start.elapsed().as_secs_f64();
+            let metrics = metrics::compute(&spec, &scenario, &result);
+            RunOutput { spec, scenario, result, metrics, wall_seconds }
+        })
+        .collect())
+}
+
+/// Built-in scenario by name, with the list of valid names otherwise.
+pub fn builtin_scenario(name: &str) -> Result<Scenario, ScenarioError> {
+    Scenario::builtin(name).ok_or_else(|| ScenarioError::UnknownName { what: "scenario", name: name.into(), valid: ftc_core::scenario::SCENARIOS.to_vec() })
+}
