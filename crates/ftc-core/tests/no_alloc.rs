@@ -1,0 +1,52 @@
+//! The sample loop does not allocate: a counting global allocator sees the same number of
+//! allocations for a 0.5 s run as for a 5 s run (10x the samples).
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use ftc_core::scenario::{RunSpec, Scenario};
+use ftc_core::sim::simulate;
+
+struct Counting;
+
+static ALLOCS: AtomicUsize = AtomicUsize::new(0);
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, l: Layout) -> *mut u8 {
+        ALLOCS.fetch_add(1, Ordering::SeqCst);
+        unsafe { System.alloc(l) }
+    }
+    unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
+        unsafe { System.dealloc(p, l) }
+    }
+    unsafe fn realloc(&self, p: *mut u8, l: Layout, n: usize) -> *mut u8 {
+        ALLOCS.fetch_add(1, Ordering::SeqCst);
+        unsafe { System.realloc(p, l, n) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn allocations_for(id: &str, duration: f64) -> usize {
+    let spec = RunSpec::paper_runs().into_iter().find(|r| r.id == id).unwrap();
+    let mut s = Scenario::builtin(&spec.scenario).unwrap();
+    s.timing.duration = duration;
+    let mut p = s.build(&spec).unwrap();
+    let before = ALLOCS.load(Ordering::SeqCst);
+    let r = simulate(&p.plant, &p.nominal, &p.trajectory, p.controller.as_mut(), &mut p.observers, &p.timing, &p.limits, p.x0);
+    let n = ALLOCS.load(Ordering::SeqCst) - before;
+    assert!(r.stop.is_none());
+    n
+}
+
+#[test]
+fn the_sample_loop_does_not_allocate() {
+    // One test function: the counter is global, and tests run in parallel threads.
+    for id in ["fault-gfxtsmc", "lumped-gfxtsmc", "fault-nftsmc", "fault-ctc"] {
+        let short = allocations_for(id, 0.5);
+        let long = allocations_for(id, 5.0);
+        assert_eq!(short, long, "{id}: {short} allocations for 500 samples, {long} for 5000");
+        assert!(short > 0, "the counter must see the set-up allocations");
+    }
+}
