@@ -36,7 +36,7 @@ fn check_sample(robot: &Puma560Akb, rigid: &Puma560Akb, q: &[f64], qd: &[f64], q
 fn armstrong_closed_form_matches_reference_in_every_field() {
     let data = load_json("puma560_armstrong.json");
     let robot = Puma560Akb::new();
-    let rigid = Puma560Akb { motor_inertia: false, ..Puma560Akb::new() };
+    let rigid = Puma560Akb::with_constants(Default::default(), false);
     let samples = data["samples"].as_array().expect("samples");
     assert_eq!(samples.len(), 100);
     let mut worst = [0.0f64; 7];

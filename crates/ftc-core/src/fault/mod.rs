@@ -34,11 +34,18 @@ pub struct Fault {
     pub kind: FaultKind,
 }
 
-/// The effect of all faults at one instant: a per-joint torque scale and an acceleration.
+/// Everything time-dependent in (1) at one instant, evaluated once per distinct time so the
+/// RK4 stages that share a time share it.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct FaultEffect<const N: usize> {
+pub struct TimeInputs<const N: usize> {
+    /// `1 - c gamma` per joint from losses of effectiveness (torque units).
     pub torque_scale: SVector<f64, N>,
+    /// `c gamma` per joint from literal `-c tau` faults (acceleration per N m).
+    pub literal_gain: SVector<f64, N>,
+    /// Additive faults, rad/s^2.
     pub acceleration: SVector<f64, N>,
+    /// tau_d(t), N m.
+    pub disturbance: SVector<f64, N>,
 }
 
 /// Everything the nominal model does not know: faults, friction F (61), disturbance tau_d (62).
@@ -51,37 +58,40 @@ pub struct Uncertainty<const N: usize> {
 }
 
 impl<const N: usize> Uncertainty<N> {
-    /// Fault effect at time t for the held torque tau.
+    /// The time-dependent inputs at t (faults' profiles (4) and signals, tau_d).
     #[inline]
-    pub fn fault_effect(&self, t: f64, tau: &SVector<f64, N>) -> FaultEffect<N> {
-        let mut torque_scale = SVector::<f64, N>::repeat(1.0);
-        let mut acceleration = SVector::<f64, N>::zeros();
+    pub fn time_inputs(&self, t: f64) -> TimeInputs<N> {
+        let mut u: TimeInputs<N> = TimeInputs {
+            torque_scale: SVector::repeat(1.0),
+            literal_gain: SVector::zeros(),
+            acceleration: SVector::zeros(),
+            disturbance: SVector::zeros(),
+        };
         for f in &self.faults {
             let gamma = f.profile.gamma(t);
             if gamma == 0.0 {
                 continue;
             }
             match &f.kind {
-                FaultKind::Additive { signal } => acceleration[f.joint] += gamma * signal.eval(t),
-                FaultKind::LossOfEffectiveness { c } => torque_scale[f.joint] -= c * gamma,
-                FaultKind::LiteralTorqueProportional { c } => acceleration[f.joint] -= c * gamma * tau[f.joint],
+                FaultKind::Additive { signal } => u.acceleration[f.joint] += gamma * signal.eval(t),
+                FaultKind::LossOfEffectiveness { c } => u.torque_scale[f.joint] -= c * gamma,
+                FaultKind::LiteralTorqueProportional { c } => u.literal_gain[f.joint] += c * gamma,
             }
         }
-        FaultEffect { torque_scale, acceleration }
+        if let Some(d) = &self.disturbance {
+            for (ui, di) in u.disturbance.iter_mut().zip(d.iter()) {
+                *ui = di.eval(t);
+            }
+        }
+        u
     }
 
-    /// `F(q, q') + tau_d(t)`: the torque that uncertainty subtracts inside `M^-1`.
+    /// F(q, q') of (61), zero if the scenario has no friction.
     #[inline]
-    pub fn resisting_torque(&self, t: f64, q: &SVector<f64, N>, qd: &SVector<f64, N>) -> SVector<f64, N> {
-        let mut r = match &self.friction {
+    pub fn friction_torque(&self, q: &SVector<f64, N>, qd: &SVector<f64, N>) -> SVector<f64, N> {
+        match &self.friction {
             Some(f) => f.torque(q, qd),
             None => SVector::zeros(),
-        };
-        if let Some(d) = &self.disturbance {
-            for (ri, di) in r.iter_mut().zip(d.iter()) {
-                *ri += di.eval(t);
-            }
         }
-        r
     }
 }

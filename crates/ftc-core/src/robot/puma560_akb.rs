@@ -40,21 +40,94 @@ const A3: f64 = -0.0203;
 const D4: f64 = 0.4331;
 
 /// The 3-joint AKB PUMA 560: inertia with motor inertia, Coriolis/centrifugal vector, gravity.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Puma560Akb {
-    pub constants: AkbConstants,
-    /// Include motor (armature) inertia Im1..Im3 on the diagonal of M (AKB's model does).
-    #[serde(default = "yes")]
-    pub motor_inertia: bool,
+    constants: AkbConstants,
+    motor_inertia: bool,
+    k: Coefficients,
 }
 
-fn yes() -> bool {
-    true
+impl Default for Puma560Akb {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+/// AKB's expressions regrouped per trigonometric basis function, summed once at construction
+/// (the simulation evaluates the model about 1.6 million times per 40 s run).
+#[derive(Clone, Debug, PartialEq)]
+struct Coefficients {
+    a11_0: f64, a11_c2c2: f64, a11_s23s23: f64, a11_s23c23: f64, a11_s2c2: f64, a11_c2s23: f64, a11_c2c23: f64,
+    a12_s2: f64, a12_c23: f64, a12_c2: f64, a12_s23: f64,
+    a22_0: f64, a22_s3: f64, a22_c3: f64,
+    a23_0: f64, a23_s3: f64, a23_c3: f64,
+    a33: f64,
+    b_s2c2: f64, b_c223: f64, b_s223: f64, b_s23c23: f64, b_cos2: f64, b_c2c23: f64, b_c2s23: f64, i11: f64,
+    b123_s23: f64, b123_c23: f64, b223_s3: f64, b223_c3: f64, c12_c2: f64, c12_s2: f64,
+    g1: f64, g3: f64, g_s23: f64, g4: f64,
+}
+
+impl Coefficients {
+    fn new(k: &AkbConstants, motor_inertia: bool) -> Self {
+        let (im1, im2, im3) = if motor_inertia { (k.Im1, k.Im2, k.Im3) } else { (0.0, 0.0, 0.0) };
+        Self {
+            a11_0: im1 + k.I1,
+            a11_c2c2: k.I3,
+            a11_s23s23: k.I7 + k.I21 + 2.0 * k.I15,
+            a11_s23c23: k.I10 + 2.0 * k.I22,
+            a11_s2c2: k.I11,
+            a11_c2s23: 2.0 * (k.I5 + k.I16),
+            a11_c2c23: 2.0 * k.I12,
+            a12_s2: k.I4,
+            a12_c23: k.I8 - k.I18,
+            a12_c2: k.I9,
+            a12_s23: k.I13,
+            a22_0: im2 + k.I2 + k.I6 + 2.0 * k.I15,
+            a22_s3: 2.0 * (k.I5 + k.I16),
+            a22_c3: 2.0 * k.I12,
+            a23_0: k.I6 + 2.0 * k.I15,
+            a23_s3: k.I5 + k.I16,
+            a23_c3: k.I12,
+            a33: im3 + k.I6 + 2.0 * k.I15,
+            b_s2c2: -2.0 * k.I3,
+            b_c223: 2.0 * (k.I5 + k.I16),
+            b_s223: -2.0 * k.I12,
+            b_s23c23: 2.0 * (k.I7 + 2.0 * k.I15 + k.I21),
+            b_cos2: 2.0 * k.I22 + k.I10,
+            b_c2c23: 2.0 * (k.I5 + k.I16),
+            b_c2s23: -2.0 * k.I12,
+            i11: k.I11,
+            b123_s23: 2.0 * (k.I18 - k.I8),
+            b123_c23: 2.0 * k.I13,
+            b223_s3: -2.0 * k.I12,
+            b223_c3: 2.0 * (k.I5 + k.I16),
+            c12_c2: k.I4,
+            c12_s2: -k.I9,
+            g1: k.g1,
+            g3: k.g3,
+            g_s23: k.g2 + k.g5,
+            g4: k.g4,
+        }
+    }
 }
 
 impl Puma560Akb {
     pub fn new() -> Self {
-        Self { constants: AkbConstants::default(), motor_inertia: true }
+        Self::with_constants(AkbConstants::default(), true)
+    }
+
+    /// AKB's model with other constants; `motor_inertia` adds Im1..Im3 to the diagonal of M.
+    pub fn with_constants(constants: AkbConstants, motor_inertia: bool) -> Self {
+        let k = Coefficients::new(&constants, motor_inertia);
+        Self { constants, motor_inertia, k }
+    }
+
+    pub fn constants(&self) -> &AkbConstants {
+        &self.constants
+    }
+
+    pub fn has_motor_inertia(&self) -> bool {
+        self.motor_inertia
     }
 
     /// Pose of MDH frame 6 (the wrist centre, wrist joints at 0) in the shoulder base frame.
@@ -80,61 +153,76 @@ impl Puma560Akb {
 }
 
 impl RobotModel<3> for Puma560Akb {
-    /// AKB's closed form; sin/cos of q2+q3 and 2q2+q3 come from angle-sum identities so that
-    /// one call costs two `sin_cos`.
+    /// AKB's closed form (reference README lists the expressions); sin/cos of q2+q3 and
+    /// 2q2+q3 come from angle-sum identities so that one call costs two `sin_cos`.
     #[inline]
     fn dynamics(&self, q: &SVector<f64, 3>, qd: &SVector<f64, 3>) -> DynamicsTerms<3> {
-        let k = &self.constants;
+        let k = &self.k;
         let (s2, c2) = q[1].sin_cos();
         let (s3, c3) = q[2].sin_cos();
         let s23 = s2 * c3 + c2 * s3;
         let c23 = c2 * c3 - s2 * s3;
         let s223 = s2 * c23 + c2 * s23;
         let c223 = c2 * c23 - s2 * s23;
-        let (im1, im2, im3) = if self.motor_inertia { (k.Im1, k.Im2, k.Im3) } else { (0.0, 0.0, 0.0) };
+        let (s2c2, s23c23, c2s23, c2c23) = (s2 * c2, s23 * c23, c2 * s23, c2 * c23);
+        let cos2_23 = 1.0 - 2.0 * s23 * s23;
 
-        let a11 = im1 + k.I1 + k.I3 * c2 * c2 + k.I7 * s23 * s23 + k.I10 * s23 * c23 + k.I11 * s2 * c2
-            + k.I21 * s23 * s23
-            + 2.0 * (k.I5 * c2 * s23 + k.I12 * c2 * c23 + k.I15 * s23 * s23 + k.I16 * c2 * s23 + k.I22 * s23 * c23);
-        let a12 = k.I4 * s2 + k.I8 * c23 + k.I9 * c2 + k.I13 * s23 - k.I18 * c23;
-        let a13 = k.I8 * c23 + k.I13 * s23 - k.I18 * c23;
-        let a22 = im2 + k.I2 + k.I6 + 2.0 * (k.I5 * s3 + k.I12 * c3 + k.I15 + k.I16 * s3);
-        let a23 = k.I5 * s3 + k.I6 + k.I12 * c3 + k.I16 * s3 + 2.0 * k.I15;
-        let a33 = im3 + k.I6 + 2.0 * k.I15;
-        let m = Matrix3::new(a11, a12, a13, a12, a22, a23, a13, a23, a33);
+        let a11 = k.a11_0 + k.a11_c2c2 * c2 * c2 + k.a11_s23s23 * s23 * s23 + k.a11_s23c23 * s23c23 + k.a11_s2c2 * s2c2
+            + k.a11_c2s23 * c2s23 + k.a11_c2c23 * c2c23;
+        let a13 = k.a12_c23 * c23 + k.a12_s23 * s23;
+        let a12 = a13 + k.a12_s2 * s2 + k.a12_c2 * c2;
+        let a22 = k.a22_0 + k.a22_s3 * s3 + k.a22_c3 * c3;
+        let a23 = k.a23_0 + k.a23_s3 * s3 + k.a23_c3 * c3;
+        let m = Matrix3::new(a11, a12, a13, a12, a22, a23, a13, a23, k.a33);
 
-        let one_m2s23 = 1.0 - 2.0 * s23 * s23;
-        let b112 = 2.0
-            * (-k.I3 * s2 * c2 + k.I5 * c223 + k.I7 * s23 * c23 - k.I12 * s223 + 2.0 * k.I15 * s23 * c23
-                + k.I16 * c223 + k.I21 * s23 * c23 + k.I22 * one_m2s23)
-            + k.I10 * one_m2s23
-            + k.I11 * (1.0 - 2.0 * s2 * s2);
-        let b113 = 2.0
-            * (k.I5 * c2 * c23 + k.I7 * s23 * c23 - k.I12 * c2 * s23 + 2.0 * k.I15 * s23 * c23
-                + k.I16 * c2 * c23 + k.I21 * s23 * c23 + k.I22 * one_m2s23)
-            + k.I10 * one_m2s23;
-        let b123 = 2.0 * (-k.I8 * s23 + k.I13 * c23 + k.I18 * s23);
-        let b223 = 2.0 * (-k.I12 * s3 + k.I5 * c3 + k.I16 * c3);
-        let c12 = k.I4 * c2 - k.I8 * s23 - k.I9 * s2 + k.I13 * c23 + k.I18 * s23;
-        let c13 = 0.5 * b123;
-        let c21 = -0.5 * b112;
-        let c23c = 0.5 * b223;
-        let c31 = -0.5 * b113;
-        let c32 = -c23c;
+        let common = k.b_s23c23 * s23c23 + k.b_cos2 * cos2_23;
+        let b112 = common + k.b_s2c2 * s2c2 + k.b_c223 * c223 + k.b_s223 * s223 + k.i11 * (1.0 - 2.0 * s2 * s2);
+        let b113 = common + k.b_c2c23 * c2c23 + k.b_c2s23 * c2s23;
+        let b123 = k.b123_s23 * s23 + k.b123_c23 * c23;
+        let b223 = k.b223_s3 * s3 + k.b223_c3 * c3;
+        let c12 = k.c12_c2 * c2 + k.c12_s2 * s2 + 0.5 * b123;
         let (w1, w2, w3) = (qd[0], qd[1], qd[2]);
+        // c13 = b123/2, c21 = -b112/2, c23 = b223/2, c31 = -b113/2, c32 = -c23.
         let cqd = Vector3::new(
-            b112 * w1 * w2 + b113 * w1 * w3 + b123 * w2 * w3 + c12 * w2 * w2 + c13 * w3 * w3,
-            b223 * w2 * w3 + c21 * w1 * w1 + c23c * w3 * w3,
-            c31 * w1 * w1 + c32 * w2 * w2,
+            b112 * w1 * w2 + b113 * w1 * w3 + b123 * w2 * w3 + c12 * w2 * w2 + 0.5 * b123 * w3 * w3,
+            b223 * w2 * w3 - 0.5 * b112 * w1 * w1 + 0.5 * b223 * w3 * w3,
+            -0.5 * b113 * w1 * w1 - 0.5 * b223 * w2 * w2,
         );
 
-        let g23 = k.g2 * s23 + k.g4 * c23 + k.g5 * s23;
+        let g23 = k.g_s23 * s23 + k.g4 * c23;
         let g = Vector3::new(0.0, k.g1 * c2 + k.g3 * s2 + g23, g23);
         DynamicsTerms { m, cqd, g }
     }
 
+    /// Origin of MDH frame 4 (= frames 5, 6 with the wrist at 0), composed by hand from the
+    /// chain of [`Puma560Akb::wrist_pose`]; the test checks the two agree.
     fn tool_position(&self, q: &SVector<f64, 3>) -> Vector3<f64> {
-        let t = self.wrist_pose(q);
-        Vector3::new(t[(0, 3)], t[(1, 3)], t[(2, 3)])
+        let (s1, c1) = q[0].sin_cos();
+        let (s2, c2) = q[1].sin_cos();
+        let (s3, c3) = q[2].sin_cos();
+        // In frame 2: frame 3 at (A2, 0, D3), then (A3, -D4, 0) rotated by q3.
+        let (px, py, pz) = (A2 + c3 * A3 + s3 * D4, s3 * A3 - c3 * D4, D3);
+        // Frame 2 in frame 1: Rx(-pi/2) Rz(q2), offset D2 along y1.
+        let (x1, y1, z1) = (c2 * px - s2 * py, pz + D2, -(s2 * px + c2 * py));
+        Vector3::new(c1 * x1 - s1 * y1, s1 * x1 + c1 * y1, z1)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn closed_form_wrist_centre_matches_the_dh_chain() {
+        let r = Puma560Akb::new();
+        for k in 0..200 {
+            let a = k as f64 * 0.731;
+            let q = Vector3::new(3.0 * a.sin(), 2.0 * (1.3 * a).cos(), 2.5 * (0.7 * a).sin());
+            let t = r.wrist_pose(&q);
+            let p = r.tool_position(&q);
+            for i in 0..3 {
+                assert!((p[i] - t[(i, 3)]).abs() < 1e-14, "q {q}: {p} vs {t}");
+            }
+        }
     }
 }

@@ -190,7 +190,13 @@ pub fn simulate<R: RobotModel<N>, M: RobotModel<N> + ?Sized, const N: usize>(
             stop = Some(StopReason { time: t, message: format!("nominal mass matrix is not positive definite at t = {t:.4} s"), signal: "M".into(), value: f64::NAN });
             break;
         };
-        let omega = plant.acceleration(t, &x, &tau) - a_nom;
+        // The plant's first RK4 stage is q''(t_k): the true Omega comes from it for free.
+        let (x_next, qdd) = if k < intervals {
+            plant.integrate_sample(t, &x, &tau, dt, timing.plant_substeps)
+        } else {
+            (x, plant.acceleration(t, &x, &tau))
+        };
+        let omega = qdd - a_nom;
 
         let row = rec.push_row();
         row[0] = t;
@@ -230,9 +236,7 @@ pub fn simulate<R: RobotModel<N>, M: RobotModel<N> + ?Sized, const N: usize>(
         if stop.is_some() {
             break;
         }
-        for m in 0..timing.plant_substeps {
-            x = plant.rk4_step(t + m as f64 * dt, &x, &tau, dt);
-        }
+        x = x_next;
     }
     let detection = observers.iter().map(|s| (s.observer.name(), s.detector.summary().clone())).collect();
     SimResult { recording: rec, stop, detection }
