@@ -580,7 +580,8 @@ fn draw_panel<DB: DrawingBackend>(
         }
     }
 
-    for m in panel.markers.iter().filter(|m| m.t >= x0 && m.t <= x1) {
+    // Each label one line below the previous one, so markers close in time stay readable.
+    for (row, m) in panel.markers.iter().filter(|m| m.t >= x0 && m.t <= x1).enumerate() {
         chart.draw_series(DashedLineSeries::new(
             [(m.t, y0), (m.t, y1)],
             6,
@@ -590,7 +591,7 @@ fn draw_panel<DB: DrawingBackend>(
         // Labels near the right edge go left of their line so they are not cut off.
         let (dx, h) = if m.t - x0 > 0.8 * (x1 - x0) { (-4, HPos::Right) } else { (4, HPos::Left) };
         let style = (FONT, 14).into_font().color(&m.color).pos(Pos::new(h, VPos::Top));
-        let label = Text::new(glyph_fix(&m.label, raster), (dx, 4), style);
+        let label = Text::new(glyph_fix(&m.label, raster), (dx, 4 + 18 * row as i32), style);
         chart.draw_series(std::iter::once(EmptyElement::at((m.t, y1)) + label))?;
     }
 

@@ -1,6 +1,7 @@
 //! `ftc`: reproduce the paper, run one scenario, inspect the dynamics.
 
 mod dynamics;
+mod figures;
 mod output;
 mod report;
 mod runner;

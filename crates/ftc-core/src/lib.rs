@@ -2,6 +2,7 @@
 //! uncertainty), fault-diagnosis observers, controllers — and the sampled closed loop that
 //! joins them. No files, no printing: I/O lives in the `ftc` binary.
 
+pub mod bounds;
 pub mod control;
 pub mod fault;
 pub mod math;

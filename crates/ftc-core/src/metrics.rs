@@ -41,6 +41,8 @@ pub struct RunMetrics {
     pub torque_max: Vec<f64>,
     /// RMS of the sample-to-sample torque difference, N m per joint.
     pub torque_chatter: Vec<f64>,
+    /// The same per window, [joint][window] (separates a reaching transient from steady state).
+    pub torque_chatter_windows: Vec<Vec<Option<f64>>>,
     pub detection: BTreeMap<String, DetectionMetrics>,
 }
 
@@ -104,6 +106,7 @@ pub fn compute(run: &RunSpec, scenario: &Scenario, result: &SimResult<N>) -> Run
     let torque_rms = tau.iter().map(|x| rms(x.iter().copied())).collect();
     let torque_max = tau.iter().map(|x| max_abs(x.iter().copied())).collect();
     let torque_chatter = tau.iter().map(|x| rms(x.windows(2).map(|w| w[1] - w[0]))).collect();
+    let torque_chatter_windows = tau.iter().map(|x| per_window(x, &|s| rms(s.windows(2).map(|w| w[1] - w[0])))).collect();
 
     RunMetrics {
         id: run.id.clone(),
@@ -122,6 +125,7 @@ pub fn compute(run: &RunSpec, scenario: &Scenario, result: &SimResult<N>) -> Run
         torque_rms,
         torque_max,
         torque_chatter,
+        torque_chatter_windows,
         detection,
     }
 }

@@ -1,0 +1,1 @@
+//! Fixed-time settling-time bounds (SPEC section 6).
