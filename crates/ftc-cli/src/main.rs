@@ -5,6 +5,7 @@ mod figures;
 mod output;
 mod report;
 mod runner;
+mod study;
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -48,6 +49,11 @@ enum Command {
         #[arg(long)]
         no_figures: bool,
     },
+    /// How the observer comparison (Fig. 2) moves with phi_f and the Euler sub-steps.
+    ObserverStudy {
+        #[arg(long, default_value = "out/observer-study")]
+        out: PathBuf,
+    },
     /// Model inspection: JSON lines {"q","qd","qdd"} on stdin, {"M","cqd","G","tau"} on stdout.
     Dynamics {
         #[arg(long, value_parser = clap::builder::PossibleValuesParser::new(dynamics::ROBOTS))]
@@ -80,6 +86,7 @@ fn main() -> ExitCode {
             let spec = RunSpec { id, scenario, controller, observer, monitors: monitor };
             reproduce(&[spec], &out, !no_figures)
         }
+        Command::ObserverStudy { out } => study::run(&out).map_err(Failure::io),
         Command::Dynamics { robot } => dynamics::serve(&robot).map_err(Failure::input),
     };
     match result {
@@ -94,7 +101,8 @@ fn main() -> ExitCode {
 fn reproduce(specs: &[RunSpec], out: &Path, figures: bool) -> Result<(), Failure> {
     let start = Instant::now();
     output::prepare_dir(out).map_err(Failure::io)?;
-    let runs = runner::run_all(specs, &runner::builtin_scenario).map_err(Failure::input)?;
+    let jobs = runner::builtin_jobs(specs).map_err(Failure::input)?;
+    let runs = runner::run_all(jobs).map_err(Failure::input)?;
     let metrics_path = output::write_metrics(&runs, out).map_err(Failure::io)?;
     let csv: Vec<_> = {
         use rayon::prelude::*;

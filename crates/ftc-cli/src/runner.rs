@@ -15,13 +15,18 @@ pub struct RunOutput {
     pub wall_seconds: f64,
 }
 
-/// Builds every run first, so that a bad name or value fails before any simulation starts.
-pub fn run_all(specs: &[RunSpec], scenarios: &dyn Fn(&str) -> Result<Scenario, ScenarioError>) -> Result<Vec<RunOutput>, ScenarioError> {
-    let mut prepared = Vec::with_capacity(specs.len());
-    for spec in specs {
-        let scenario = scenarios(&spec.scenario)?;
-        let run = scenario.build(spec)?;
-        prepared.push((spec.clone(), scenario, run));
+/// Runs of built-in scenarios, looked up by name.
+pub fn builtin_jobs(specs: &[RunSpec]) -> Result<Vec<(RunSpec, Scenario)>, ScenarioError> {
+    specs.iter().map(|s| Ok((s.clone(), builtin_scenario(&s.scenario)?))).collect()
+}
+
+/// Builds every run first, so that a bad name or value fails before any simulation starts;
+/// results come back in the order given, whatever the thread count.
+pub fn run_all(jobs: Vec<(RunSpec, Scenario)>) -> Result<Vec<RunOutput>, ScenarioError> {
+    let mut prepared = Vec::with_capacity(jobs.len());
+    for (spec, scenario) in jobs {
+        let run = scenario.build(&spec)?;
+        prepared.push((spec, scenario, run));
     }
     Ok(prepared
         .into_par_iter()
