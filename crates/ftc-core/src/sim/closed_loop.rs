@@ -132,7 +132,7 @@ fn check_state<const N: usize>(t: f64, x: &JointState<N>, lim: &Limits) -> Optio
             if !v.is_finite() || v.abs() > bound {
                 let signal = format!("{name}{}", i + 1);
                 let what = if v.is_finite() { format!("left the bound |{signal}| <= {bound}") } else { "is not finite".into() };
-                return Some(StopReason { time: t, message: format!("state diverged at t = {t:.4} s: {signal} = {v:e} {what}"), signal, value: v });
+                return Some(StopReason { time: t, message: format!("state diverged at t = {t:.4} s: {signal} = {v:.4e} {what}"), signal, value: v });
             }
         }
     }
