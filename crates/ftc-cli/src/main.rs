@@ -5,6 +5,7 @@ mod figures;
 mod output;
 mod report;
 mod runner;
+mod scenario_file;
 mod study;
 
 use std::path::{Path, PathBuf};
@@ -12,7 +13,7 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 use clap::{Parser, Subcommand};
-use ftc_core::scenario::{RunSpec, CONTROLLERS, OBSERVERS, SCENARIOS};
+use ftc_core::scenario::{RunSpec, Scenario, CONTROLLERS, OBSERVERS, SCENARIOS};
 
 #[derive(Parser)]
 #[command(name = "ftc", version, about = "Fixed-time fault-tolerant control of robot manipulators")]
@@ -32,22 +33,30 @@ enum Command {
         #[arg(long)]
         no_figures: bool,
     },
-    /// One run of a built-in scenario.
+    /// One run: a scenario file or a built-in scenario, with optional overrides of its [run].
     Run {
-        #[arg(long, value_parser = clap::builder::PossibleValuesParser::new(SCENARIOS))]
-        scenario: String,
+        /// Scenario file (TOML); see `ftc scenario show paper-fault` for the format.
+        file: Option<PathBuf>,
+        /// Built-in scenario instead of a file.
+        #[arg(long, value_parser = clap::builder::PossibleValuesParser::new(SCENARIOS), conflicts_with = "file")]
+        scenario: Option<String>,
         #[arg(long, value_parser = clap::builder::PossibleValuesParser::new(CONTROLLERS))]
-        controller: String,
+        controller: Option<String>,
         /// Observer whose compensation drives the controller (gfxtsmc only; default fxtsosmo).
         #[arg(long, value_parser = clap::builder::PossibleValuesParser::new(OBSERVERS))]
         observer: Option<String>,
-        /// Observer that only watches (repeatable).
+        /// Observer that only watches (repeatable; replaces the scenario's monitors).
         #[arg(long, value_parser = clap::builder::PossibleValuesParser::new(OBSERVERS))]
         monitor: Vec<String>,
         #[arg(long)]
         out: PathBuf,
         #[arg(long)]
         no_figures: bool,
+    },
+    /// The built-in scenarios as files: `list`, or `show NAME` to print one to copy and edit.
+    Scenario {
+        #[command(subcommand)]
+        action: ScenarioAction,
     },
     /// How the observer comparison (Fig. 2) moves with phi_f and the Euler sub-steps.
     ObserverStudy {
@@ -58,6 +67,17 @@ enum Command {
     Dynamics {
         #[arg(long, value_parser = clap::builder::PossibleValuesParser::new(dynamics::ROBOTS))]
         robot: String,
+    },
+}
+
+#[derive(Subcommand)]
+enum ScenarioAction {
+    /// Names and descriptions of the built-in scenarios.
+    List,
+    /// Print a built-in scenario as TOML.
+    Show {
+        #[arg(value_parser = clap::builder::PossibleValuesParser::new(SCENARIOS))]
+        name: String,
     },
 }
 
@@ -79,12 +99,13 @@ impl Failure {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
-        Command::Paper { out, no_figures } => reproduce(&RunSpec::paper_runs(), &out, !no_figures),
-        Command::Run { scenario, controller, observer, monitor, out, no_figures } => {
-            let observer = observer.or_else(|| (controller == "gfxtsmc").then(|| "fxtsosmo".to_string()));
-            let id = format!("{scenario}-{controller}");
-            let spec = RunSpec { id, scenario, controller, observer, monitors: monitor };
-            reproduce(&[spec], &out, !no_figures)
+        Command::Paper { out, no_figures } => runner::builtin_jobs(&RunSpec::paper_runs()).map_err(Failure::input).and_then(|jobs| reproduce(jobs, &out, !no_figures)),
+        Command::Run { file, scenario, controller, observer, monitor, out, no_figures } => {
+            run_one(file.as_deref(), scenario.as_deref(), controller, observer, monitor).and_then(|job| reproduce(vec![job], &out, !no_figures))
+        }
+        Command::Scenario { action } => {
+            scenario_cmd(action);
+            Ok(())
         }
         Command::ObserverStudy { out } => study::run(&out).map_err(Failure::io),
         Command::Dynamics { robot } => dynamics::serve(&robot).map_err(Failure::input),
@@ -98,15 +119,51 @@ fn main() -> ExitCode {
     }
 }
 
-fn reproduce(specs: &[RunSpec], out: &Path, figures: bool) -> Result<(), Failure> {
+/// The run `ftc run` asked for: the scenario (file or built-in) and its [run] table, with the
+/// command line's choices on top.
+fn run_one(file: Option<&Path>, builtin: Option<&str>, controller: Option<String>, observer: Option<String>, monitors: Vec<String>) -> Result<(RunSpec, Scenario), Failure> {
+    let scenario = match (file, builtin) {
+        (Some(f), _) => scenario_file::load(f).map_err(Failure::input)?,
+        (None, Some(name)) => runner::builtin_scenario(name).map_err(Failure::input)?,
+        (None, None) => return Err(Failure::input("give a scenario file or --scenario NAME (built-ins: ".to_string() + &SCENARIOS.join(", ") + ")")),
+    };
+    let mut spec = RunSpec::of(&scenario);
+    if let Some(c) = controller {
+        if spec.controller != c {
+            spec.observer = if c == "gfxtsmc" { spec.observer.or(Some("fxtsosmo".into())) } else { None };
+        }
+        spec.controller = c;
+    }
+    if observer.is_some() {
+        spec.observer = observer;
+    }
+    if !monitors.is_empty() {
+        spec.monitors = monitors;
+    }
+    spec.id = format!("{}-{}", scenario.name, spec.controller);
+    Ok((spec, scenario))
+}
+
+fn scenario_cmd(action: ScenarioAction) {
+    match action {
+        ScenarioAction::List => {
+            for name in SCENARIOS {
+                let s = Scenario::builtin(name).expect("listed built-in");
+                println!("{name:<22} {}", s.description);
+            }
+        }
+        ScenarioAction::Show { name } => print!("{}", Scenario::builtin(&name).expect("clap checked the name").to_toml()),
+    }
+}
+
+fn reproduce(jobs: Vec<(RunSpec, Scenario)>, out: &Path, figures: bool) -> Result<(), Failure> {
     let start = Instant::now();
     output::prepare_dir(out).map_err(Failure::io)?;
-    let jobs = runner::builtin_jobs(specs).map_err(Failure::input)?;
     let runs = runner::run_all(jobs).map_err(Failure::input)?;
     let metrics_path = output::write_metrics(&runs, out).map_err(Failure::io)?;
     let csv: Vec<_> = {
         use rayon::prelude::*;
-        runs.par_iter().map(|r| output::write_csv(&r.result.recording, &out.join("runs").join(format!("{}.csv", r.spec.id)))).collect()
+        runs.par_iter().map(|r| output::write_csv(&r.recording, &out.join("runs").join(format!("{}.csv", r.spec.id)))).collect()
     };
     for c in csv {
         c.map_err(Failure::io)?;

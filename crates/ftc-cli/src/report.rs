@@ -24,12 +24,10 @@ pub fn print_table(runs: &[RunOutput]) {
 /// Figs. 2-11 for the runs present (a figure whose runs are absent is left out).
 pub fn figures(runs: &[RunOutput], dir: &Path) -> Result<Vec<std::path::PathBuf>, FigureError> {
     let onsets: Vec<Vec<(usize, f64)>> = runs.iter().map(|r| r.scenario.fault_times().iter().enumerate().filter_map(|(j, t)| t.map(|t| (j, t))).collect()).collect();
-    let observers: Vec<Vec<String>> = runs.iter().map(|r| r.result.detection.iter().map(|(n, _)| n.to_string()).collect()).collect();
     let fig_runs: Vec<FigureRun> = runs
         .iter()
         .zip(&onsets)
-        .zip(&observers)
-        .map(|((r, on), obs)| FigureRun { id: &r.spec.id, controller: &r.spec.controller, scenario: &r.spec.scenario, recording: &r.result.recording, fault_onsets: on, observers: obs })
+        .map(|(r, on)| FigureRun { id: &r.spec.id, controller: &r.spec.controller, scenario: &r.spec.scenario, recording: &r.recording, fault_onsets: on, observers: &r.observers })
         .collect();
     render_paper_figures(&fig_runs, dir)
 }

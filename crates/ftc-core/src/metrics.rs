@@ -5,7 +5,7 @@ use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 
-use crate::scenario::{RunSpec, Scenario, N};
+use crate::scenario::{RunSpec, Scenario};
 use crate::sim::{SimResult, StopReason};
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -69,11 +69,11 @@ fn max_abs(v: impl Iterator<Item = f64>) -> f64 {
     v.fold(0.0, |m, x| m.max(x.abs()))
 }
 
-fn col(result: &SimResult<N>, name: &str) -> Vec<f64> {
+fn col<const N: usize>(result: &SimResult<N>, name: &str) -> Vec<f64> {
     result.recording.column(name).unwrap_or_default()
 }
 
-pub fn compute(run: &RunSpec, scenario: &Scenario, result: &SimResult<N>) -> RunMetrics {
+pub fn compute<const N: usize>(run: &RunSpec, scenario: &Scenario, result: &SimResult<N>) -> RunMetrics {
     let t = col(result, "t");
     let wins = window_rows(&t, &scenario.windows);
     let per_window = |x: &[f64], f: &dyn Fn(&[f64]) -> f64| -> Vec<Option<f64>> { wins.iter().map(|w| w.map(|(a, b)| f(&x[a..b]))).collect() };

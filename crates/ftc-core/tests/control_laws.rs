@@ -30,6 +30,11 @@ fn states(controller: &str, observer: Option<&str>) -> Vec<(f64, JointState<3>)>
         .collect()
 }
 
+/// q_d(t) of the scenario, as the closed loop builds it.
+fn paper_trajectory(s: &Scenario) -> ftc_core::trajectory::AnyTrajectory<3> {
+    s.build(&RunSpec::paper_runs()[0]).unwrap().trajectory
+}
+
 /// Error acceleration the torque actually produces on the exact, fault-free model.
 fn closed_loop_edd(ctl: &mut dyn Controller<3>, x: &JointState<3>, r: &Reference<3>) -> Vector3<f64> {
     let robot = Puma560Akb::new();
@@ -65,7 +70,7 @@ fn close(a: f64, b: f64, tol: f64) -> bool {
 fn gfxtsmc_surface_rate_matches_finite_differences() {
     let ctl = NonsingularFixedTimeSmc::new(GfxtsmcParams::default());
     let tr = Scenario::paper_fault();
-    let traj = ftc_core::trajectory::HarmonicTrajectory::<3> { omega: tr.trajectory.omega, joints: std::array::from_fn(|i| tr.trajectory.joints[i]) };
+    let traj = paper_trajectory(&tr);
     let mut checked = 0;
     for (t, x) in states("gfxtsmc", Some("fxtsosmo")) {
         let r = traj.at(t);
@@ -89,7 +94,7 @@ fn gfxtsmc_law_gives_the_designed_surface_dynamics() {
     let p = GfxtsmcParams::default();
     let mut ctl = NonsingularFixedTimeSmc::new(p);
     let s = Scenario::paper_fault();
-    let traj = ftc_core::trajectory::HarmonicTrajectory::<3> { omega: s.trajectory.omega, joints: std::array::from_fn(|i| s.trajectory.joints[i]) };
+    let traj = paper_trajectory(&s);
     let band = Power::new(1.0 / p.gam - 1.0);
     let (mut inside, mut outside) = (0, 0);
     let mut all = states("gfxtsmc", Some("fxtsosmo"));
@@ -120,7 +125,7 @@ fn nftsmc_law_gives_its_reaching_dynamics() {
     let p = NftsmcParams::default();
     let mut ctl = NonsingularFastTerminalSmc::new(p);
     let s = Scenario::paper_fault();
-    let traj = ftc_core::trajectory::HarmonicTrajectory::<3> { omega: s.trajectory.omega, joints: std::array::from_fn(|i| s.trajectory.joints[i]) };
+    let traj = paper_trajectory(&s);
     let pq = p.p as f64 / p.q as f64;
     let mut n = 0;
     for (t, x) in states("nftsmc", None) {
@@ -142,7 +147,7 @@ fn ctc_gives_the_linear_error_dynamics() {
     let p = CtcParams::default();
     let mut ctl = ComputedTorque { p };
     let s = Scenario::paper_fault();
-    let traj = ftc_core::trajectory::HarmonicTrajectory::<3> { omega: s.trajectory.omega, joints: std::array::from_fn(|i| s.trajectory.joints[i]) };
+    let traj = paper_trajectory(&s);
     for (t, x) in states("ctc", None) {
         let r = traj.at(t);
         let edd = closed_loop_edd(&mut ctl, &x, &r);

@@ -12,8 +12,7 @@ pub use profile::TimeProfile;
 pub use signal::{TrigSeries, TrigTerm};
 
 /// What a fault does to its joint, and so where it enters (1) (SPEC section 1).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+#[derive(Clone, Debug, PartialEq)]
 pub enum FaultKind {
     /// `phi_i(t)`, acceleration units, added outside `M^-1` as (1) prints.
     Additive { signal: TrigSeries },
@@ -24,14 +23,46 @@ pub enum FaultKind {
     LiteralTorqueProportional { c: f64 },
 }
 
-/// One fault on one joint (0-based index) with its time profile (4).
+/// One fault on one joint with its time profile (4). In scenario files the joint number is
+/// 1-based and the fault is one flat table: `joint`, `onset`, `rate`, `kind` and the kind's
+/// parameters (`signal` or `c`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(from = "FaultRepr", into = "FaultRepr")]
 pub struct Fault {
     pub joint: usize,
     pub profile: TimeProfile,
-    #[serde(flatten)]
     pub kind: FaultKind,
+}
+
+/// The flat file form of [`Fault`] (serde cannot combine `flatten` with unknown-key checks).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+enum FaultRepr {
+    Additive { joint: usize, onset: f64, rate: f64, signal: TrigSeries },
+    LossOfEffectiveness { joint: usize, onset: f64, rate: f64, c: f64 },
+    LiteralTorqueProportional { joint: usize, onset: f64, rate: f64, c: f64 },
+}
+
+impl From<FaultRepr> for Fault {
+    fn from(r: FaultRepr) -> Self {
+        let (joint, onset, rate, kind) = match r {
+            FaultRepr::Additive { joint, onset, rate, signal } => (joint, onset, rate, FaultKind::Additive { signal }),
+            FaultRepr::LossOfEffectiveness { joint, onset, rate, c } => (joint, onset, rate, FaultKind::LossOfEffectiveness { c }),
+            FaultRepr::LiteralTorqueProportional { joint, onset, rate, c } => (joint, onset, rate, FaultKind::LiteralTorqueProportional { c }),
+        };
+        Fault { joint, profile: TimeProfile { onset, rate }, kind }
+    }
+}
+
+impl From<Fault> for FaultRepr {
+    fn from(f: Fault) -> Self {
+        let (joint, onset, rate) = (f.joint, f.profile.onset, f.profile.rate);
+        match f.kind {
+            FaultKind::Additive { signal } => FaultRepr::Additive { joint, onset, rate, signal },
+            FaultKind::LossOfEffectiveness { c } => FaultRepr::LossOfEffectiveness { joint, onset, rate, c },
+            FaultKind::LiteralTorqueProportional { c } => FaultRepr::LiteralTorqueProportional { joint, onset, rate, c },
+        }
+    }
 }
 
 /// Everything time-dependent in (1) at one instant, evaluated once per distinct time so the

@@ -1,6 +1,8 @@
 //! Sampled controller and observers with zero-order hold, RK4 plant sub-steps (SPEC section 3).
 
 use nalgebra::SVector;
+use rand::SeedableRng;
+use rand_distr::{Distribution, StandardNormal};
 use serde::{Deserialize, Serialize};
 
 use super::recording::{ColumnSpec, Recording};
@@ -49,6 +51,40 @@ impl Default for Limits {
     fn default() -> Self {
         Self { max_abs_position: 100.0, max_abs_velocity: 1000.0 }
     }
+}
+
+/// Seeded Gaussian noise on the measured q and q' that the controller and observers see
+/// (the plant and the recorded errors use the true state). Each run restarts the generator
+/// from the seed, so a run is reproducible on its own.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MeasurementNoise<const N: usize> {
+    pub seed: u64,
+    pub position_std: SVector<f64, N>,
+    pub velocity_std: SVector<f64, N>,
+}
+
+impl<const N: usize> MeasurementNoise<N> {
+    pub fn new(seed: u64, position_std: SVector<f64, N>, velocity_std: SVector<f64, N>) -> Self {
+        Self { seed, position_std, velocity_std }
+    }
+
+    fn measure(&self, rng: &mut rand::rngs::ChaCha8Rng, x: &JointState<N>) -> JointState<N> {
+        let mut m = *x;
+        for i in 0..N {
+            let (a, b): (f64, f64) = (StandardNormal.sample(rng), StandardNormal.sample(rng));
+            m.q[i] += self.position_std[i] * a;
+            m.qd[i] += self.velocity_std[i] * b;
+        }
+        m
+    }
+}
+
+/// What sits between the blocks and the plant besides the ideal wiring of Fig. 1.
+#[derive(Clone, Debug, Default)]
+pub struct LoopExtras<const N: usize> {
+    pub noise: Option<MeasurementNoise<N>>,
+    /// |tau_i| is clipped to this before it reaches the plant and the observers, N m.
+    pub torque_limit: Option<SVector<f64, N>>,
 }
 
 /// Whether an observer's compensation drives the controller or it only watches.
@@ -156,6 +192,23 @@ pub fn simulate<R: RobotModel<N>, M: RobotModel<N> + ?Sized, const N: usize>(
     limits: &Limits,
     x0: JointState<N>,
 ) -> SimResult<N> {
+    simulate_with(plant, nominal, trajectory, controller, observers, timing, limits, x0, LoopExtras::default())
+}
+
+/// [`simulate`] with measurement noise and torque limits.
+#[allow(clippy::too_many_arguments)]
+pub fn simulate_with<R: RobotModel<N>, M: RobotModel<N> + ?Sized, const N: usize>(
+    plant: &FaultyPlant<R, N>,
+    nominal: &M,
+    trajectory: &dyn Trajectory<N>,
+    controller: &mut dyn Controller<N>,
+    observers: &mut [ObserverSlot<N>],
+    timing: &Timing,
+    limits: &Limits,
+    x0: JointState<N>,
+    extras: LoopExtras<N>,
+) -> SimResult<N> {
+    let mut rng = rand::rngs::ChaCha8Rng::seed_from_u64(extras.noise.as_ref().map_or(0, |n| n.seed));
     let (cols, lay) = columns(observers);
     let intervals = timing.intervals();
     let mut rec = Recording::with_capacity(cols, intervals + 1);
@@ -175,16 +228,23 @@ pub fn simulate<R: RobotModel<N>, M: RobotModel<N> + ?Sized, const N: usize>(
             break;
         }
         let r = trajectory.at(t);
-        let d = nominal.dynamics(&x.q, &x.qd);
+        let meas = match &extras.noise {
+            Some(n) => n.measure(&mut rng, &x),
+            None => x,
+        };
+        let d = nominal.dynamics(&meas.q, &meas.qd);
         let comp = match driver {
-            Some(j) => observers[j].observer.compensation(&x.qd),
+            Some(j) => observers[j].observer.compensation(&meas.qd),
             None => SVector::zeros(),
         };
-        let tau = controller.torque(&x, &r, &d, &comp);
+        let mut tau = controller.torque(&meas, &r, &d, &comp);
         if let Some(i) = tau.iter().position(|v| !v.is_finite()) {
             let signal = format!("tau{}", i + 1);
             stop = Some(StopReason { time: t, message: format!("controller {} produced {signal} = {} at t = {t:.4} s", controller.name(), tau[i]), signal, value: tau[i] });
             break;
+        }
+        if let Some(lim) = &extras.torque_limit {
+            tau = tau.zip_map(lim, |v, l| v.clamp(-l, l));
         }
         let Some(a_nom) = d.nominal_acceleration(&tau) else {
             stop = Some(StopReason { time: t, message: format!("nominal mass matrix is not positive definite at t = {t:.4} s"), signal: "M".into(), value: f64::NAN });
@@ -196,7 +256,11 @@ pub fn simulate<R: RobotModel<N>, M: RobotModel<N> + ?Sized, const N: usize>(
         } else {
             (x, plant.acceleration(t, &x, &tau))
         };
-        let omega = qdd - a_nom;
+        // Omega is defined on the true state; with noise the observers' a_nom is not that.
+        let omega = match extras.noise {
+            None => qdd - a_nom,
+            Some(_) => qdd - nominal.dynamics(&x.q, &x.qd).nominal_acceleration(&tau).unwrap_or(a_nom),
+        };
 
         let row = rec.push_row();
         row[0] = t;
@@ -226,7 +290,7 @@ pub fn simulate<R: RobotModel<N>, M: RobotModel<N> + ?Sized, const N: usize>(
             break;
         }
         for slot in observers.iter_mut() {
-            slot.observer.advance(h, &x.qd, &a_nom);
+            slot.observer.advance(h, &meas.qd, &a_nom);
             if !slot.observer.is_finite() {
                 let name = slot.observer.name();
                 stop = Some(StopReason { time: t, message: format!("observer {name} state turned non-finite over [{t:.4}, {:.4}] s", t + h), signal: name.into(), value: f64::NAN });

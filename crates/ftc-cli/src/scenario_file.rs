@@ -1,0 +1,25 @@
+//! Reading a scenario file from disk, with the checks a user needs before parsing.
+
+use std::path::Path;
+
+use ftc_core::scenario::Scenario;
+
+/// Scenario files are small; anything larger is not one (and is not read into memory).
+const MAX_BYTES: u64 = 1 << 20;
+
+pub fn load(path: &Path) -> Result<Scenario, String> {
+    let shown = path.display();
+    let meta = std::fs::metadata(path).map_err(|e| format!("cannot read scenario file {shown}: {e}"))?;
+    if meta.is_dir() {
+        return Err(format!("{shown} is a directory; give a scenario file (TOML), e.g. from `ftc scenario show paper-fault > my.toml`"));
+    }
+    if meta.len() > MAX_BYTES {
+        return Err(format!("{shown} is {} bytes; a scenario file may be at most {MAX_BYTES} bytes", meta.len()));
+    }
+    let bytes = std::fs::read(path).map_err(|e| format!("cannot read scenario file {shown}: {e}"))?;
+    if bytes.contains(&0) {
+        return Err(format!("{shown} is a binary file, not a TOML scenario"));
+    }
+    let text = String::from_utf8(bytes).map_err(|e| format!("{shown} is not UTF-8 text (byte {}), not a TOML scenario", e.utf8_error().valid_up_to()))?;
+    Scenario::from_toml(&text, &shown.to_string()).map_err(|e| e.to_string())
+}

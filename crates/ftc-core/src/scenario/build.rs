@@ -1,0 +1,124 @@
+//! From a validated scenario and a run choice to the blocks of one run.
+
+use nalgebra::SVector;
+
+use super::*;
+use crate::control::{ComputedTorque, Controller, NonsingularFastTerminalSmc, NonsingularFixedTimeSmc};
+use crate::fault::{Friction, Uncertainty};
+use crate::observer::{FaultDetector, FixedTimeSlidingModeObserver, FixedTimeSuperTwistingObserver, Observer};
+use crate::plant::{FaultyPlant, JointState};
+use crate::robot::{Puma560Akb, RobotModel};
+use crate::sim::{simulate_with, LoopExtras, MeasurementNoise, ObserverSlot, Role, SimResult};
+use crate::trajectory::{AnyTrajectory, HarmonicTrajectory, QuinticTrajectory, SineSumTrajectory, Trajectory};
+
+/// The blocks of one run, ready for [`PreparedRun::simulate`].
+pub struct PreparedRun<R, const N: usize> {
+    pub plant: FaultyPlant<R, N>,
+    pub nominal: R,
+    pub trajectory: AnyTrajectory<N>,
+    pub controller: Box<dyn Controller<N>>,
+    pub observers: Vec<ObserverSlot<N>>,
+    pub x0: JointState<N>,
+    pub timing: Timing,
+    pub limits: Limits,
+    pub extras: LoopExtras<N>,
+}
+
+impl<R: RobotModel<N>, const N: usize> PreparedRun<R, N> {
+    pub fn simulate(&mut self) -> SimResult<N> {
+        simulate_with(&self.plant, &self.nominal, &self.trajectory, self.controller.as_mut(), &mut self.observers, &self.timing, &self.limits, self.x0, self.extras.clone())
+    }
+}
+
+fn unknown(what: &'static str, name: &str, valid: &[&'static str]) -> ScenarioError {
+    ScenarioError::UnknownName { what, name: name.into(), valid: valid.to_vec() }
+}
+
+fn vector<const N: usize>(v: &[f64]) -> SVector<f64, N> {
+    SVector::from_fn(|i, _| v[i])
+}
+
+impl Scenario {
+    /// Builds the run on the scenario's own robot (the AKB PUMA 560).
+    pub fn build(&self, run: &RunSpec) -> Result<PreparedRun<Puma560Akb, N>, ScenarioError> {
+        self.build_with(run, Puma560Akb::new())
+    }
+
+    fn observer<const M: usize>(&self, name: &str) -> Result<Box<dyn Observer<M>>, ScenarioError> {
+        match name {
+            "fxtsmo" => Ok(Box::new(FixedTimeSlidingModeObserver::<M>::new(self.observers.fxtsmo))),
+            "fxtsosmo" => Ok(Box::new(FixedTimeSuperTwistingObserver::<M>::new(self.observers.fxtsosmo))),
+            _ => Err(unknown("observer", name, &OBSERVERS)),
+        }
+    }
+
+    fn trajectory<const M: usize>(&self) -> AnyTrajectory<M> {
+        match &self.trajectory {
+            TrajectorySpec::Harmonic { omega, joints } => AnyTrajectory::Harmonic(HarmonicTrajectory { omega: *omega, joints: std::array::from_fn(|i| joints[i]) }),
+            TrajectorySpec::Sines { joints } => AnyTrajectory::SineSum(SineSumTrajectory { joints: std::array::from_fn(|i| joints[i].clone()) }),
+            TrajectorySpec::Quintic { start, goal, t0, duration } => AnyTrajectory::Quintic(QuinticTrajectory { start: vector(start), goal: vector(goal), t0: *t0, duration: *duration }),
+        }
+    }
+
+    /// Validates the scenario and the combination, then builds every block of the run on
+    /// `robot` (used both as the plant's true model and as the controllers' nominal model).
+    pub fn build_with<R: RobotModel<M> + Clone, const M: usize>(&self, run: &RunSpec, robot: R) -> Result<PreparedRun<R, M>, ScenarioError> {
+        self.validate()?;
+        if self.dof() != M {
+            return Err(ScenarioError::Combination(format!("scenario '{}' describes {} joints but the model has {M}", self.name, self.dof())));
+        }
+        let controller: Box<dyn Controller<M>> = match run.controller.as_str() {
+            "ctc" => Box::new(ComputedTorque { p: self.controllers.ctc }),
+            "nftsmc" => Box::new(NonsingularFastTerminalSmc::new(self.controllers.nftsmc)),
+            "gfxtsmc" => Box::new(NonsingularFixedTimeSmc::new(self.controllers.gfxtsmc)),
+            other => return Err(unknown("controller", other, &CONTROLLERS)),
+        };
+        if run.observer.is_some() && !controller.uses_compensation() {
+            return Err(ScenarioError::Combination(format!(
+                "controller '{}' uses no observer compensation, so no observer can drive it; attach one with --monitor instead",
+                run.controller
+            )));
+        }
+        let names: Vec<(&str, Role)> = run.observer.iter().map(|o| (o.as_str(), Role::Driver)).chain(run.monitors.iter().map(|m| (m.as_str(), Role::Monitor))).collect();
+        let fault_times = self.fault_times();
+        let fault_times: [Option<f64>; M] = std::array::from_fn(|i| fault_times[i]);
+        let mut observers = Vec::new();
+        for (i, (name, role)) in names.iter().enumerate() {
+            if names[..i].iter().any(|(n, _)| n == name) {
+                return Err(ScenarioError::Combination(format!("observer '{name}' is attached twice; each observer may appear once")));
+            }
+            let detector = FaultDetector::new(vector(&self.detection.threshold), self.detection.dwell, fault_times);
+            observers.push(ObserverSlot { observer: self.observer(name)?, detector, role: *role });
+        }
+
+        let mut faults = self.faults.clone();
+        for f in &mut faults {
+            f.joint -= 1;
+        }
+        let friction = self.friction.as_ref().map(|fr| Friction { joints: std::array::from_fn(|i| FrictionTerm { position_joint: fr[i].position_joint - 1, ..fr[i] }) });
+        let disturbance = self.disturbance.as_ref().map(|d| std::array::from_fn(|i| d[i].clone()));
+        let plant = FaultyPlant::new(robot.clone(), Uncertainty { faults, friction, disturbance });
+        let trajectory = self.trajectory::<M>();
+        let r0 = trajectory.at(0.0);
+        let x0 = JointState { q: r0.q + vector::<M>(&self.initial.position_offset), qd: vector(&self.initial.velocity) };
+        let extras = LoopExtras {
+            noise: self.noise.as_ref().map(|n| MeasurementNoise::new(n.seed, vector(&n.position_std), vector(&n.velocity_std))),
+            torque_limit: self.torque_limit.as_ref().map(|l| vector(l)),
+        };
+        Ok(PreparedRun { plant, nominal: robot, trajectory, controller, observers, x0, timing: self.timing, limits: self.limits, extras })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn unknown_names_list_valid_ones() {
+        let s = Scenario::paper_fault();
+        let mut run = RunSpec::paper_runs()[0].clone();
+        run.controller = "pid".into();
+        let msg = s.build(&run).err().unwrap().to_string();
+        assert!(msg.contains("unknown controller 'pid'") && msg.contains("ctc, nftsmc, gfxtsmc"), "{msg}");
+    }
+}

@@ -1,0 +1,96 @@
+//! The paper's scenarios of section 5 (SPEC section 2).
+
+use std::f64::consts::{FRAC_PI_2, PI};
+
+use super::*;
+use crate::fault::{FaultKind, TimeProfile, TrigTerm};
+
+fn trig(sin: f64, cos: f64, omega: f64) -> TrigTerm {
+    TrigTerm { sin, cos, omega }
+}
+
+/// Every fault of the paper develops with the spec's default rate r = 10 1/s (abrupt).
+fn fault(joint: usize, onset: f64, kind: FaultKind) -> Fault {
+    Fault { joint, profile: TimeProfile { onset, rate: 10.0 }, kind }
+}
+
+fn joint1_fault() -> Fault {
+    let signal = TrigSeries { offset: 0.0, terms: vec![trig(9.0, 0.0, 0.5), trig(0.0, 8.5, 0.5), trig(0.0, 12.0, 0.5)] };
+    fault(1, 10.0, FaultKind::Additive { signal })
+}
+
+impl Scenario {
+    /// The built-in scenario of that name, or None.
+    pub fn builtin(name: &str) -> Option<Self> {
+        match name {
+            "paper-fault" => Some(Self::paper_fault()),
+            "paper-lumped" => Some(Self::paper_lumped()),
+            "paper-fault-literal" => Some(Self::paper_fault_literal()),
+            _ => None,
+        }
+    }
+
+    fn paper_base(name: &str, description: &str, faults: Vec<Fault>, threshold: f64) -> Self {
+        Self {
+            name: name.into(),
+            description: description.into(),
+            windows: vec![[0.0, 10.0], [10.0, 20.0], [20.0, 40.0]],
+            torque_limit: None,
+            robot: RobotSpec { builtin: "puma560-akb".into(), lock: vec![] },
+            run: RunChoice { controller: "gfxtsmc".into(), observer: Some("fxtsosmo".into()), monitors: vec!["fxtsmo".into()] },
+            trajectory: TrajectorySpec::Harmonic {
+                omega: PI / 5.0,
+                joints: vec![
+                    HarmonicJoint { cos_amp: 1.0, sin_amp: 0.0, phase: 0.0, offset: -1.0 },
+                    HarmonicJoint { cos_amp: 1.0, sin_amp: 0.0, phase: FRAC_PI_2, offset: 0.0 },
+                    HarmonicJoint { cos_amp: 0.0, sin_amp: 1.0, phase: FRAC_PI_2, offset: -1.0 },
+                ],
+            },
+            initial: InitialState { position_offset: vec![0.1, -0.1, 0.1], velocity: vec![0.0; N] },
+            timing: Timing::default(),
+            limits: Limits::default(),
+            faults,
+            friction: None,
+            disturbance: None,
+            noise: None,
+            observers: ObserverConfig::default(),
+            controllers: ControllerConfig { ctc: CtcParams::default(), nftsmc: NftsmcParams::default(), gfxtsmc: GfxtsmcParams::default() },
+            detection: DetectionConfig { threshold: vec![threshold; N], dwell: 0.02 },
+        }
+    }
+
+    /// (59): additive fault on joint 1, loss of effectiveness on joints 2 and 3.
+    pub fn paper_fault() -> Self {
+        let faults = vec![
+            joint1_fault(),
+            fault(2, 20.0, FaultKind::LossOfEffectiveness { c: 0.5 }),
+            fault(3, 20.0, FaultKind::LossOfEffectiveness { c: 0.35 }),
+        ];
+        Self::paper_base("paper-fault", "Faults (59), no friction, no disturbance (paper Figs. 2-8)", faults, 2.0)
+    }
+
+    /// (59) with -c tau added to the acceleration as (1) prints it (SPEC erratum): diverges.
+    pub fn paper_fault_literal() -> Self {
+        let faults = vec![
+            joint1_fault(),
+            fault(2, 20.0, FaultKind::LiteralTorqueProportional { c: 0.5 }),
+            fault(3, 20.0, FaultKind::LiteralTorqueProportional { c: 0.35 }),
+        ];
+        Self::paper_base("paper-fault-literal", "Faults (59) read literally as accelerations -c tau; expected to diverge near 20.2-20.7 s", faults, 2.0)
+    }
+
+    /// (61)-(63): friction, disturbance and 70 % loss of effectiveness on every joint.
+    pub fn paper_lumped() -> Self {
+        let faults = (1..=N).map(|j| fault(j, if j == 1 { 10.0 } else { 20.0 }, FaultKind::LossOfEffectiveness { c: 0.7 })).collect();
+        let mut s = Self::paper_base("paper-lumped", "Friction (61), disturbance (62), faults (63) (paper Figs. 9-10)", faults, 5.0);
+        let fr = |viscous, position_amplitude, position_frequency, position_joint, velocity_sine| FrictionTerm { viscous, position_amplitude, position_frequency, position_joint, velocity_sine };
+        s.friction = Some(vec![fr(1.5, 1.0, 3.0, 1, 1.5), fr(1.5, -2.0, 2.0, 1, 1.3), fr(-1.2, -2.0, 1.0, 3, 1.13)]);
+        // sin t cos t = sin(2t)/2 and cos^2 t = (1 + cos 2t)/2.
+        s.disturbance = Some(vec![
+            TrigSeries { offset: 0.0, terms: vec![trig(0.0, 2.4, 1.0), trig(0.75, 0.0, 2.0)] },
+            TrigSeries { offset: 0.75, terms: vec![trig(0.0, 0.75, 2.0), trig(0.0, 3.0, 1.0)] },
+            TrigSeries { offset: 0.0, terms: vec![trig(2.5, 0.0, 1.0), trig(-1.1, 0.0, 2.0)] },
+        ]);
+        s
+    }
+}

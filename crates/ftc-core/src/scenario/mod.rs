@@ -1,0 +1,211 @@
+//! Scenarios as plain data (section 5 of the paper, SPEC section 2): every default of the spec
+//! is a named field, a scenario reads from and writes to TOML, and `build` turns one into the
+//! blocks of a run.
+
+mod build;
+mod builtin;
+mod file;
+mod validate;
+
+use serde::{Deserialize, Serialize};
+
+use crate::control::{CtcParams, GfxtsmcParams, NftsmcParams};
+use crate::fault::{Fault, FrictionTerm, TrigSeries};
+use crate::observer::{FxtsmoParams, FxtsosmoParams};
+use crate::sim::{Limits, Timing};
+use crate::trajectory::{HarmonicJoint, SineSumJoint};
+
+pub use build::PreparedRun;
+pub use file::{FileError, ScenarioDiagnostic};
+pub use validate::FieldError;
+
+/// Joints of the paper's arm.
+pub const N: usize = 3;
+
+/// Names accepted by `--controller`.
+pub const CONTROLLERS: [&str; 3] = ["ctc", "nftsmc", "gfxtsmc"];
+/// Names accepted by `--observer` / `--monitor`.
+pub const OBSERVERS: [&str; 2] = ["fxtsmo", "fxtsosmo"];
+/// Built-in scenario names.
+pub const SCENARIOS: [&str; 3] = ["paper-fault", "paper-lumped", "paper-fault-literal"];
+
+/// Which arm: a built-in model by name (later also DH and URDF files), with joints locked.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RobotSpec {
+    /// Built-in model name.
+    pub builtin: String,
+    /// Joints held fixed: `[joint (1-based), angle rad]` pairs.
+    #[serde(default)]
+    pub lock: Vec<(usize, f64)>,
+}
+
+/// What a scenario runs when no command-line choice overrides it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RunChoice {
+    pub controller: String,
+    /// Observer whose compensation drives the controller (only for controllers that use one).
+    #[serde(default)]
+    pub observer: Option<String>,
+    /// Observers that only watch.
+    #[serde(default)]
+    pub monitors: Vec<String>,
+}
+
+/// Desired joint trajectory q_d(t).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum TrajectorySpec {
+    /// The paper's (60): one common frequency omega (rad/s), per joint
+    /// `cos_amp cos(omega t + phase) + sin_amp sin(omega t + phase) + offset`.
+    Harmonic { omega: f64, joints: Vec<HarmonicJoint> },
+    /// Per joint `offset + sum amplitude sin(omega t + phase)`.
+    Sines { joints: Vec<SineSumJoint> },
+    /// Rest-to-rest quintic from `start` to `goal` (rad), starting at `t0`, lasting `duration` (s).
+    Quintic { start: Vec<f64>, goal: Vec<f64>, t0: f64, duration: f64 },
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct InitialState {
+    /// q(0) - q_d(0), rad.
+    pub position_offset: Vec<f64>,
+    /// q'(0), rad/s.
+    pub velocity: Vec<f64>,
+}
+
+/// Seeded Gaussian measurement noise (standard deviations per joint).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SensorNoise {
+    pub seed: u64,
+    /// rad.
+    pub position_std: Vec<f64>,
+    /// rad/s.
+    pub velocity_std: Vec<f64>,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct ObserverConfig {
+    pub fxtsmo: FxtsmoParams,
+    pub fxtsosmo: FxtsosmoParams,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct ControllerConfig {
+    pub ctc: CtcParams,
+    pub nftsmc: NftsmcParams,
+    pub gfxtsmc: GfxtsmcParams,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DetectionConfig {
+    /// Per joint, rad/s^2 (Remark 3).
+    pub threshold: Vec<f64>,
+    /// s.
+    pub dwell: f64,
+}
+
+/// Everything one run needs. Joint numbers in faults, friction and locks are 1-based.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    pub name: String,
+    pub description: String,
+    /// Metric windows [start, end), s; the last one includes its end.
+    pub windows: Vec<[f64; 2]>,
+    /// Per joint |tau| limit applied before the plant, N m; none if absent.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub torque_limit: Option<Vec<f64>>,
+    pub robot: RobotSpec,
+    pub run: RunChoice,
+    pub trajectory: TrajectorySpec,
+    pub initial: InitialState,
+    pub timing: Timing,
+    pub limits: Limits,
+    #[serde(default)]
+    pub faults: Vec<Fault>,
+    /// F(q, q') of (61), one term per joint; none if absent.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub friction: Option<Vec<FrictionTerm>>,
+    /// tau_d(t) of (62), one series per joint, N m.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub disturbance: Option<Vec<TrigSeries>>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub noise: Option<SensorNoise>,
+    pub observers: ObserverConfig,
+    pub controllers: ControllerConfig,
+    pub detection: DetectionConfig,
+}
+
+/// What one run drives and watches: a controller, optionally a driving observer, monitors.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct RunSpec {
+    pub id: String,
+    pub scenario: String,
+    pub controller: String,
+    pub observer: Option<String>,
+    pub monitors: Vec<String>,
+}
+
+impl RunSpec {
+    /// The run a scenario names in its `[run]` table.
+    pub fn of(s: &Scenario) -> RunSpec {
+        RunSpec { id: format!("{}-{}", s.name, s.run.controller), scenario: s.name.clone(), controller: s.run.controller.clone(), observer: s.run.observer.clone(), monitors: s.run.monitors.clone() }
+    }
+
+    /// The six runs of `ftc paper`.
+    pub fn paper_runs() -> Vec<RunSpec> {
+        let r = |id: &str, scenario: &str, controller: &str, observer: Option<&str>, monitors: &[&str]| RunSpec {
+            id: id.into(),
+            scenario: scenario.into(),
+            controller: controller.into(),
+            observer: observer.map(Into::into),
+            monitors: monitors.iter().map(|m| m.to_string()).collect(),
+        };
+        vec![
+            r("fault-ctc", "paper-fault", "ctc", None, &[]),
+            r("fault-nftsmc", "paper-fault", "nftsmc", None, &[]),
+            r("fault-gfxtsmc", "paper-fault", "gfxtsmc", Some("fxtsosmo"), &["fxtsmo"]),
+            r("lumped-nftsmc", "paper-lumped", "nftsmc", None, &[]),
+            r("lumped-gfxtsmc", "paper-lumped", "gfxtsmc", Some("fxtsosmo"), &["fxtsmo"]),
+            r("fault-literal-gfxtsmc", "paper-fault-literal", "gfxtsmc", Some("fxtsosmo"), &["fxtsmo"]),
+        ]
+    }
+}
+
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ScenarioError {
+    #[error("scenario '{scenario}' is invalid:\n{}", .errors.iter().map(|e| format!("  - {e}")).collect::<Vec<_>>().join("\n"))]
+    Invalid { scenario: String, errors: Vec<FieldError> },
+    #[error("unknown {what} '{name}'; valid names: {}", .valid.join(", "))]
+    UnknownName { what: &'static str, name: String, valid: Vec<&'static str> },
+    #[error("{0}")]
+    Combination(String),
+}
+
+impl Scenario {
+    /// Number of actuated joints of the scenario's robot, locked joints removed.
+    pub fn dof(&self) -> usize {
+        let full: usize = match self.robot.builtin.as_str() {
+            "puma560-akb" => 3,
+            _ => 0,
+        };
+        full.saturating_sub(self.robot.lock.len())
+    }
+
+    /// Earliest fault onset per joint (None if the joint never faults).
+    pub fn fault_times(&self) -> Vec<Option<f64>> {
+        let mut t = vec![None; self.dof()];
+        for f in &self.faults {
+            if let Some(slot) = f.joint.checked_sub(1).and_then(|j| t.get_mut(j)) {
+                *slot = Some(slot.map_or(f.profile.onset, |v: f64| v.min(f.profile.onset)));
+            }
+        }
+        t
+    }
+}

@@ -1,0 +1,288 @@
+//! Range checks of every scenario value, all problems reported at once. Field names are the
+//! TOML key paths (`controllers.gfxtsmc.gam`, `faults[0].joint`), so the file loader can point
+//! at the line.
+
+use super::*;
+use crate::fault::FaultKind;
+
+/// A field, its value and what is allowed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{field} = {value}: {allowed}")]
+pub struct FieldError {
+    pub field: String,
+    pub value: String,
+    pub allowed: String,
+}
+
+/// Built-in robot models a scenario can name.
+pub const ROBOTS: [&str; 1] = ["puma560-akb"];
+
+struct Checker {
+    n: usize,
+    errors: Vec<FieldError>,
+}
+
+impl Checker {
+    fn check(&mut self, ok: bool, field: impl Into<String>, value: impl std::fmt::Display, allowed: &str) {
+        if !ok {
+            self.errors.push(FieldError { field: field.into(), value: value.to_string(), allowed: allowed.into() });
+        }
+    }
+    fn positive(&mut self, field: &str, v: f64) {
+        self.check(v.is_finite() && v > 0.0, field, v, "must be a finite number > 0");
+    }
+    fn non_negative(&mut self, field: &str, v: f64) {
+        self.check(v.is_finite() && v >= 0.0, field, v, "must be a finite number >= 0");
+    }
+    fn open_range(&mut self, field: &str, v: f64, lo: f64, hi: f64) {
+        self.check(v > lo && v < hi, field, v, &format!("must lie in ({lo}, {hi})"));
+    }
+    fn above(&mut self, field: &str, v: f64, lo: f64, why: &str) {
+        self.check(v.is_finite() && v > lo, field, v, &format!("must be > {lo} ({why})"));
+    }
+    fn finite(&mut self, field: &str, v: f64) {
+        self.check(v.is_finite(), field, v, "must be finite");
+    }
+    fn joints(&mut self, field: &str, n: usize) -> bool {
+        let ok = n == self.n;
+        self.check(ok, field, format!("{n} entries"), &format!("must have {} entries, one per joint", self.n));
+        ok
+    }
+    fn finite_all(&mut self, field: &str, v: &[f64]) {
+        for (i, x) in v.iter().enumerate() {
+            self.finite(&format!("{field}[{i}]"), *x);
+        }
+    }
+    fn joint_number(&mut self, field: String, j: usize) {
+        let n = self.n;
+        self.check((1..=n).contains(&j), field, j, &format!("must be a joint number 1..={n}"));
+    }
+    fn name(&mut self, field: &str, v: &str, valid: &[&str]) {
+        self.check(valid.contains(&v), field, format!("'{v}'"), &format!("must be one of {}", valid.join(", ")));
+    }
+}
+
+impl Scenario {
+    /// Every value checked against its range and the theorem conditions on exponents.
+    pub fn validate(&self) -> Result<(), ScenarioError> {
+        let mut c = Checker { n: self.dof(), errors: Vec::new() };
+        c.name("robot.builtin", &self.robot.builtin, &ROBOTS);
+        c.check(self.robot.lock.is_empty(), "robot.lock", format!("{:?}", self.robot.lock), "locking joints needs a model with more joints than puma560-akb's 3");
+        c.name("run.controller", &self.run.controller, &CONTROLLERS);
+        if let Some(o) = &self.run.observer {
+            c.name("run.observer", o, &OBSERVERS);
+        }
+        for (i, m) in self.run.monitors.iter().enumerate() {
+            c.name(&format!("run.monitors[{i}]"), m, &OBSERVERS);
+        }
+        self.validate_trajectory(&mut c);
+        if c.joints("initial.position_offset", self.initial.position_offset.len()) {
+            c.finite_all("initial.position_offset", &self.initial.position_offset);
+        }
+        if c.joints("initial.velocity", self.initial.velocity.len()) {
+            c.finite_all("initial.velocity", &self.initial.velocity);
+        }
+        self.validate_uncertainty(&mut c);
+        let t = &self.timing;
+        c.positive("timing.sample_period", t.sample_period);
+        c.positive("timing.duration", t.duration);
+        c.check(t.plant_substeps >= 1 && t.plant_substeps <= 10_000, "timing.plant_substeps", t.plant_substeps, "must be 1..=10000");
+        if t.sample_period > 0.0 && t.duration > 0.0 {
+            c.check(t.duration / t.sample_period <= 1e7, "timing.duration", t.duration, "duration / sample_period must be at most 1e7 samples");
+        }
+        c.positive("limits.max_abs_position", self.limits.max_abs_position);
+        c.positive("limits.max_abs_velocity", self.limits.max_abs_velocity);
+        if let Some(lim) = &self.torque_limit {
+            if c.joints("torque_limit", lim.len()) {
+                for (i, v) in lim.iter().enumerate() {
+                    c.positive(&format!("torque_limit[{i}]"), *v);
+                }
+            }
+        }
+        if let Some(nz) = &self.noise {
+            for (field, v) in [("noise.position_std", &nz.position_std), ("noise.velocity_std", &nz.velocity_std)] {
+                if c.joints(field, v.len()) {
+                    for (i, x) in v.iter().enumerate() {
+                        c.non_negative(&format!("{field}[{i}]"), *x);
+                    }
+                }
+            }
+        }
+        self.validate_observers(&mut c);
+        self.validate_controllers(&mut c);
+        if c.joints("detection.threshold", self.detection.threshold.len()) {
+            for (i, v) in self.detection.threshold.iter().enumerate() {
+                c.positive(&format!("detection.threshold[{i}]"), *v);
+            }
+        }
+        c.non_negative("detection.dwell", self.detection.dwell);
+        c.check(!self.windows.is_empty(), "windows", "[]", "must list at least one [start, end] window");
+        for (i, w) in self.windows.iter().enumerate() {
+            c.check(w[0].is_finite() && w[1].is_finite() && w[0] < w[1], format!("windows[{i}]"), format!("[{}, {}]", w[0], w[1]), "must be [start, end] with start < end");
+        }
+        if c.errors.is_empty() {
+            Ok(())
+        } else {
+            Err(ScenarioError::Invalid { scenario: self.name.clone(), errors: c.errors })
+        }
+    }
+
+    fn validate_trajectory(&self, c: &mut Checker) {
+        match &self.trajectory {
+            TrajectorySpec::Harmonic { omega, joints } => {
+                c.finite("trajectory.omega", *omega);
+                c.joints("trajectory.joints", joints.len());
+                for (i, j) in joints.iter().enumerate() {
+                    for (k, v) in [("cos_amp", j.cos_amp), ("sin_amp", j.sin_amp), ("phase", j.phase), ("offset", j.offset)] {
+                        c.finite(&format!("trajectory.joints[{i}].{k}"), v);
+                    }
+                }
+            }
+            TrajectorySpec::Sines { joints } => {
+                c.joints("trajectory.joints", joints.len());
+                for (i, j) in joints.iter().enumerate() {
+                    c.finite(&format!("trajectory.joints[{i}].offset"), j.offset);
+                    for (k, t) in j.terms.iter().enumerate() {
+                        for (name, v) in [("amplitude", t.amplitude), ("omega", t.omega), ("phase", t.phase)] {
+                            c.finite(&format!("trajectory.joints[{i}].terms[{k}].{name}"), v);
+                        }
+                    }
+                }
+            }
+            TrajectorySpec::Quintic { start, goal, t0, duration } => {
+                if c.joints("trajectory.start", start.len()) {
+                    c.finite_all("trajectory.start", start);
+                }
+                if c.joints("trajectory.goal", goal.len()) {
+                    c.finite_all("trajectory.goal", goal);
+                }
+                c.non_negative("trajectory.t0", *t0);
+                c.positive("trajectory.duration", *duration);
+            }
+        }
+    }
+
+    fn validate_uncertainty(&self, c: &mut Checker) {
+        for (i, f) in self.faults.iter().enumerate() {
+            let p = format!("faults[{i}]");
+            c.joint_number(format!("{p}.joint"), f.joint);
+            c.non_negative(&format!("{p}.onset"), f.profile.onset);
+            c.positive(&format!("{p}.rate"), f.profile.rate);
+            match &f.kind {
+                FaultKind::Additive { signal } => {
+                    c.finite(&format!("{p}.signal.offset"), signal.offset);
+                    for (k, t) in signal.terms.iter().enumerate() {
+                        for (name, v) in [("sin", t.sin), ("cos", t.cos), ("omega", t.omega)] {
+                            c.finite(&format!("{p}.signal.terms[{k}].{name}"), v);
+                        }
+                    }
+                }
+                FaultKind::LossOfEffectiveness { c: cc } => c.check((0.0..=1.0).contains(cc), format!("{p}.c"), cc, "a loss of effectiveness must lie in [0, 1]"),
+                FaultKind::LiteralTorqueProportional { c: cc } => c.finite(&format!("{p}.c"), *cc),
+            }
+        }
+        if let Some(fr) = &self.friction {
+            c.joints("friction", fr.len());
+            for (i, f) in fr.iter().enumerate() {
+                c.joint_number(format!("friction[{i}].position_joint"), f.position_joint);
+                for (k, v) in [("viscous", f.viscous), ("position_amplitude", f.position_amplitude), ("position_frequency", f.position_frequency), ("velocity_sine", f.velocity_sine)] {
+                    c.finite(&format!("friction[{i}].{k}"), v);
+                }
+            }
+        }
+        if let Some(d) = &self.disturbance {
+            c.joints("disturbance", d.len());
+            for (i, s) in d.iter().enumerate() {
+                c.finite(&format!("disturbance[{i}].offset"), s.offset);
+                for (k, t) in s.terms.iter().enumerate() {
+                    for (name, v) in [("sin", t.sin), ("cos", t.cos), ("omega", t.omega)] {
+                        c.finite(&format!("disturbance[{i}].terms[{k}].{name}"), v);
+                    }
+                }
+            }
+        }
+    }
+
+    fn validate_observers(&self, c: &mut Checker) {
+        let o = &self.observers.fxtsmo;
+        c.positive("observers.fxtsmo.kappa1", o.kappa1);
+        c.positive("observers.fxtsmo.kappa2", o.kappa2);
+        c.open_range("observers.fxtsmo.g1", o.g1, 0.0, 1.0);
+        c.above("observers.fxtsmo.g2", o.g2, 1.0, "Theorem 1");
+        c.non_negative("observers.fxtsmo.eps", o.eps);
+        c.positive("observers.fxtsmo.phi_f", o.phi_f);
+        c.check((1..=10_000).contains(&o.substeps), "observers.fxtsmo.substeps", o.substeps, "must be 1..=10000");
+        let s = &self.observers.fxtsosmo;
+        c.positive("observers.fxtsosmo.kappa1", s.kappa1);
+        c.positive("observers.fxtsosmo.kappa2", s.kappa2);
+        c.positive("observers.fxtsosmo.mu1", s.mu1);
+        c.above("observers.fxtsosmo.g2", s.g2, 2.0, "Theorem 2");
+        c.check((1..=10_000).contains(&s.substeps), "observers.fxtsosmo.substeps", s.substeps, "must be 1..=10000");
+        for (name, a) in [("fxtsmo", &o.adaptive), ("fxtsosmo", &s.adaptive)] {
+            let p = format!("observers.{name}.adaptive");
+            c.positive(&format!("{p}.nu0"), a.nu0);
+            c.positive(&format!("{p}.nu1"), a.nu1);
+            c.positive(&format!("{p}.rho0"), a.rho0);
+            c.positive(&format!("{p}.beta"), a.beta);
+            c.non_negative(&format!("{p}.delta0"), a.delta0);
+            c.positive(&format!("{p}.tau_w"), a.tau_w);
+            c.non_negative(&format!("{p}.k_min"), a.k_min);
+            c.check(a.k0.is_finite() && a.k0 >= a.k_min, format!("{p}.k0"), a.k0, &format!("must be finite and >= k_min = {}", a.k_min));
+        }
+    }
+
+    fn validate_controllers(&self, c: &mut Checker) {
+        let k = &self.controllers.ctc;
+        c.positive("controllers.ctc.kp", k.kp);
+        c.positive("controllers.ctc.kd", k.kd);
+        let n = &self.controllers.nftsmc;
+        c.positive("controllers.nftsmc.k1", n.k1);
+        c.positive("controllers.nftsmc.k2", n.k2);
+        c.check(n.p % 2 == 1, "controllers.nftsmc.p", n.p, "must be an odd positive integer");
+        c.check(n.q % 2 == 1, "controllers.nftsmc.q", n.q, "must be an odd positive integer");
+        let pq = n.p as f64 / n.q.max(1) as f64;
+        c.check(pq > 1.0 && pq < 2.0, "controllers.nftsmc.p", n.p, &format!("p/q = {pq} must lie in (1, 2)"));
+        c.check(n.lam > pq, "controllers.nftsmc.lam", n.lam, &format!("must be > p/q = {pq}"));
+        c.positive("controllers.nftsmc.k", n.k);
+        c.positive("controllers.nftsmc.c_s", n.c_s);
+        let g = &self.controllers.gfxtsmc;
+        c.positive("controllers.gfxtsmc.k1", g.k1);
+        c.positive("controllers.gfxtsmc.k2", g.k2);
+        c.above("controllers.gfxtsmc.alpha", g.alpha, 1.0, "surface (45)");
+        c.open_range("controllers.gfxtsmc.gam", g.gam, 0.5, 1.0);
+        c.non_negative("controllers.gfxtsmc.big_gamma", g.big_gamma);
+        c.non_negative("controllers.gfxtsmc.a", g.a);
+        c.positive("controllers.gfxtsmc.c_s", g.c_s);
+        c.positive("controllers.gfxtsmc.lam1", g.lam1);
+        c.positive("controllers.gfxtsmc.lam2", g.lam2);
+        c.open_range("controllers.gfxtsmc.m1", g.m1, 0.0, 1.0);
+        c.above("controllers.gfxtsmc.m2", g.m2, 1.0, "Lemma 3");
+        c.positive("controllers.gfxtsmc.t_min", g.t_min);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn builtins_validate() {
+        for name in SCENARIOS {
+            Scenario::builtin(name).unwrap().validate().unwrap();
+        }
+    }
+
+    #[test]
+    fn validation_names_every_bad_field() {
+        let mut s = Scenario::paper_fault();
+        s.controllers.gfxtsmc.gam = 1.2;
+        s.timing.sample_period = -1.0;
+        s.faults[0].joint = 7;
+        s.observers.fxtsosmo.g2 = 1.5;
+        let msg = s.validate().unwrap_err().to_string();
+        assert!(msg.contains("controllers.gfxtsmc.gam = 1.2: must lie in (0.5, 1)"), "{msg}");
+        assert!(msg.contains("timing.sample_period = -1"), "{msg}");
+        assert!(msg.contains("faults[0].joint = 7: must be a joint number 1..=3"), "{msg}");
+        assert!(msg.contains("observers.fxtsosmo.g2 = 1.5: must be > 2 (Theorem 2)"), "{msg}");
+    }
+}
