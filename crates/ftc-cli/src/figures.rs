@@ -40,7 +40,7 @@ pub enum FigureError {
     Io { path: PathBuf, source: std::io::Error },
 }
 
-const FONT: &str = "sans-serif";
+pub(crate) const FONT: &str = "sans-serif";
 /// About one min/max pair per pixel column of the widest plot area.
 const BUCKETS: usize = 1600;
 /// Larger magnitudes are treated like NaN: they would overflow the axis span computations.
@@ -53,7 +53,7 @@ const ORANGE: RGBColor = RGBColor(255, 127, 14);
 const GREY: RGBColor = RGBColor(90, 90, 90);
 
 /// A fresh machine has no system fonts: text renders only if the embedded font is registered.
-fn ensure_font() -> Result<(), FigureError> {
+pub(crate) fn ensure_font() -> Result<(), FigureError> {
     static REGISTERED: OnceLock<bool> = OnceLock::new();
     let ok = *REGISTERED.get_or_init(|| {
         let bytes: &'static [u8] = include_bytes!("../../../assets/fonts/DejaVuSans.ttf");

@@ -7,6 +7,7 @@ mod report;
 mod runner;
 mod scenario_file;
 mod study;
+mod sweep;
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -58,6 +59,32 @@ enum Command {
         #[command(subcommand)]
         action: ScenarioAction,
     },
+    /// Every case of a sweep file (base scenario + axes), in parallel; CSV, Parquet, figure.
+    Sweep {
+        file: PathBuf,
+        #[arg(long)]
+        out: PathBuf,
+        /// Complete an interrupted sweep in OUT, keeping the cases it finished.
+        #[arg(long)]
+        resume: bool,
+        /// Run only cases with index % N == I (e.g. a cluster job array), then `sweep-merge`.
+        #[arg(long, value_parser = sweep::parse_shard)]
+        shard: Option<sweep::Shard>,
+        /// Column to plot (default: tracking_rms_mean of the last window).
+        #[arg(long)]
+        metric: Option<String>,
+    },
+    /// Join the results of shards of one sweep file into one table.
+    SweepMerge {
+        file: PathBuf,
+        #[arg(long)]
+        out: PathBuf,
+        /// Output folders of the shards.
+        #[arg(required = true)]
+        inputs: Vec<PathBuf>,
+        #[arg(long)]
+        metric: Option<String>,
+    },
     /// How the observer comparison (Fig. 2) moves with phi_f and the Euler sub-steps.
     ObserverStudy {
         #[arg(long, default_value = "out/observer-study")]
@@ -107,6 +134,8 @@ fn main() -> ExitCode {
             scenario_cmd(action);
             Ok(())
         }
+        Command::Sweep { file, out, resume, shard, metric } => sweep::run(sweep::Options { file: &file, out: &out, resume, shard, metric }).map_err(Failure::input),
+        Command::SweepMerge { file, out, inputs, metric } => sweep::merge(&file, &inputs, &out, metric.as_deref()).map_err(Failure::input),
         Command::ObserverStudy { out } => study::run(&out).map_err(Failure::io),
         Command::Dynamics { robot } => dynamics::serve(&robot).map_err(Failure::input),
     };

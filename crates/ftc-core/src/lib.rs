@@ -11,5 +11,6 @@ pub mod observer;
 pub mod plant;
 pub mod robot;
 pub mod scenario;
+pub mod sweep;
 pub mod sim;
 pub mod trajectory;

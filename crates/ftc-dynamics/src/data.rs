@@ -1,0 +1,39 @@
+//! Workspace for the dynamic-size path: allocated once per model by
+//! [`Data::new`], then reused by every call so none allocates.
+
+use nalgebra::{DMatrix, DVector};
+
+use crate::model::Model;
+use crate::spatial::{Force, Inertia, Iso};
+
+#[derive(Clone, Debug)]
+pub struct Data {
+    pub(crate) xs: Vec<Iso>,
+    pub(crate) f: Vec<Force>,
+    pub(crate) ic: Vec<Inertia>,
+    pub(crate) tau: DVector<f64>,
+    pub(crate) bias: DVector<f64>,
+    pub(crate) qdd: DVector<f64>,
+    pub(crate) m: DMatrix<f64>,
+    pub(crate) jac: DMatrix<f64>,
+}
+
+impl Data {
+    pub fn new(model: &Model) -> Data {
+        let n = model.dof();
+        Data {
+            xs: vec![Iso::IDENTITY; n],
+            f: vec![Force::ZERO; n],
+            ic: vec![Inertia::ZERO; n],
+            tau: DVector::zeros(n),
+            bias: DVector::zeros(n),
+            qdd: DVector::zeros(n),
+            m: DMatrix::zeros(n, n),
+            jac: DMatrix::zeros(6, n),
+        }
+    }
+
+    pub(crate) fn check(&self, model: &Model) {
+        assert_eq!(self.xs.len(), model.dof(), "Data was made for a {}-joint model; '{}' has {}", self.xs.len(), model.name(), model.dof());
+    }
+}

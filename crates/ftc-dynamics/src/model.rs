@@ -1,0 +1,256 @@
+//! The immutable model: a serial chain of 1-DoF joints.
+//!
+//! Internally every joint moves about (revolute) or along (prismatic) the local
+//! z axis of its *body frame*, the frame attached to the moving link right
+//! after the joint's motion. Arbitrary joint axes (URDF) are rotated onto z
+//! when the model is built, so the algorithms never multiply by a general
+//! motion subspace. Body `i`'s pose in its parent (body `i-1`, or the world
+//! for `i = 0`) is `tree_i * J(q_i + offset_i)` with `J` = `Rz` or `Tz`.
+//!
+//! The user-facing *link frame* of each joint (the DH frame i, or the URDF child
+//! link frame) is kept as the fixed transform `to_link` from the body frame;
+//! the end-effector frame as `ee` from the last body frame.
+
+use nalgebra::{Matrix3, Rotation3, Vector3};
+use serde::{Deserialize, Serialize};
+
+use crate::error::ModelError;
+use crate::spatial::{Inertia, Iso};
+
+/// Joint type of a 1-DoF joint.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum JointKind {
+    #[default]
+    Revolute,
+    Prismatic,
+}
+
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Body {
+    pub tree: Iso,
+    pub kind: JointKind,
+    pub offset: f64,
+    /// In the body frame.
+    pub inertia: Inertia,
+    /// Reflected motor inertia (`Jm G^2`), added to `M_ii`.
+    pub armature: f64,
+}
+
+/// Descriptive data of a joint, not used by the algorithms.
+#[derive(Clone, Debug, PartialEq)]
+pub struct JointInfo {
+    pub name: String,
+    /// Name of the link this joint moves.
+    pub link: String,
+    pub kind: JointKind,
+    /// `[lower, upper]` in the model's joint coordinate, if known.
+    pub qlim: Option<[f64; 2]>,
+}
+
+/// General model for any number of joints (heap storage, built once).
+#[derive(Clone, Debug)]
+pub struct Model {
+    pub(crate) name: String,
+    pub(crate) bodies: Vec<Body>,
+    pub(crate) to_link: Vec<Iso>,
+    pub(crate) ee: Iso,
+    pub(crate) gravity: Vector3<f64>,
+    pub(crate) joints: Vec<JointInfo>,
+}
+
+/// Model with a compile-time number of joints: stack arrays only, so every
+/// algorithm on it runs without touching the heap.
+#[derive(Clone, Copy, Debug)]
+pub struct FixedModel<const N: usize> {
+    pub(crate) bodies: [Body; N],
+    pub(crate) to_link: [Iso; N],
+    pub(crate) ee: Iso,
+    pub(crate) gravity: Vector3<f64>,
+}
+
+/// A joint as a model source describes it, before axis alignment.
+pub(crate) struct RawJoint {
+    /// Parent link frame (previous `RawJoint`'s child frame) to joint frame.
+    pub tree: Iso,
+    /// Unit axis in the joint frame.
+    pub axis: Vector3<f64>,
+    pub kind: JointKind,
+    pub offset: f64,
+    /// In the child frame (joint frame moved by the joint).
+    pub inertia: Inertia,
+    pub armature: f64,
+    /// Child frame to the user-facing link frame.
+    pub to_link: Iso,
+    pub info: JointInfo,
+}
+
+pub(crate) const DEFAULT_GRAVITY: [f64; 3] = [0.0, 0.0, -9.81];
+
+fn align_z(axis: &Vector3<f64>) -> Matrix3<f64> {
+    let z = Vector3::z();
+    if (axis - z).norm() < 1e-15 {
+        Matrix3::identity()
+    } else if (axis + z).norm() < 1e-15 {
+        Iso::rot_x(std::f64::consts::PI).rot
+    } else {
+        Rotation3::rotation_between(&z, axis).map(|r| r.into_inner()).unwrap_or_else(|| Iso::rot_x(std::f64::consts::PI).rot)
+    }
+}
+
+impl Model {
+    /// Rotates each raw child frame `B` to `B' = B R_a` with `R_a z = axis`, so
+    /// `Rot(axis, q) R_a = R_a Rz(q)`: the joint becomes a z joint and everything
+    /// expressed in `B` is re-expressed in `B'`.
+    pub(crate) fn assemble(name: String, raw: Vec<RawJoint>, ee: Iso, gravity: Vector3<f64>) -> Model {
+        let mut bodies = Vec::with_capacity(raw.len());
+        let mut to_link = Vec::with_capacity(raw.len());
+        let mut joints = Vec::with_capacity(raw.len());
+        // Pose of the previous raw child frame in the previous body frame.
+        let mut prev = Iso::IDENTITY;
+        for r in raw {
+            let ra = align_z(&r.axis);
+            let ra_iso = Iso::new(ra, Vector3::zeros());
+            let back = Iso::new(ra.transpose(), Vector3::zeros());
+            bodies.push(Body {
+                tree: prev.compose(&r.tree).compose(&ra_iso),
+                kind: r.kind,
+                offset: r.offset,
+                inertia: r.inertia.to_parent(&back),
+                armature: r.armature,
+            });
+            to_link.push(back.compose(&r.to_link));
+            joints.push(r.info);
+            prev = back;
+        }
+        Model { name, bodies, to_link, ee: prev.compose(&ee), gravity, joints }
+    }
+
+    /// Number of joints.
+    pub fn dof(&self) -> usize {
+        self.bodies.len()
+    }
+
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    pub fn joints(&self) -> &[JointInfo] {
+        &self.joints
+    }
+
+    /// Gravity acceleration in the world (base) frame, m/s².
+    pub fn gravity_vector(&self) -> Vector3<f64> {
+        self.gravity
+    }
+
+    pub fn with_gravity(mut self, g: Vector3<f64>) -> Model {
+        self.gravity = g;
+        self
+    }
+
+    /// Places the robot's base (DH frame 0 / URDF root) at `base` in the world.
+    pub fn with_base(mut self, base: Iso) -> Model {
+        if let Some(b) = self.bodies.first_mut() {
+            b.tree = base.compose(&b.tree);
+        }
+        self
+    }
+
+    /// Appends a tool transform to the end-effector frame.
+    pub fn with_tool(mut self, tool: Iso) -> Model {
+        self.ee = self.ee.compose(&tool);
+        self
+    }
+
+    pub fn with_name(mut self, name: &str) -> Model {
+        self.name = name.to_string();
+        self
+    }
+
+    /// Reflected motor inertia of each joint (added to the diagonal of M).
+    pub fn armature(&self) -> Vec<f64> {
+        self.bodies.iter().map(|b| b.armature).collect()
+    }
+
+    /// Copy without motor inertia (the rigid-body part only).
+    pub fn without_armature(&self) -> Model {
+        let mut m = self.clone();
+        m.bodies.iter_mut().for_each(|b| b.armature = 0.0);
+        m
+    }
+
+    /// Total mass of the moving links, kg.
+    pub fn total_mass(&self) -> f64 {
+        self.bodies.iter().map(|b| b.inertia.m).sum()
+    }
+
+    /// Fixes the given joints (0-based index, joint value) and merges each
+    /// locked link into its parent (mass, first moment and inertia summed in
+    /// the parent's frame: the parallel-axis theorem). Links locked before any
+    /// moving joint become part of the fixed base and drop out. The motors of
+    /// locked joints drop out too, and the end-effector frame is kept.
+    pub fn lock(&self, locked: &[(usize, f64)]) -> Result<Model, ModelError> {
+        let n = self.dof();
+        let mut value = vec![None; n];
+        for &(index, v) in locked {
+            if index >= n {
+                return Err(ModelError::LockIndex { index, dof: n });
+            }
+            if !v.is_finite() {
+                return Err(ModelError::LockValue { index, value: v });
+            }
+            if value[index].replace(v).is_some() {
+                return Err(ModelError::LockDuplicate { index });
+            }
+        }
+        if value.iter().all(Option::is_some) {
+            return Err(ModelError::LockAll { dof: n });
+        }
+        let mut out = Model { name: self.name.clone(), bodies: vec![], to_link: vec![], ee: self.ee, gravity: self.gravity, joints: vec![] };
+        // Pose of the current (possibly locked) body frame in the last kept body frame.
+        let mut acc = Iso::IDENTITY;
+        for (i, b) in self.bodies.iter().enumerate() {
+            match value[i] {
+                Some(v) => {
+                    acc = acc.compose(&crate::kinematics::joint_transform(b, v));
+                    if let Some(parent) = out.bodies.last_mut() {
+                        parent.inertia = parent.inertia.add(&b.inertia.to_parent(&acc));
+                    }
+                }
+                None => {
+                    let mut nb = *b;
+                    nb.tree = acc.compose(&b.tree);
+                    out.bodies.push(nb);
+                    out.to_link.push(self.to_link[i]);
+                    out.joints.push(self.joints[i].clone());
+                    acc = Iso::IDENTITY;
+                }
+            }
+        }
+        out.ee = acc.compose(&self.ee);
+        Ok(out)
+    }
+
+    /// Stack-allocated copy for a known number of joints.
+    pub fn to_fixed<const N: usize>(&self) -> Result<FixedModel<N>, ModelError> {
+        if self.dof() != N {
+            return Err(ModelError::DofMismatch { model: self.name.clone(), expected: N, found: self.dof() });
+        }
+        Ok(FixedModel {
+            bodies: std::array::from_fn(|i| self.bodies[i]),
+            to_link: std::array::from_fn(|i| self.to_link[i]),
+            ee: self.ee,
+            gravity: self.gravity,
+        })
+    }
+}
+
+impl<const N: usize> FixedModel<N> {
+    pub const DOF: usize = N;
+
+    /// Gravity acceleration in the world (base) frame, m/s².
+    pub fn gravity_vector(&self) -> Vector3<f64> {
+        self.gravity
+    }
+}
