@@ -1,12 +1,13 @@
-//! `ftc dynamics`: JSON lines in, JSON lines out, for scripts that inspect the model.
+//! `ftc dynamics`: JSON lines in, JSON lines out, for scripts that inspect a model.
 
 use std::io::{BufRead, Write};
 
 use ftc_core::robot::{Puma560Akb, RobotModel};
-use nalgebra::Vector3;
+use ftc_dynamics::{Data, Model};
+use nalgebra::{DVector, Vector3};
 use serde::{Deserialize, Serialize};
 
-pub const ROBOTS: [&str; 1] = ["puma560-akb"];
+use crate::robots::Robot;
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -21,46 +22,81 @@ struct Query {
 #[derive(Serialize)]
 struct Answer {
     #[serde(rename = "M")]
-    m: [[f64; 3]; 3],
-    cqd: [f64; 3],
+    m: Vec<Vec<f64>>,
+    cqd: Vec<f64>,
     #[serde(rename = "G")]
-    g: [f64; 3],
-    tau: [f64; 3],
+    g: Vec<f64>,
+    tau: Vec<f64>,
 }
 
-fn vector(line: usize, field: &str, v: Option<Vec<f64>>) -> Result<Vector3<f64>, String> {
-    let v = v.unwrap_or_else(|| vec![0.0; 3]);
-    if v.len() != 3 {
-        return Err(format!("line {line}: \"{field}\" has {} values; the model has 3 joints", v.len()));
+fn vector(line: usize, field: &str, v: Option<Vec<f64>>, n: usize) -> Result<Vec<f64>, String> {
+    let v = v.unwrap_or_else(|| vec![0.0; n]);
+    if v.len() != n {
+        return Err(format!("line {line}: \"{field}\" has {} values; the model has {n} joints", v.len()));
     }
     if let Some(x) = v.iter().find(|x| !x.is_finite()) {
         return Err(format!("line {line}: \"{field}\" holds {x}; values must be finite"));
     }
-    Ok(Vector3::from_column_slice(&v))
+    Ok(v)
 }
 
-pub fn serve(robot: &str) -> Result<(), String> {
-    if !ROBOTS.contains(&robot) {
-        return Err(format!("unknown robot '{robot}'; valid names: {}", ROBOTS.join(", ")));
+enum Evaluator {
+    Akb(Puma560Akb),
+    Engine(Model, Data),
+}
+
+impl Evaluator {
+    fn dof(&self) -> usize {
+        match self {
+            Self::Akb(_) => 3,
+            Self::Engine(m, _) => m.dof(),
+        }
     }
-    let model = Puma560Akb::new();
+
+    fn answer(&mut self, q: &[f64], qd: &[f64], qdd: &[f64]) -> Answer {
+        match self {
+            Self::Akb(r) => {
+                let (q, qd, qdd) = (Vector3::from_column_slice(q), Vector3::from_column_slice(qd), Vector3::from_column_slice(qdd));
+                let (m, cqd, g) = r.terms(&q, &qd);
+                let tau = r.inverse_dynamics(&q, &qd, &qdd);
+                Answer { m: (0..3).map(|i| (0..3).map(|j| m[(i, j)]).collect()).collect(), cqd: cqd.as_slice().to_vec(), g: g.as_slice().to_vec(), tau: tau.as_slice().to_vec() }
+            }
+            Self::Engine(model, data) => {
+                let n = model.dof();
+                let (q, qd, qdd) = (DVector::from_column_slice(q), DVector::from_column_slice(qd), DVector::from_column_slice(qdd));
+                let m = model.mass_matrix(data, &q).clone();
+                let cqd = model.coriolis(data, &q, &qd).as_slice().to_vec();
+                let g = model.gravity(data, &q).as_slice().to_vec();
+                let tau = model.rnea(data, &q, &qd, &qdd).as_slice().to_vec();
+                Answer { m: (0..n).map(|i| (0..n).map(|j| m[(i, j)]).collect()).collect(), cqd, g, tau }
+            }
+        }
+    }
+}
+
+pub fn serve(robot: Robot) -> Result<(), String> {
+    let mut eval = match robot {
+        Robot::Akb => Evaluator::Akb(Puma560Akb::new()),
+        Robot::Engine(m) => {
+            let d = Data::new(&m);
+            Evaluator::Engine(m, d)
+        }
+    };
+    let n = eval.dof();
     let stdin = std::io::stdin();
     let stdout = std::io::stdout();
     let mut out = std::io::BufWriter::new(stdout.lock());
     for (i, line) in stdin.lock().lines().enumerate() {
-        let n = i + 1;
-        let line = line.map_err(|e| format!("line {n}: cannot read stdin: {e}"))?;
+        let k = i + 1;
+        let line = line.map_err(|e| format!("line {k}: cannot read stdin: {e}"))?;
         if line.trim().is_empty() {
             continue;
         }
-        let query: Query = serde_json::from_str(&line).map_err(|e| format!("line {n}: expected {{\"q\":[3 numbers],\"qd\":[..],\"qdd\":[..]}}: {e}"))?;
-        let q = vector(n, "q", Some(query.q))?;
-        let qd = vector(n, "qd", query.qd)?;
-        let qdd = vector(n, "qdd", query.qdd)?;
-        let d = model.dynamics(&q, &qd);
-        let tau = d.m * qdd + d.cqd + d.g;
-        let answer = Answer { m: std::array::from_fn(|r| std::array::from_fn(|c| d.m[(r, c)])), cqd: d.cqd.into(), g: d.g.into(), tau: tau.into() };
-        let text = serde_json::to_string(&answer).map_err(|e| e.to_string())?;
+        let query: Query = serde_json::from_str(&line).map_err(|e| format!("line {k}: expected {{\"q\":[{n} numbers],\"qd\":[..],\"qdd\":[..]}}: {e}"))?;
+        let q = vector(k, "q", Some(query.q), n)?;
+        let qd = vector(k, "qd", query.qd, n)?;
+        let qdd = vector(k, "qdd", query.qdd, n)?;
+        let text = serde_json::to_string(&eval.answer(&q, &qd, &qdd)).map_err(|e| e.to_string())?;
         writeln!(out, "{text}").map_err(|e| format!("cannot write stdout: {e}"))?;
     }
     out.flush().map_err(|e| format!("cannot write stdout: {e}"))

@@ -1,11 +1,15 @@
 //! `ftc`: reproduce the paper, run one scenario, inspect the dynamics.
 
+mod bench;
+mod bounds_cmd;
 mod dynamics;
 mod figures;
 mod output;
 mod report;
+mod robots;
 mod runner;
 mod scenario_file;
+mod settle;
 mod study;
 mod sweep;
 
@@ -14,7 +18,7 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 use clap::{Parser, Subcommand};
-use ftc_core::scenario::{RunSpec, Scenario, CONTROLLERS, OBSERVERS, SCENARIOS};
+use ftc_core::scenario::{RunSpec, Scenario, CONTROLLERS, OBSERVERS, ROBOTS, SCENARIOS};
 
 #[derive(Parser)]
 #[command(name = "ftc", version, about = "Fixed-time fault-tolerant control of robot manipulators")]
@@ -49,6 +53,12 @@ enum Command {
         /// Observer that only watches (repeatable; replaces the scenario's monitors).
         #[arg(long, value_parser = clap::builder::PossibleValuesParser::new(OBSERVERS))]
         monitor: Vec<String>,
+        /// Run on another built-in robot (e.g. puma560 with --lock 4=0,5=0,6=0).
+        #[arg(long, value_parser = clap::builder::PossibleValuesParser::new(ROBOTS))]
+        robot: Option<String>,
+        /// Lock joints (1-based) at angles, e.g. 4=0,5=0,6=0; replaces the scenario's locks.
+        #[arg(long, value_parser = robots::parse_locks)]
+        lock: Option<robots::Locks>,
         #[arg(long)]
         out: PathBuf,
         #[arg(long)]
@@ -90,11 +100,68 @@ enum Command {
         #[arg(long, default_value = "out/observer-study")]
         out: PathBuf,
     },
+    /// Fixed-time settling-time bounds (SPEC section 6) of a scenario's gains, with their conditions.
+    Bounds {
+        #[arg(long, value_parser = clap::builder::PossibleValuesParser::new(SCENARIOS))]
+        scenario: String,
+        /// JSON (schema 1) instead of a table.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Settling-time study: comparison systems and the closed loop from many initial errors vs the bounds.
+    Settle {
+        #[arg(long)]
+        out: PathBuf,
+        /// Random initial errors of the closed-loop study (each runs 2 controllers x 3 settings).
+        #[arg(long, default_value_t = 60)]
+        cases: usize,
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// The closed loop has settled once every |e_i| < epsilon for good, rad.
+        #[arg(long, default_value_t = 1e-3)]
+        epsilon: f64,
+        /// Largest initial joint error of the closed-loop study, rad (the smallest is 1e-3).
+        #[arg(long, default_value_t = 10.0)]
+        max_error: f64,
+    },
     /// Model inspection: JSON lines {"q","qd","qdd"} on stdin, {"M","cqd","G","tau"} on stdout.
     Dynamics {
-        #[arg(long, value_parser = clap::builder::PossibleValuesParser::new(dynamics::ROBOTS))]
-        robot: String,
+        #[command(flatten)]
+        robot: RobotArgs,
     },
+    /// Nanoseconds per call of the dynamics and per control sample of each controller.
+    Bench {
+        #[command(flatten)]
+        robot: RobotArgs,
+        /// Print JSON instead of a table.
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+/// Which model: a built-in name, or a DH / URDF file; optionally with joints locked.
+#[derive(clap::Args)]
+struct RobotArgs {
+    #[arg(long, value_parser = clap::builder::PossibleValuesParser::new(ROBOTS), required_unless_present_any = ["urdf", "dh"])]
+    robot: Option<String>,
+    /// URDF file of a serial chain.
+    #[arg(long, conflicts_with_all = ["robot", "dh"])]
+    urdf: Option<PathBuf>,
+    /// Link ending the URDF chain (default: the only leaf).
+    #[arg(long, requires = "urdf")]
+    tip: Option<String>,
+    /// DH table (TOML, Robotics Toolbox conventions).
+    #[arg(long, conflicts_with_all = ["robot", "urdf"])]
+    dh: Option<PathBuf>,
+    /// Lock joints (1-based) at angles, e.g. 4=0,5=0,6=0.
+    #[arg(long, value_parser = robots::parse_locks)]
+    lock: Option<robots::Locks>,
+}
+
+impl RobotArgs {
+    fn resolve(&self) -> Result<robots::Robot, Failure> {
+        robots::resolve(self.robot.as_deref(), self.dh.as_deref(), self.urdf.as_deref(), self.tip.as_deref(), self.lock.as_ref().map_or(&[][..], |l| &l.0[..])).map_err(Failure::input)
+    }
 }
 
 #[derive(Subcommand)]
@@ -127,8 +194,8 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Paper { out, no_figures } => runner::builtin_jobs(&RunSpec::paper_runs()).map_err(Failure::input).and_then(|jobs| reproduce(jobs, &out, !no_figures)),
-        Command::Run { file, scenario, controller, observer, monitor, out, no_figures } => {
-            run_one(file.as_deref(), scenario.as_deref(), controller, observer, monitor).and_then(|job| reproduce(vec![job], &out, !no_figures))
+        Command::Run { file, scenario, controller, observer, monitor, robot, lock, out, no_figures } => {
+            run_one(file.as_deref(), scenario.as_deref(), controller, observer, monitor, robot, lock).and_then(|job| reproduce(vec![job], &out, !no_figures))
         }
         Command::Scenario { action } => {
             scenario_cmd(action);
@@ -137,7 +204,13 @@ fn main() -> ExitCode {
         Command::Sweep { file, out, resume, shard, metric } => sweep::run(sweep::Options { file: &file, out: &out, resume, shard, metric }).map_err(Failure::input),
         Command::SweepMerge { file, out, inputs, metric } => sweep::merge(&file, &inputs, &out, metric.as_deref()).map_err(Failure::input),
         Command::ObserverStudy { out } => study::run(&out).map_err(Failure::io),
-        Command::Dynamics { robot } => dynamics::serve(&robot).map_err(Failure::input),
+        Command::Bounds { scenario, json } => bounds_cmd::run(&scenario, json).map_err(Failure::input),
+        Command::Settle { out, cases, seed, epsilon, max_error } => {
+            let opt = settle::Options { out, cases, seed, epsilon, max_error, tolerance: 1e-9 };
+            settle::check(&opt).map_err(Failure::input).and_then(|()| settle::run(&opt).map_err(Failure::io))
+        }
+        Command::Dynamics { robot } => robot.resolve().and_then(|r| dynamics::serve(r).map_err(Failure::input)),
+        Command::Bench { robot, json } => robot.resolve().map(|r| bench::report(r, json)),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -150,12 +223,18 @@ fn main() -> ExitCode {
 
 /// The run `ftc run` asked for: the scenario (file or built-in) and its [run] table, with the
 /// command line's choices on top.
-fn run_one(file: Option<&Path>, builtin: Option<&str>, controller: Option<String>, observer: Option<String>, monitors: Vec<String>) -> Result<(RunSpec, Scenario), Failure> {
-    let scenario = match (file, builtin) {
+fn run_one(file: Option<&Path>, builtin: Option<&str>, controller: Option<String>, observer: Option<String>, monitors: Vec<String>, robot: Option<String>, locks: Option<robots::Locks>) -> Result<runner::Job, Failure> {
+    let mut scenario = match (file, builtin) {
         (Some(f), _) => scenario_file::load(f).map_err(Failure::input)?,
         (None, Some(name)) => runner::builtin_scenario(name).map_err(Failure::input)?,
         (None, None) => return Err(Failure::input("give a scenario file or --scenario NAME (built-ins: ".to_string() + &SCENARIOS.join(", ") + ")")),
     };
+    if let Some(r) = robot {
+        scenario.robot = ftc_core::scenario::RobotSpec { builtin: Some(r), dh: None, urdf: None, tip_link: None, lock: vec![] };
+    }
+    if let Some(l) = locks {
+        scenario.robot.lock = l.0;
+    }
     let mut spec = RunSpec::of(&scenario);
     if let Some(c) = controller {
         if spec.controller != c {
@@ -170,7 +249,8 @@ fn run_one(file: Option<&Path>, builtin: Option<&str>, controller: Option<String
         spec.monitors = monitors;
     }
     spec.id = format!("{}-{}", scenario.name, spec.controller);
-    Ok((spec, scenario))
+    let base_dir = file.and_then(Path::parent).map_or_else(|| PathBuf::from("."), Path::to_path_buf);
+    Ok(runner::Job { spec, scenario, base_dir })
 }
 
 fn scenario_cmd(action: ScenarioAction) {
@@ -185,7 +265,7 @@ fn scenario_cmd(action: ScenarioAction) {
     }
 }
 
-fn reproduce(jobs: Vec<(RunSpec, Scenario)>, out: &Path, figures: bool) -> Result<(), Failure> {
+fn reproduce(jobs: Vec<runner::Job>, out: &Path, figures: bool) -> Result<(), Failure> {
     let start = Instant::now();
     output::prepare_dir(out).map_err(Failure::io)?;
     let runs = runner::run_all(jobs).map_err(Failure::input)?;

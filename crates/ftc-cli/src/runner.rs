@@ -1,5 +1,6 @@
 //! Runs (in parallel across cores), each dispatched once on its robot model and joint count.
 
+use std::path::PathBuf;
 use std::time::Instant;
 
 use ftc_core::metrics::{self, RunMetrics};
@@ -7,6 +8,8 @@ use ftc_core::robot::RobotModel;
 use ftc_core::scenario::{PreparedRun, RunSpec, Scenario, ScenarioError};
 use ftc_core::sim::Recording;
 use rayon::prelude::*;
+
+use crate::robots;
 
 pub struct RunOutput {
     pub spec: RunSpec,
@@ -18,12 +21,7 @@ pub struct RunOutput {
     pub wall_seconds: f64,
 }
 
-/// A run whose blocks are built: the robot type and joint count are fixed here, once.
-pub enum Ready {
-    Akb(PreparedRun<ftc_core::robot::Puma560Akb, 3>),
-}
-
-fn finish<R: RobotModel<N>, const N: usize>(spec: RunSpec, scenario: Scenario, mut p: PreparedRun<R, N>) -> RunOutput {
+pub fn finish<R: RobotModel<N>, const N: usize>(spec: RunSpec, scenario: Scenario, mut p: PreparedRun<R, N>) -> RunOutput {
     let start = Instant::now();
     let result = p.simulate();
     let wall_seconds = start.elapsed().as_secs_f64();
@@ -32,25 +30,29 @@ fn finish<R: RobotModel<N>, const N: usize>(spec: RunSpec, scenario: Scenario, m
     RunOutput { spec, scenario, recording: result.recording, metrics, observers, wall_seconds }
 }
 
-pub fn prepare(spec: &RunSpec, scenario: &Scenario) -> Result<Ready, ScenarioError> {
-    scenario.validate()?;
-    Ok(Ready::Akb(scenario.build(spec)?))
+/// A run to do: what to run, the scenario, and where its robot files live.
+pub struct Job {
+    pub spec: RunSpec,
+    pub scenario: Scenario,
+    pub base_dir: PathBuf,
+}
+
+impl Job {
+    pub fn builtin(spec: RunSpec, scenario: Scenario) -> Self {
+        Job { spec, scenario, base_dir: PathBuf::from(".") }
+    }
 }
 
 /// Builds every run first, so that a bad name or value fails before any simulation starts;
 /// results come back in the order given, whatever the thread count.
-pub fn run_all(jobs: Vec<(RunSpec, Scenario)>) -> Result<Vec<RunOutput>, ScenarioError> {
+pub fn run_all(jobs: Vec<Job>) -> Result<Vec<RunOutput>, String> {
     let mut prepared = Vec::with_capacity(jobs.len());
-    for (spec, scenario) in jobs {
-        let ready = prepare(&spec, &scenario)?;
-        prepared.push((spec, scenario, ready));
+    for j in jobs {
+        let robot = robots::of_scenario(&j.scenario, &j.base_dir)?;
+        let ready = robots::prepare(&j.spec, &j.scenario, &robot).map_err(|e| e.to_string())?;
+        prepared.push((j.spec, j.scenario, ready));
     }
-    Ok(prepared
-        .into_par_iter()
-        .map(|(spec, scenario, ready)| match ready {
-            Ready::Akb(p) => finish(spec, scenario, p),
-        })
-        .collect())
+    Ok(prepared.into_par_iter().map(|(spec, scenario, ready)| robots::simulate(spec, scenario, ready)).collect())
 }
 
 /// Built-in scenario by name, with the list of valid names otherwise.
@@ -59,6 +61,6 @@ pub fn builtin_scenario(name: &str) -> Result<Scenario, ScenarioError> {
 }
 
 /// Runs of built-in scenarios, looked up by name.
-pub fn builtin_jobs(specs: &[RunSpec]) -> Result<Vec<(RunSpec, Scenario)>, ScenarioError> {
-    specs.iter().map(|s| Ok((s.clone(), builtin_scenario(&s.scenario)?))).collect()
+pub fn builtin_jobs(specs: &[RunSpec]) -> Result<Vec<Job>, ScenarioError> {
+    specs.iter().map(|s| Ok(Job::builtin(s.clone(), builtin_scenario(&s.scenario)?))).collect()
 }

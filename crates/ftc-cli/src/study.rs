@@ -24,19 +24,19 @@ struct Case {
     tracking_rms: Vec<Vec<Option<f64>>>,
 }
 
-fn jobs() -> Vec<(RunSpec, Scenario)> {
+fn jobs() -> Vec<runner::Job> {
     let spec = |id: String| RunSpec { id, scenario: "paper-fault".into(), controller: "gfxtsmc".into(), observer: Some("fxtsosmo".into()), monitors: vec!["fxtsmo".into()] };
     let mut jobs = Vec::new();
     for phi in PHI_F {
         let mut s = Scenario::paper_fault();
         s.observers.fxtsmo.phi_f = phi;
-        jobs.push((spec(format!("phi_f={phi}")), s));
+        jobs.push(runner::Job::builtin(spec(format!("phi_f={phi}")), s));
     }
     for n in SUBSTEPS {
         let mut s = Scenario::paper_fault();
         s.observers.fxtsmo.substeps = n;
         s.observers.fxtsosmo.substeps = n;
-        jobs.push((spec(format!("substeps={n}")), s));
+        jobs.push(runner::Job::builtin(spec(format!("substeps={n}")), s));
     }
     jobs
 }

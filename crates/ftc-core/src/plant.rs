@@ -51,7 +51,7 @@ impl<R: RobotModel<N>, const N: usize> FaultyPlant<R, N> {
     #[inline(always)]
     pub fn acceleration_with(&self, u: &TimeInputs<N>, x: &JointState<N>, tau: &SVector<f64, N>) -> SVector<f64, N> {
         let d = self.robot.dynamics(&x.q, &x.qd);
-        let rhs = tau.component_mul(&u.torque_scale) - d.cqd - d.g - self.uncertainty.friction_torque(&x.q, &x.qd) - u.disturbance;
+        let rhs = tau.component_mul(&u.torque_scale) - d.bias - self.uncertainty.friction_torque(&x.q, &x.qd) - u.disturbance;
         match d.solve_mass(&rhs) {
             Some(a) => a + u.acceleration - u.literal_gain.component_mul(tau),
             None => SVector::repeat(f64::NAN),

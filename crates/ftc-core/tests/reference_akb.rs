@@ -21,8 +21,8 @@ fn check_sample(robot: &Puma560Akb, rigid: &Puma560Akb, q: &[f64], qd: &[f64], q
     let errs = [
         max_rel_err(&ours_m, &m),
         max_rel_err(&ours_mr, &mr),
-        max_rel_err(d.cqd.as_slice(), &vec_of(&s["cqd"])),
-        max_rel_err(d.g.as_slice(), &vec_of(&s["G"])),
+        max_rel_err(robot.coriolis(&q, &qd).as_slice(), &vec_of(&s["cqd"])),
+        max_rel_err(robot.gravity(&q).as_slice(), &vec_of(&s["G"])),
         max_rel_err(tau.as_slice(), &vec_of(&s["tau"])),
         max_rel_err(&ours_t, &t_ee),
         0.0,

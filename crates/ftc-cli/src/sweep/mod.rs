@@ -41,6 +41,8 @@ pub fn parse_shard(s: &str) -> Result<Shard, String> {
 
 struct Loaded {
     spec: SweepSpec,
+    /// Folder that robot files of the base scenario are relative to.
+    base_dir: PathBuf,
     base: Scenario,
     run: RunSpec,
     layout: Layout,
@@ -49,16 +51,20 @@ struct Loaded {
 fn load(file: &Path) -> Result<Loaded, String> {
     let text = scenario_file::read_text(file, "sweep")?;
     let spec: SweepSpec = toml::from_str(&text).map_err(|e| format!("{}: {e}", file.display()))?;
-    let base = match (&spec.base, &spec.base_file) {
-        (Some(name), None) => runner::builtin_scenario(name).map_err(|e| format!("{}: base: {e}", file.display()))?,
-        (None, Some(f)) => scenario_file::load(&file.parent().unwrap_or(Path::new(".")).join(f))?,
+    let dir = file.parent().unwrap_or(Path::new("."));
+    let (base, base_dir) = match (&spec.base, &spec.base_file) {
+        (Some(name), None) => (runner::builtin_scenario(name).map_err(|e| format!("{}: base: {e}", file.display()))?, PathBuf::from(".")),
+        (None, Some(f)) => {
+            let path = dir.join(f);
+            (scenario_file::load(&path)?, path.parent().unwrap_or(dir).to_path_buf())
+        }
         _ => return Err(format!("{}: give exactly one of `base` (a built-in scenario) or `base_file`", file.display())),
     };
     base.validate().map_err(|e| e.to_string())?;
     let run = RunSpec::of(&base);
     let observers = run.observer.iter().chain(&run.monitors).cloned().collect();
     let layout = Layout::new(spec.axes.iter().map(|a| a.path.clone()).collect(), base.dof(), base.windows.len(), observers);
-    Ok(Loaded { spec, base, run, layout })
+    Ok(Loaded { spec, base_dir, base, run, layout })
 }
 
 fn run_case(l: &Loaded, case: &Case) -> Row {
@@ -68,13 +74,13 @@ fn run_case(l: &Loaded, case: &Case) -> Row {
         Err(e) => return empty(e),
     };
     let spec = RunSpec { scenario: scenario.name.clone(), ..l.run.clone() };
-    match runner::run_all(vec![(spec, scenario)]) {
+    match runner::run_all(vec![runner::Job { spec, scenario, base_dir: l.base_dir.clone() }]) {
         Ok(mut outs) => {
             let o = outs.remove(0);
             let m = &o.metrics;
             Row { index: case.index, values: case.values.clone(), completed: Some(m.completed), t_end: Some(m.t_end), metrics: l.layout.metric_values(m), error: m.stop.as_ref().map(|s| s.message.clone()) }
         }
-        Err(e) => empty(e.to_string()),
+        Err(e) => empty(e),
     }
 }
 

@@ -37,6 +37,6 @@ impl<const N: usize> Controller<N> for ComputedTorque {
     fn torque(&mut self, x: &JointState<N>, r: &Reference<N>, d: &DynamicsTerms<N>, _c: &SVector<f64, N>) -> SVector<f64, N> {
         let e = x.q - r.q;
         let ed = x.qd - r.qd;
-        d.m * (r.qdd - ed * self.p.kd - e * self.p.kp) + d.cqd + d.g
+        d.m * (r.qdd - ed * self.p.kd - e * self.p.kp) + d.bias
     }
 }

@@ -130,6 +130,6 @@ impl<const N: usize> Controller<N> for NonsingularFixedTimeSmc {
     fn torque(&mut self, x: &JointState<N>, r: &Reference<N>, d: &DynamicsTerms<N>, comp: &SVector<f64, N>) -> SVector<f64, N> {
         let v = SVector::<f64, N>::from_fn(|i, _| r.qdd[i] - comp[i] + self.error_acceleration(x.q[i] - r.q[i], x.qd[i] - r.qd[i]));
         // M (-f + v) with f = M^-1 (-C q' - G).
-        d.m * v + d.cqd + d.g
+        d.m * v + d.bias
     }
 }

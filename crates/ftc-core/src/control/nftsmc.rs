@@ -71,6 +71,6 @@ impl<const N: usize> Controller<N> for NonsingularFastTerminalSmc {
 
     fn torque(&mut self, x: &JointState<N>, r: &Reference<N>, d: &DynamicsTerms<N>, _c: &SVector<f64, N>) -> SVector<f64, N> {
         let v = SVector::<f64, N>::from_fn(|i, _| r.qdd[i] + self.error_acceleration(x.q[i] - r.q[i], x.qd[i] - r.qd[i]));
-        d.m * v + d.cqd + d.g
+        d.m * v + d.bias
     }
 }

@@ -1,21 +1,22 @@
 //! The manipulator's rigid-body model: `M(q) q'' + C(q, q') q' + G(q) = tau`.
 
 pub mod puma560_akb;
+pub mod rigid_body;
 
 use nalgebra::{SMatrix, SVector, Vector3};
 
 pub use puma560_akb::{AkbConstants, Puma560Akb};
+pub use rigid_body::RigidBodyArm;
 
-/// Mass matrix, Coriolis/centrifugal vector and gravity at one state, computed together
-/// because they share trigonometry.
+/// Mass matrix and bias torque at one state, computed together because they share work
+/// (trigonometry, or the kinematic pass of Newton-Euler). Every law of the loop needs only
+/// their combination `M v + C q' + G`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DynamicsTerms<const N: usize> {
     /// Inertia matrix M(q), motor inertia included.
     pub m: SMatrix<f64, N, N>,
-    /// C(q, q') q'.
-    pub cqd: SVector<f64, N>,
-    /// G(q): torque that holds the arm still against gravity.
-    pub g: SVector<f64, N>,
+    /// C(q, q') q' + G(q), G being the torque that holds the arm still against gravity.
+    pub bias: SVector<f64, N>,
 }
 
 impl<const N: usize> DynamicsTerms<N> {
@@ -35,14 +36,22 @@ impl<const N: usize> DynamicsTerms<N> {
     /// `M^-1 (tau - C q' - G)`: the nominal acceleration `Lambda u + f` of (6).
     #[inline]
     pub fn nominal_acceleration(&self, tau: &SVector<f64, N>) -> Option<SVector<f64, N>> {
-        self.solve_mass(&(tau - self.cqd - self.g))
+        self.solve_mass(&(tau - self.bias))
     }
 }
 
 /// A serial manipulator with `N` actuated joints.
 pub trait RobotModel<const N: usize>: Send + Sync {
-    /// M, C q' and G at (q, q').
+    /// M and C q' + G at (q, q').
     fn dynamics(&self, q: &SVector<f64, N>, qd: &SVector<f64, N>) -> DynamicsTerms<N>;
+
+    /// G(q).
+    fn gravity(&self, q: &SVector<f64, N>) -> SVector<f64, N>;
+
+    /// C(q, q') q', for inspection (the loop uses the bias as a whole).
+    fn coriolis(&self, q: &SVector<f64, N>, qd: &SVector<f64, N>) -> SVector<f64, N> {
+        self.dynamics(q, qd).bias - self.gravity(q)
+    }
 
     /// Position of the tracked point (the wrist centre for the PUMA 560), base frame, m.
     fn tool_position(&self, q: &SVector<f64, N>) -> Vector3<f64>;
@@ -50,6 +59,6 @@ pub trait RobotModel<const N: usize>: Send + Sync {
     /// Inverse dynamics `tau = M q'' + C q' + G`.
     fn inverse_dynamics(&self, q: &SVector<f64, N>, qd: &SVector<f64, N>, qdd: &SVector<f64, N>) -> SVector<f64, N> {
         let d = self.dynamics(q, qd);
-        d.m * qdd + d.cqd + d.g
+        d.m * qdd + d.bias
     }
 }

@@ -130,33 +130,10 @@ impl Puma560Akb {
         self.motor_inertia
     }
 
-    /// Pose of MDH frame 6 (the wrist centre, wrist joints at 0) in the shoulder base frame.
-    pub fn wrist_pose(&self, q: &SVector<f64, 3>) -> Matrix4<f64> {
-        let link = |alpha: f64, a: f64, theta: f64, d: f64| {
-            let (sa, ca) = alpha.sin_cos();
-            let (st, ct) = theta.sin_cos();
-            Matrix4::new(
-                ct, -st, 0.0, a,
-                st * ca, ct * ca, -sa, -sa * d,
-                st * sa, ct * sa, ca, ca * d,
-                0.0, 0.0, 0.0, 1.0,
-            )
-        };
-        use std::f64::consts::FRAC_PI_2;
-        link(0.0, 0.0, q[0], 0.0)
-            * link(-FRAC_PI_2, 0.0, q[1], D2)
-            * link(0.0, A2, q[2], D3)
-            * link(FRAC_PI_2, A3, 0.0, D4)
-            * link(-FRAC_PI_2, 0.0, 0.0, 0.0)
-            * link(FRAC_PI_2, 0.0, 0.0, 0.0)
-    }
-}
-
-impl RobotModel<3> for Puma560Akb {
-    /// AKB's closed form (reference README lists the expressions); sin/cos of q2+q3 and
-    /// 2q2+q3 come from angle-sum identities so that one call costs two `sin_cos`.
+    /// AKB's closed form (the reference README lists the expressions): M, C q' and G. sin/cos
+    /// of q2+q3 and 2q2+q3 come from angle-sum identities so that one call costs two `sin_cos`.
     #[inline]
-    fn dynamics(&self, q: &SVector<f64, 3>, qd: &SVector<f64, 3>) -> DynamicsTerms<3> {
+    pub fn terms(&self, q: &SVector<f64, 3>, qd: &SVector<f64, 3>) -> (Matrix3<f64>, Vector3<f64>, Vector3<f64>) {
         let k = &self.k;
         let (s2, c2) = q[1].sin_cos();
         let (s3, c3) = q[2].sin_cos();
@@ -191,8 +168,46 @@ impl RobotModel<3> for Puma560Akb {
 
         let g23 = k.g_s23 * s23 + k.g4 * c23;
         let g = Vector3::new(0.0, k.g1 * c2 + k.g3 * s2 + g23, g23);
-        DynamicsTerms { m, cqd, g }
+        (m, cqd, g)
     }
+
+    /// Pose of MDH frame 6 (the wrist centre, wrist joints at 0) in the shoulder base frame.
+    pub fn wrist_pose(&self, q: &SVector<f64, 3>) -> Matrix4<f64> {
+        let link = |alpha: f64, a: f64, theta: f64, d: f64| {
+            let (sa, ca) = alpha.sin_cos();
+            let (st, ct) = theta.sin_cos();
+            Matrix4::new(
+                ct, -st, 0.0, a,
+                st * ca, ct * ca, -sa, -sa * d,
+                st * sa, ct * sa, ca, ca * d,
+                0.0, 0.0, 0.0, 1.0,
+            )
+        };
+        use std::f64::consts::FRAC_PI_2;
+        link(0.0, 0.0, q[0], 0.0)
+            * link(-FRAC_PI_2, 0.0, q[1], D2)
+            * link(0.0, A2, q[2], D3)
+            * link(FRAC_PI_2, A3, 0.0, D4)
+            * link(-FRAC_PI_2, 0.0, 0.0, 0.0)
+            * link(FRAC_PI_2, 0.0, 0.0, 0.0)
+    }
+}
+
+impl RobotModel<3> for Puma560Akb {
+    #[inline]
+    fn dynamics(&self, q: &SVector<f64, 3>, qd: &SVector<f64, 3>) -> DynamicsTerms<3> {
+        let (m, cqd, g) = self.terms(q, qd);
+        DynamicsTerms { m, bias: cqd + g }
+    }
+
+    fn gravity(&self, q: &SVector<f64, 3>) -> SVector<f64, 3> {
+        self.terms(q, &SVector::zeros()).2
+    }
+
+    fn coriolis(&self, q: &SVector<f64, 3>, qd: &SVector<f64, 3>) -> SVector<f64, 3> {
+        self.terms(q, qd).1
+    }
+
 
     /// Origin of MDH frame 4 (= frames 5, 6 with the wrist at 0), composed by hand from the
     /// chain of [`Puma560Akb::wrist_pose`]; the test checks the two agree.

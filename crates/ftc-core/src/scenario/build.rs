@@ -39,8 +39,12 @@ fn vector<const N: usize>(v: &[f64]) -> SVector<f64, N> {
 }
 
 impl Scenario {
-    /// Builds the run on the scenario's own robot (the AKB PUMA 560).
+    /// Builds the run on the explicit AKB PUMA 560 (the paper's scenarios); other robots go
+    /// through [`Scenario::build_with`].
     pub fn build(&self, run: &RunSpec) -> Result<PreparedRun<Puma560Akb, N>, ScenarioError> {
+        if self.robot.builtin.as_deref() != Some("puma560-akb") {
+            return Err(ScenarioError::Combination(format!("scenario '{}' does not use the closed-form puma560-akb; build it with build_with and its model", self.name)));
+        }
         self.build_with(run, Puma560Akb::new())
     }
 

@@ -36,7 +36,7 @@ impl Scenario {
             description: description.into(),
             windows: vec![[0.0, 10.0], [10.0, 20.0], [20.0, 40.0]],
             torque_limit: None,
-            robot: RobotSpec { builtin: "puma560-akb".into(), lock: vec![] },
+            robot: RobotSpec { builtin: Some("puma560-akb".into()), dh: None, urdf: None, tip_link: None, lock: vec![] },
             run: RunChoice { controller: "gfxtsmc".into(), observer: Some("fxtsosmo".into()), monitors: vec!["fxtsmo".into()] },
             trajectory: TrajectorySpec::Harmonic {
                 omega: PI / 5.0,

@@ -29,15 +29,39 @@ pub const OBSERVERS: [&str; 2] = ["fxtsmo", "fxtsosmo"];
 /// Built-in scenario names.
 pub const SCENARIOS: [&str; 3] = ["paper-fault", "paper-lumped", "paper-fault-literal"];
 
-/// Which arm: a built-in model by name (later also DH and URDF files), with joints locked.
+/// Which arm: exactly one of a built-in model, a DH table file or a URDF file (paths
+/// relative to the scenario file), with joints locked to make a reduced model.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RobotSpec {
-    /// Built-in model name.
-    pub builtin: String,
+    /// Built-in model name (see [`ROBOTS`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub builtin: Option<String>,
+    /// DH table (TOML) in the Robotics Toolbox's conventions.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dh: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub urdf: Option<String>,
+    /// URDF link that ends the chain (default: the only leaf).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tip_link: Option<String>,
     /// Joints held fixed: `[joint (1-based), angle rad]` pairs.
     #[serde(default)]
     pub lock: Vec<(usize, f64)>,
+}
+
+/// Built-in robot models: the explicit AKB closed form (the paper's model, 3 joints), and
+/// rigid-body-engine models: the Robotics Toolbox `Puma560` (6), AKB's link table (6), Panda (7).
+pub const ROBOTS: [&str; 4] = ["puma560-akb", "puma560", "puma560-akb-links", "panda"];
+
+/// The engine's name of a built-in model that the engine provides (None for the closed form).
+pub fn engine_name(builtin: &str) -> Option<&'static str> {
+    match builtin {
+        "puma560" => Some("puma560"),
+        "puma560-akb-links" => Some("puma560-akb"),
+        "panda" => Some("panda"),
+        _ => None,
+    }
 }
 
 /// What a scenario runs when no command-line choice overrides it.
@@ -142,6 +166,15 @@ pub struct Scenario {
     pub detection: DetectionConfig,
 }
 
+/// `model` with 1-based `[joint, angle]` locks applied.
+pub fn lock(model: &ftc_dynamics::Model, locks: &[(usize, f64)]) -> Result<ftc_dynamics::Model, ftc_dynamics::ModelError> {
+    if locks.is_empty() {
+        return Ok(model.clone());
+    }
+    let zero_based: Vec<(usize, f64)> = locks.iter().map(|&(j, v)| (j.saturating_sub(1), v)).collect();
+    model.lock(&zero_based)
+}
+
 /// What one run drives and watches: a controller, optionally a driving observer, monitors.
 #[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub struct RunSpec {
@@ -189,13 +222,26 @@ pub enum ScenarioError {
 }
 
 impl Scenario {
-    /// Number of actuated joints of the scenario's robot, locked joints removed.
-    pub fn dof(&self) -> usize {
-        let full: usize = match self.robot.builtin.as_str() {
+    /// Number of actuated joints of a built-in robot, locked joints removed; None for a robot
+    /// from a file (known once the CLI has read it) or an unknown name.
+    pub fn builtin_dof(&self) -> Option<usize> {
+        let full = match self.robot.builtin.as_deref()? {
             "puma560-akb" => 3,
-            _ => 0,
+            name => ftc_dynamics::builtin(engine_name(name)?)?.dof(),
         };
-        full.saturating_sub(self.robot.lock.len())
+        Some(full.saturating_sub(self.robot.lock.len()))
+    }
+
+    /// The engine model of a built-in robot with its locks applied (None for the closed form
+    /// or a file robot).
+    pub fn engine_model(&self) -> Option<Result<ftc_dynamics::Model, ftc_dynamics::ModelError>> {
+        let model = ftc_dynamics::builtin(engine_name(self.robot.builtin.as_deref()?)?)?;
+        Some(lock(&model, &self.robot.lock))
+    }
+
+    /// Joint count used by validation: the built-in's, or the file robot's once known.
+    pub fn dof(&self) -> usize {
+        self.builtin_dof().unwrap_or(self.initial.position_offset.len())
     }
 
     /// Earliest fault onset per joint (None if the joint never faults).

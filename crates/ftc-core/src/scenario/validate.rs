@@ -14,9 +14,6 @@ pub struct FieldError {
     pub allowed: String,
 }
 
-/// Built-in robot models a scenario can name.
-pub const ROBOTS: [&str; 1] = ["puma560-akb"];
-
 struct Checker {
     n: usize,
     errors: Vec<FieldError>,
@@ -66,8 +63,15 @@ impl Scenario {
     /// Every value checked against its range and the theorem conditions on exponents.
     pub fn validate(&self) -> Result<(), ScenarioError> {
         let mut c = Checker { n: self.dof(), errors: Vec::new() };
-        c.name("robot.builtin", &self.robot.builtin, &ROBOTS);
-        c.check(self.robot.lock.is_empty(), "robot.lock", format!("{:?}", self.robot.lock), "locking joints needs a model with more joints than puma560-akb's 3");
+        let r = &self.robot;
+        let sources = [r.builtin.is_some(), r.dh.is_some(), r.urdf.is_some()].iter().filter(|&&b| b).count();
+        c.check(sources == 1, "robot", format!("{sources} model sources"), "give exactly one of robot.builtin, robot.dh, robot.urdf");
+        if let Some(b) = &r.builtin {
+            c.name("robot.builtin", b, &ROBOTS);
+            if b == "puma560-akb" {
+                c.check(r.lock.is_empty(), "robot.lock", format!("{:?}", r.lock), "the closed-form puma560-akb has only its 3 arm joints; lock wrist joints of puma560 or puma560-akb-links instead");
+            }
+        }
         c.name("run.controller", &self.run.controller, &CONTROLLERS);
         if let Some(o) = &self.run.observer {
             c.name("run.observer", o, &OBSERVERS);

@@ -1,0 +1,139 @@
+//! `ftc bench --robot NAME [--json]`: nanoseconds per call of the model's dynamics and per
+//! control sample of each controller with its observer — what a user asks before choosing a
+//! control rate. Wall-clock timing of this process: the median of 7 batches of ~30 ms.
+
+use std::hint::black_box;
+use std::time::{Duration, Instant};
+
+use ftc_core::control::{ComputedTorque, Controller, CtcParams, GfxtsmcParams, NftsmcParams, NonsingularFastTerminalSmc, NonsingularFixedTimeSmc, Reference};
+use ftc_core::observer::{FixedTimeSlidingModeObserver, FixedTimeSuperTwistingObserver, FxtsmoParams, FxtsosmoParams, Observer};
+use ftc_core::plant::JointState;
+use ftc_core::robot::{Puma560Akb, RigidBodyArm, RobotModel};
+use nalgebra::SVector;
+use serde::Serialize;
+
+use crate::robots::Robot;
+
+/// Median ns per call of `f`.
+fn ns_per_call(mut f: impl FnMut()) -> f64 {
+    let start = Instant::now();
+    let mut calls = 0u64;
+    while start.elapsed() < Duration::from_millis(20) {
+        f();
+        calls += 1;
+    }
+    let batch = (calls * 3 / 2).max(1);
+    let mut v: Vec<f64> = (0..7)
+        .map(|_| {
+            let t = Instant::now();
+            for _ in 0..batch {
+                f();
+            }
+            t.elapsed().as_nanos() as f64 / batch as f64
+        })
+        .collect();
+    v.sort_by(f64::total_cmp);
+    v[3]
+}
+
+fn state<const N: usize>() -> (JointState<N>, SVector<f64, N>, Reference<N>) {
+    let q = SVector::<f64, N>::from_fn(|i, _| 0.3 + 0.2 * i as f64);
+    let qd = SVector::<f64, N>::from_fn(|i, _| 0.5 - 0.15 * i as f64);
+    let qdd = SVector::<f64, N>::from_fn(|i, _| -0.4 + 0.1 * i as f64);
+    let r = Reference { q: q.map(|v| v - 0.01), qd: qd.map(|v| v + 0.02), qdd };
+    (JointState { q, qd }, qdd, r)
+}
+
+/// One control sample: nominal model, compensation, torque, nominal acceleration, observer step.
+fn sample<R: RobotModel<N>, const N: usize>(robot: &R, ctl: &mut dyn Controller<N>, obs: Option<&mut dyn Observer<N>>) -> f64 {
+    let (x, _, r) = state::<N>();
+    match obs {
+        Some(o) => {
+            o.reset(&x.qd);
+            ns_per_call(|| {
+                let d = robot.dynamics(black_box(&x.q), &x.qd);
+                let c = o.compensation(&x.qd);
+                let tau = ctl.torque(&x, &r, &d, &c);
+                let a = d.nominal_acceleration(&tau).unwrap_or(SVector::zeros());
+                o.advance(1e-3, &x.qd, &a);
+                black_box(tau);
+            })
+        }
+        None => ns_per_call(|| {
+            let d = robot.dynamics(black_box(&x.q), &x.qd);
+            black_box(ctl.torque(&x, &r, &d, &SVector::zeros()));
+        }),
+    }
+}
+
+fn controllers<R: RobotModel<N>, const N: usize>(robot: &R, out: &mut Vec<(String, f64)>) {
+    out.push(("sample_ctc".into(), sample(robot, &mut ComputedTorque { p: CtcParams::default() }, None)));
+    out.push(("sample_nftsmc".into(), sample(robot, &mut NonsingularFastTerminalSmc::new(NftsmcParams::default()), None)));
+    let mut g = NonsingularFixedTimeSmc::new(GfxtsmcParams::default());
+    out.push(("sample_gfxtsmc_fxtsosmo".into(), sample(robot, &mut g, Some(&mut FixedTimeSuperTwistingObserver::<N>::new(FxtsosmoParams::default())))));
+    out.push(("sample_gfxtsmc_fxtsmo".into(), sample(robot, &mut g, Some(&mut FixedTimeSlidingModeObserver::<N>::new(FxtsmoParams::default())))));
+}
+
+fn engine<const N: usize>(m: &ftc_dynamics::Model) -> Vec<(String, f64)> {
+    let arm = match RigidBodyArm::<N>::new(m) {
+        Ok(a) => a,
+        Err(_) => return vec![],
+    };
+    let f = arm.model();
+    let (x, qdd, _) = state::<N>();
+    let tau = f.rnea(&x.q, &x.qd, &qdd);
+    let mut out = vec![
+        ("rnea".to_string(), ns_per_call(|| _ = black_box(f.rnea(black_box(&x.q), &x.qd, &qdd)))),
+        ("mass_matrix".into(), ns_per_call(|| _ = black_box(f.mass_matrix(black_box(&x.q))))),
+        ("forward_dynamics".into(), ns_per_call(|| _ = black_box(f.forward_dynamics(black_box(&x.q), &x.qd, &tau)))),
+        ("bias".into(), ns_per_call(|| _ = black_box(f.bias(black_box(&x.q), &x.qd)))),
+    ];
+    controllers(&arm, &mut out);
+    out
+}
+
+#[derive(Serialize)]
+struct Report {
+    robot: String,
+    dof: usize,
+    ns_per_call: serde_json::Map<String, serde_json::Value>,
+}
+
+pub fn report(robot: Robot, json: bool) {
+    let (name, dof, rows) = match &robot {
+        Robot::Akb => {
+            let r = Puma560Akb::new();
+            let (x, qdd, _) = state::<3>();
+            let tau = r.inverse_dynamics(&x.q, &x.qd, &qdd);
+            // The closed form computes M, C q' and G in one pass; these are that pass.
+            let mut rows = vec![
+                ("rnea".to_string(), ns_per_call(|| _ = black_box(r.inverse_dynamics(black_box(&x.q), &x.qd, &qdd)))),
+                ("mass_matrix".into(), ns_per_call(|| _ = black_box(r.dynamics(black_box(&x.q), &x.qd).m))),
+                ("forward_dynamics".into(), ns_per_call(|| _ = black_box(r.dynamics(black_box(&x.q), &x.qd).nominal_acceleration(&tau)))),
+            ];
+            controllers(&r, &mut rows);
+            ("puma560-akb".to_string(), 3, rows)
+        }
+        Robot::Engine(m) => {
+            let rows = match m.dof() {
+                1 => engine::<1>(m),
+                2 => engine::<2>(m),
+                3 => engine::<3>(m),
+                4 => engine::<4>(m),
+                5 => engine::<5>(m),
+                6 => engine::<6>(m),
+                _ => engine::<7>(m),
+            };
+            (m.name().to_string(), m.dof(), rows)
+        }
+    };
+    if json {
+        let map = rows.iter().map(|(k, v)| (k.clone(), serde_json::json!((v * 10.0).round() / 10.0))).collect();
+        println!("{}", serde_json::to_string(&Report { robot: name, dof, ns_per_call: map }).unwrap_or_default());
+    } else {
+        println!("{name}, {dof} joints, one core (ns per call, median of 7 batches)");
+        for (k, v) in rows {
+            println!("  {k:<26} {v:>10.1}");
+        }
+    }
+}

@@ -1,0 +1,108 @@
+//! Resolving a scenario's robot (built-in, DH file, URDF file, locks) into a model, and the
+//! one dispatch per run on the model type and joint count.
+
+use std::path::Path;
+
+use ftc_core::robot::{Puma560Akb, RigidBodyArm};
+use ftc_core::scenario::{engine_name, lock, PreparedRun, RunSpec, Scenario, ScenarioError, ROBOTS};
+use ftc_dynamics::{DhTable, Model};
+
+/// A robot as the loop needs it.
+pub enum Robot {
+    /// The explicit closed form of the paper.
+    Akb,
+    Engine(Model),
+}
+
+/// Most joints a run can have (the dispatch instantiates the loop for 1..=MAX_DOF).
+pub const MAX_DOF: usize = 7;
+
+pub fn dh_file(path: &Path) -> Result<Model, String> {
+    let text = crate::scenario_file::read_text(path, "DH table")?;
+    let table: DhTable = toml::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?;
+    Model::from_dh(&table).map_err(|e| format!("{}: {e}", path.display()))
+}
+
+pub fn urdf_file(path: &Path, tip: Option<&str>) -> Result<Model, String> {
+    let text = crate::scenario_file::read_text(path, "URDF")?;
+    Model::from_urdf_str(&text, tip).map_err(|e| format!("{}: {e}", path.display()))
+}
+
+/// A built-in by name, or a DH/URDF file, with 1-based locks.
+pub fn resolve(builtin: Option<&str>, dh: Option<&Path>, urdf: Option<&Path>, tip: Option<&str>, locks: &[(usize, f64)]) -> Result<Robot, String> {
+    let model = match (builtin, dh, urdf) {
+        (Some("puma560-akb"), None, None) if locks.is_empty() => return Ok(Robot::Akb),
+        (Some("puma560-akb"), None, None) => return Err("the closed-form puma560-akb has only its 3 arm joints; lock wrist joints of puma560 or puma560-akb-links instead".into()),
+        (Some(name), None, None) => {
+            let engine = engine_name(name).ok_or_else(|| format!("unknown robot '{name}'; valid names: {}", ROBOTS.join(", ")))?;
+            ftc_dynamics::builtin(engine).ok_or_else(|| format!("robot '{name}' is missing from the engine"))?
+        }
+        (None, Some(f), None) => dh_file(f)?,
+        (None, None, Some(f)) => urdf_file(f, tip)?,
+        _ => return Err("give exactly one robot: a built-in name, a DH file or a URDF file".into()),
+    };
+    let model = lock(&model, locks).map_err(|e| e.to_string())?;
+    if model.dof() == 0 || model.dof() > MAX_DOF {
+        return Err(format!("robot '{}' has {} joints after locking; runs support 1..={MAX_DOF}", model.name(), model.dof()));
+    }
+    Ok(Robot::Engine(model))
+}
+
+/// The scenario's robot; file paths are relative to `base_dir` (the scenario file's folder).
+pub fn of_scenario(s: &Scenario, base_dir: &Path) -> Result<Robot, String> {
+    let r = &s.robot;
+    let dh = r.dh.as_ref().map(|p| base_dir.join(p));
+    let urdf = r.urdf.as_ref().map(|p| base_dir.join(p));
+    resolve(r.builtin.as_deref(), dh.as_deref(), urdf.as_deref(), r.tip_link.as_deref(), &r.lock)
+}
+
+/// Joints to lock, `[(joint 1-based, angle rad)]` (a newtype so clap takes it as one value).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Locks(pub Vec<(usize, f64)>);
+
+/// `--lock 4=0,5=0,6=0` (1-based joint = angle in rad).
+pub fn parse_locks(s: &str) -> Result<Locks, String> {
+    s.split(',')
+        .filter(|p| !p.trim().is_empty())
+        .map(|p| {
+            let (j, v) = p.split_once('=').ok_or_else(|| format!("--lock '{p}': expected JOINT=ANGLE, e.g. 4=0"))?;
+            let j: usize = j.trim().parse().map_err(|_| format!("--lock '{p}': joint must be a number >= 1"))?;
+            let v: f64 = v.trim().parse().map_err(|_| format!("--lock '{p}': angle must be a number (rad)"))?;
+            if j == 0 || !v.is_finite() {
+                return Err(format!("--lock '{p}': joint numbers start at 1 and the angle must be finite"));
+            }
+            Ok((j, v))
+        })
+        .collect::<Result<Vec<_>, _>>()
+        .map(Locks)
+}
+
+macro_rules! ready_enum {
+    ($($n:literal => $v:ident),*) => {
+        /// A run whose blocks are built: robot type and joint count fixed here, once per run.
+        pub enum Ready {
+            Akb(PreparedRun<Puma560Akb, 3>),
+            $($v(PreparedRun<RigidBodyArm<$n>, $n>),)*
+        }
+
+        pub fn prepare(spec: &RunSpec, scenario: &Scenario, robot: &Robot) -> Result<Ready, ScenarioError> {
+            match robot {
+                Robot::Akb => Ok(Ready::Akb(scenario.build_with(spec, Puma560Akb::new())?)),
+                Robot::Engine(m) => match m.dof() {
+                    $($n => Ok(Ready::$v(scenario.build_with(spec, RigidBodyArm::<$n>::new(m).map_err(|e| ScenarioError::Combination(e.to_string()))?)?)),)*
+                    n => Err(ScenarioError::Combination(format!("{n} joints: runs support 1..={MAX_DOF}"))),
+                },
+            }
+        }
+
+        /// Simulates a prepared run of any type (the loop is monomorphised per type).
+        pub fn simulate(spec: RunSpec, scenario: Scenario, ready: Ready) -> crate::runner::RunOutput {
+            match ready {
+                Ready::Akb(p) => crate::runner::finish(spec, scenario, p),
+                $(Ready::$v(p) => crate::runner::finish(spec, scenario, p),)*
+            }
+        }
+    };
+}
+
+ready_enum!(1 => R1, 2 => R2, 3 => R3, 4 => R4, 5 => R5, 6 => R6, 7 => R7);
