@@ -85,7 +85,7 @@ struct Panel {
 }
 
 struct Figure {
-    name: &'static str,
+    name: String,
     title: String,
     size: (u32, u32),
     grid: (usize, usize),
@@ -144,6 +144,46 @@ pub fn render_paper_figures(runs: &[FigureRun], dir: &Path) -> Result<Vec<PathBu
             let (svg, png) =
                 (dir.join(format!("{}.svg", fig.name)), dir.join(format!("{}.png", fig.name)));
             let (a, b) = rayon::join(|| write_svg(&fig, &svg), || write_png(&fig, &png));
+            a.and(b).map(|()| [svg, png])
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok(written.into_iter().flatten().collect())
+}
+
+/// Figures of any one run (any number of joints): tracking, errors, torques and, with
+/// observers, the estimates of Omega; named `<id>_<what>`.
+pub fn render_run_figures(run: &FigureRun, dir: &Path) -> Result<Vec<PathBuf>, FigureError> {
+    ensure_font()?;
+    let runs = [Run { info: run, series: reduce(run.recording) }];
+    let id = run.id;
+    let mut figs: Vec<Figure> = [
+        per_joint(&runs, &format!("{id}_tracking"), &format!("{id}: joint tracking"), &[id], "q", Some("q_d")),
+        per_joint(&runs, &format!("{id}_errors"), &format!("{id}: joint tracking errors"), &[id], "e", None),
+        per_joint(&runs, &format!("{id}_torques"), &format!("{id}: control input"), &[id], "tau", None),
+    ]
+    .into_iter()
+    .flatten()
+    .collect();
+    if !run.observers.is_empty() {
+        let r: Vec<&Run> = runs.iter().collect();
+        let panels = joint_panels(
+            &r,
+            |i| axis_label(&runs[0], &format!("Omega_{i}"), &format!("omega{i}")),
+            |i| {
+                let mut lines: Vec<Line> = line(&runs[0], &format!("omega{i}"), "true Omega".into(), RGBColor(128, 128, 128), 3).into_iter().collect();
+                for (k, o) in run.observers.iter().enumerate() {
+                    lines.extend(line(&runs[0], &format!("{o}.omega_hat{i}"), estimate_label(o), observer_color(k), 1));
+                }
+                lines
+            },
+        );
+        figs.extend(stacked(&format!("{id}_estimation"), format!("{id}: estimates of the lumped term"), &r, panels));
+    }
+    let written = figs
+        .par_iter()
+        .map(|fig| {
+            let (svg, png) = (dir.join(format!("{}.svg", fig.name)), dir.join(format!("{}.png", fig.name)));
+            let (a, b) = rayon::join(|| write_svg(fig, &svg), || write_png(fig, &png));
             a.and(b).map(|()| [svg, png])
         })
         .collect::<Result<Vec<_>, _>>()?;
@@ -241,18 +281,24 @@ fn t_end(runs: &[&Run]) -> f64 {
 }
 
 /// Three stacked panels over the whole run duration.
-fn stacked(name: &'static str, title: String, runs: &[&Run], panels: Vec<Panel>) -> Option<Figure> {
+fn stacked(name: &str, title: String, runs: &[&Run], panels: Vec<Panel>) -> Option<Figure> {
     let first = runs.first()?;
+    let n = panels.len().max(1);
     Some(Figure {
-        name,
+        name: name.to_string(),
         title,
-        size: (1200, 900),
-        grid: (3, 1),
+        size: (1200, (300 * n as u32).max(600)),
+        grid: (n, 1),
         x_label: axis_label(first, "t", "t"),
         x_range: (0.0, t_end(runs)),
         legend_left: false,
         panels,
     })
+}
+
+/// Joints of the first run, from its `q1`, `q2`, ... columns.
+fn joint_count(runs: &[&Run]) -> usize {
+    runs.first().map_or(0, |r| (1..).take_while(|i| r.recording.column_index(&format!("q{i}")).is_some()).count())
 }
 
 /// One panel per joint with the joint's onsets; `lines(i)` builds the lines of joint i (1-based).
@@ -261,7 +307,7 @@ fn joint_panels(
     y_label: impl Fn(usize) -> String,
     lines: impl Fn(usize) -> Vec<Line>,
 ) -> Vec<Panel> {
-    (1..=3)
+    (1..=joint_count(runs))
         .map(|i| Panel {
             y_label: y_label(i),
             lines: lines(i),
@@ -331,7 +377,7 @@ fn fig04_cartesian(runs: &[Run]) -> Option<Figure> {
 /// `col{i}` of each present run per joint, over the optional reference `ref_col{i}`.
 fn per_joint(
     runs: &[Run],
-    name: &'static str,
+    name: &str,
     title: &str,
     ids: &[&str],
     col: &str,
@@ -352,7 +398,7 @@ fn per_joint(
     stacked(name, title.into(), &runs, panels)
 }
 
-fn torques(runs: &[Run], name: &'static str, id: &str, number: u32) -> Option<Figure> {
+fn torques(runs: &[Run], name: &str, id: &str, number: u32) -> Option<Figure> {
     let run = find(runs, id)?;
     let (label, _) = controller_style(run.controller);
     let title = format!("Fig. {number}  Control input of the {label} ({})", run.scenario);
@@ -378,7 +424,7 @@ fn fig11_literal_divergence(runs: &[Run]) -> Option<Figure> {
         }
     }
     Some(Figure {
-        name: "fig11_literal_divergence",
+        name: "fig11_literal_divergence".into(),
         title: "Fig. 11  GFxTSMC under the literal fault (59): errors and torques until it stopped"
             .into(),
         size: (1600, 900),

@@ -2,7 +2,7 @@
 
 use std::path::Path;
 
-use crate::figures::{render_paper_figures, FigureError, FigureRun};
+use crate::figures::{render_paper_figures, render_run_figures, FigureError, FigureRun};
 use crate::runner::RunOutput;
 
 pub fn print_table(runs: &[RunOutput]) {
@@ -29,5 +29,11 @@ pub fn figures(runs: &[RunOutput], dir: &Path) -> Result<Vec<std::path::PathBuf>
         .zip(&onsets)
         .map(|(r, on)| FigureRun { id: &r.spec.id, controller: &r.spec.controller, scenario: &r.spec.scenario, recording: &r.recording, fault_onsets: on, observers: &r.observers })
         .collect();
-    render_paper_figures(&fig_runs, dir)
+    let mut written = render_paper_figures(&fig_runs, dir)?;
+    // Runs that are not the paper's (`ftc run`) get figures of their own.
+    let paper: Vec<String> = ftc_core::scenario::RunSpec::paper_runs().into_iter().map(|r| r.id).collect();
+    for f in fig_runs.iter().filter(|f| !paper.iter().any(|p| p == f.id)) {
+        written.extend(render_run_figures(f, dir)?);
+    }
+    Ok(written)
 }

@@ -26,6 +26,8 @@ impl Scenario {
             "paper-fault" => Some(Self::paper_fault()),
             "paper-lumped" => Some(Self::paper_lumped()),
             "paper-fault-literal" => Some(Self::paper_fault_literal()),
+            "paper-fault-rtb" => Some(Self::paper_fault_rtb()),
+            "puma560-6dof-fault" => Some(Self::puma560_6dof_fault()),
             _ => None,
         }
     }
@@ -77,6 +79,40 @@ impl Scenario {
             fault(3, 20.0, FaultKind::LiteralTorqueProportional { c: 0.35 }),
         ];
         Self::paper_base("paper-fault-literal", "Faults (59) read literally as accelerations -c tau; expected to diverge near 20.2-20.7 s", faults, 2.0)
+    }
+
+    /// `paper-fault` on the Robotics Toolbox `Puma560` (rigid-body engine) with the wrist locked
+    /// at 0: the same physical motion in RTB's angles, `q_rtb = q_akb - (0, pi, pi)` (SPEC
+    /// section 1). RTB's inertial parameters differ from AKB's (motor inertia most), so the
+    /// numbers differ from `paper-fault`'s.
+    pub fn paper_fault_rtb() -> Self {
+        let mut s = Self::paper_fault();
+        s.name = "paper-fault-rtb".into();
+        s.description = "paper-fault on the Robotics Toolbox Puma560, wrist locked at 0, same physical motion in RTB angles".into();
+        s.robot = RobotSpec { builtin: Some("puma560".into()), dh: None, urdf: None, tip_link: None, lock: vec![(4, 0.0), (5, 0.0), (6, 0.0)] };
+        if let TrajectorySpec::Harmonic { joints, .. } = &mut s.trajectory {
+            joints[1].offset -= PI;
+            joints[2].offset -= PI;
+        }
+        s
+    }
+
+    /// All six joints of the Robotics Toolbox `Puma560`: the arm follows `paper-fault-rtb`'s
+    /// motion and faults, the wrist swings 0.3 rad about q5 = 0.5 (away from the q5 = 0 wrist
+    /// singularity).
+    pub fn puma560_6dof_fault() -> Self {
+        let mut s = Self::paper_fault_rtb();
+        s.name = "puma560-6dof-fault".into();
+        s.description = "Six-joint Robotics Toolbox Puma560: paper-fault's arm motion and faults, wrist joints moving".into();
+        s.robot.lock.clear();
+        if let TrajectorySpec::Harmonic { joints, .. } = &mut s.trajectory {
+            joints.push(HarmonicJoint { cos_amp: 0.3, sin_amp: 0.0, phase: 0.0, offset: -0.3 });
+            joints.push(HarmonicJoint { cos_amp: 0.3, sin_amp: 0.0, phase: FRAC_PI_2, offset: 0.5 });
+            joints.push(HarmonicJoint { cos_amp: 0.0, sin_amp: 0.3, phase: 0.0, offset: 0.0 });
+        }
+        s.initial = InitialState { position_offset: vec![0.1, -0.1, 0.1, 0.05, -0.05, 0.05], velocity: vec![0.0; 6] };
+        s.detection.threshold = vec![2.0; 6];
+        s
     }
 
     /// (61)-(63): friction, disturbance and 70 % loss of effectiveness on every joint.

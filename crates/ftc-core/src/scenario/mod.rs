@@ -26,8 +26,8 @@ pub const N: usize = 3;
 pub const CONTROLLERS: [&str; 3] = ["ctc", "nftsmc", "gfxtsmc"];
 /// Names accepted by `--observer` / `--monitor`.
 pub const OBSERVERS: [&str; 2] = ["fxtsmo", "fxtsosmo"];
-/// Built-in scenario names.
-pub const SCENARIOS: [&str; 3] = ["paper-fault", "paper-lumped", "paper-fault-literal"];
+/// Built-in scenario names: the paper's three, then the same faults on the rigid-body engine.
+pub const SCENARIOS: [&str; 5] = ["paper-fault", "paper-lumped", "paper-fault-literal", "paper-fault-rtb", "puma560-6dof-fault"];
 
 /// Which arm: exactly one of a built-in model, a DH table file or a URDF file (paths
 /// relative to the scenario file), with joints locked to make a reduced model.

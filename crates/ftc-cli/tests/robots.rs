@@ -1,0 +1,84 @@
+//! Any arm through the CLI: 6-joint runs, locked wrists, `ftc dynamics` and `ftc bench` on
+//! engine models.
+
+use std::io::Write;
+use std::path::PathBuf;
+use std::process::{Command, Output, Stdio};
+
+use ftc_core::scenario::Scenario;
+
+fn ftc(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_ftc")).args(args).output().expect("run ftc")
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("ftc-robot-test-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn short(name: &str, d: &std::path::Path) -> PathBuf {
+    let mut s = Scenario::builtin(name).unwrap();
+    s.timing.duration = 0.5;
+    let f = d.join(format!("{name}.toml"));
+    std::fs::write(&f, s.to_toml()).unwrap();
+    f
+}
+
+fn metrics(dir: &std::path::Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(dir.join("metrics.json")).unwrap()).unwrap()
+}
+
+#[test]
+fn six_joint_and_locked_wrist_runs_complete() {
+    let d = tmp("runs");
+    let f = short("puma560-6dof-fault", &d);
+    let o = ftc(&["run", f.to_str().unwrap(), "--out", d.join("six").to_str().unwrap(), "--no-figures"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let m = metrics(&d.join("six"));
+    assert_eq!(m["runs"][0]["completed"], true);
+    assert_eq!(m["runs"][0]["tracking_rms"].as_array().unwrap().len(), 6);
+    let f = short("paper-fault", &d);
+    let o = ftc(&["run", f.to_str().unwrap(), "--robot", "puma560", "--lock", "4=0,5=0,6=0", "--out", d.join("locked").to_str().unwrap(), "--no-figures"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(metrics(&d.join("locked"))["runs"][0]["tracking_rms"].as_array().unwrap().len(), 3);
+    // Without the lock the 3-joint scenario does not fit the 6-joint arm, and says so.
+    let o = ftc(&["run", f.to_str().unwrap(), "--robot", "puma560", "--out", d.join("bad").to_str().unwrap(), "--no-figures"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("must have 6 entries"), "{}", String::from_utf8_lossy(&o.stderr));
+    std::fs::remove_dir_all(&d).ok();
+}
+
+#[test]
+fn dynamics_of_the_engine_model_matches_the_toolbox_reference() {
+    let dir = std::env::var("FTC_REFERENCE_DIR").map(PathBuf::from).unwrap_or_else(|_| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/reference"));
+    let data: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("puma560_rtb.json")).expect("reference file")).unwrap();
+    let s = &data["samples"][0];
+    let mut child = Command::new(env!("CARGO_BIN_EXE_ftc")).args(["dynamics", "--robot", "puma560"]).stdin(Stdio::piped()).stdout(Stdio::piped()).spawn().unwrap();
+    let line = serde_json::json!({"q": s["q"], "qd": s["qd"], "qdd": s["qdd"]}).to_string() + "\n";
+    child.stdin.take().unwrap().write_all(line.as_bytes()).unwrap();
+    let o = child.wait_with_output().unwrap();
+    assert!(o.status.success());
+    let a: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    for (ours, theirs) in [("tau", "tau"), ("G", "G"), ("cqd", "cqd")] {
+        for i in 0..6 {
+            let (x, y) = (a[ours][i].as_f64().unwrap(), s[theirs][i].as_f64().unwrap());
+            assert!((x - y).abs() <= 1e-9 * y.abs().max(1.0), "{ours}[{i}]: {x} vs {y}");
+        }
+    }
+    let o = ftc(&["dynamics", "--robot", "puma560", "--lock", "9=0"]);
+    assert_eq!(o.status.code(), Some(2));
+}
+
+#[test]
+fn bench_reports_every_call_as_json() {
+    let o = ftc(&["bench", "--robot", "puma560-akb", "--json"]);
+    assert!(o.status.success());
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["robot"], "puma560-akb");
+    assert_eq!(v["dof"], 3);
+    for k in ["rnea", "mass_matrix", "forward_dynamics", "sample_gfxtsmc_fxtsosmo"] {
+        assert!(v["ns_per_call"][k].as_f64().unwrap() > 0.0, "{k}");
+    }
+}
