@@ -7,7 +7,6 @@ use ftc_core::control::{Controller, Reference};
 use ftc_core::plant::JointState;
 use ftc_core::robot::RobotModel;
 use ftc_core::scenario::{RunSpec, Scenario};
-use ftc_core::sim::simulate;
 use ftc_core::trajectory::Trajectory;
 use nalgebra::Vector3;
 
@@ -59,7 +58,7 @@ fn full_run(c: &mut Criterion) {
         g.bench_function(id, |b| {
             b.iter(|| {
                 let mut p = s.build(&sp).unwrap();
-                simulate(&p.plant, &p.nominal, &p.trajectory, p.controller.as_mut(), &mut p.observers, &p.timing, &p.limits, p.x0).recording.rows()
+                p.simulate().recording.rows()
             })
         });
     }

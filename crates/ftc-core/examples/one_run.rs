@@ -1,7 +1,6 @@
 //! One paper run, timed: `cargo run --release --example one_run -- fault-gfxtsmc`.
 
 use ftc_core::scenario::{RunSpec, Scenario};
-use ftc_core::sim::simulate;
 
 fn main() {
     let id = std::env::args().nth(1).unwrap_or_else(|| "fault-gfxtsmc".into());
@@ -12,6 +11,6 @@ fn main() {
     let s = Scenario::builtin(&spec.scenario).expect("built-in scenario");
     let mut p = s.build(&spec).expect("valid built-in");
     let t0 = std::time::Instant::now();
-    let r = simulate(&p.plant, &p.nominal, &p.trajectory, p.controller.as_mut(), &mut p.observers, &p.timing, &p.limits, p.x0);
+    let r = p.simulate();
     println!("{id}: {} samples in {:.1} ms", r.recording.rows(), t0.elapsed().as_secs_f64() * 1e3);
 }

@@ -3,7 +3,7 @@
 use ftc_core::metrics;
 use ftc_core::robot::RobotModel;
 use ftc_core::scenario::{RunSpec, Scenario};
-use ftc_core::sim::{simulate, SimResult};
+use ftc_core::sim::SimResult;
 use nalgebra::Vector3;
 
 fn paper_run(id: &str) -> (RunSpec, Scenario) {
@@ -14,7 +14,7 @@ fn paper_run(id: &str) -> (RunSpec, Scenario) {
 
 fn run(spec: &RunSpec, s: &Scenario) -> SimResult<3> {
     let mut p = s.build(spec).unwrap();
-    simulate(&p.plant, &p.nominal, &p.trajectory, p.controller.as_mut(), &mut p.observers, &p.timing, &p.limits, p.x0)
+    p.simulate()
 }
 
 #[test]

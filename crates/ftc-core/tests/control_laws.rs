@@ -6,7 +6,6 @@ use ftc_core::math::{sat, Power};
 use ftc_core::plant::JointState;
 use ftc_core::robot::{Puma560Akb, RobotModel};
 use ftc_core::scenario::{RunSpec, Scenario};
-use ftc_core::sim::simulate;
 use ftc_core::trajectory::Trajectory;
 use nalgebra::Vector3;
 use proptest::prelude::*;
@@ -16,7 +15,7 @@ fn states(controller: &str, observer: Option<&str>) -> Vec<(f64, JointState<3>)>
     let s = Scenario::paper_fault();
     let spec = RunSpec { id: "t".into(), scenario: s.name.clone(), controller: controller.into(), observer: observer.map(Into::into), monitors: vec![] };
     let mut p = s.build(&spec).unwrap();
-    let res = simulate(&p.plant, &p.nominal, &p.trajectory, p.controller.as_mut(), &mut p.observers, &p.timing, &p.limits, p.x0);
+    let res = p.simulate();
     assert!(res.stop.is_none());
     let rec = &res.recording;
     let idx = |n: &str| rec.column_index(n).unwrap();

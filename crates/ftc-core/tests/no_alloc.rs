@@ -5,7 +5,6 @@ use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use ftc_core::scenario::{RunSpec, Scenario};
-use ftc_core::sim::simulate;
 
 struct Counting;
 
@@ -34,7 +33,7 @@ fn allocations_for(id: &str, duration: f64) -> usize {
     s.timing.duration = duration;
     let mut p = s.build(&spec).unwrap();
     let before = ALLOCS.load(Ordering::SeqCst);
-    let r = simulate(&p.plant, &p.nominal, &p.trajectory, p.controller.as_mut(), &mut p.observers, &p.timing, &p.limits, p.x0);
+    let r = p.simulate();
     let n = ALLOCS.load(Ordering::SeqCst) - before;
     assert!(r.stop.is_none());
     n

@@ -8,7 +8,7 @@ use crate::fault::{Friction, Uncertainty};
 use crate::observer::{FaultDetector, FixedTimeSlidingModeObserver, FixedTimeSuperTwistingObserver, Observer};
 use crate::plant::{FaultyPlant, JointState};
 use crate::robot::{Puma560Akb, RobotModel};
-use crate::sim::{simulate_with, LoopExtras, MeasurementNoise, ObserverSlot, Role, SimResult};
+use crate::sim::{simulate, LoopExtras, MeasurementNoise, ObserverSlot, Role, SimResult};
 use crate::trajectory::{AnyTrajectory, HarmonicTrajectory, QuinticTrajectory, SineSumTrajectory, Trajectory};
 
 /// The blocks of one run, ready for [`PreparedRun::simulate`].
@@ -26,7 +26,7 @@ pub struct PreparedRun<R, const N: usize> {
 
 impl<R: RobotModel<N>, const N: usize> PreparedRun<R, N> {
     pub fn simulate(&mut self) -> SimResult<N> {
-        simulate_with(&self.plant, &self.nominal, &self.trajectory, self.controller.as_mut(), &mut self.observers, &self.timing, &self.limits, self.x0, self.extras.clone())
+        simulate(&self.plant, &self.nominal, &self.trajectory, self.controller.as_mut(), &mut self.observers, &self.timing, &self.limits, self.x0, self.extras.clone())
     }
 }
 

@@ -191,21 +191,6 @@ pub fn simulate<R: RobotModel<N>, M: RobotModel<N> + ?Sized, const N: usize>(
     timing: &Timing,
     limits: &Limits,
     x0: JointState<N>,
-) -> SimResult<N> {
-    simulate_with(plant, nominal, trajectory, controller, observers, timing, limits, x0, LoopExtras::default())
-}
-
-/// [`simulate`] with measurement noise and torque limits.
-#[allow(clippy::too_many_arguments)]
-pub fn simulate_with<R: RobotModel<N>, M: RobotModel<N> + ?Sized, const N: usize>(
-    plant: &FaultyPlant<R, N>,
-    nominal: &M,
-    trajectory: &dyn Trajectory<N>,
-    controller: &mut dyn Controller<N>,
-    observers: &mut [ObserverSlot<N>],
-    timing: &Timing,
-    limits: &Limits,
-    x0: JointState<N>,
     extras: LoopExtras<N>,
 ) -> SimResult<N> {
     let mut rng = rand::rngs::ChaCha8Rng::seed_from_u64(extras.noise.as_ref().map_or(0, |n| n.seed));
