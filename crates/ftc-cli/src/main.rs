@@ -64,6 +64,12 @@ enum Command {
         #[arg(long)]
         no_figures: bool,
     },
+    /// The built-in robot models as files: `list`, or `show NAME [--urdf]` (DH table as TOML,
+    /// or URDF) to copy and edit.
+    Robot {
+        #[command(subcommand)]
+        action: RobotAction,
+    },
     /// The built-in scenarios as files: `list`, or `show NAME` to print one to copy and edit.
     Scenario {
         #[command(subcommand)]
@@ -165,6 +171,19 @@ impl RobotArgs {
 }
 
 #[derive(Subcommand)]
+enum RobotAction {
+    /// Built-in robot names and joint counts.
+    List,
+    /// Print an engine model as a DH table (TOML) or, with --urdf, as URDF.
+    Show {
+        #[arg(value_parser = clap::builder::PossibleValuesParser::new(&ROBOTS[1..]))]
+        name: String,
+        #[arg(long)]
+        urdf: bool,
+    },
+}
+
+#[derive(Subcommand)]
 enum ScenarioAction {
     /// Names and descriptions of the built-in scenarios.
     List,
@@ -197,6 +216,7 @@ fn main() -> ExitCode {
         Command::Run { file, scenario, controller, observer, monitor, robot, lock, out, no_figures } => {
             run_one(file.as_deref(), scenario.as_deref(), controller, observer, monitor, robot, lock).and_then(|job| reproduce(vec![job], &out, !no_figures))
         }
+        Command::Robot { action } => robot_cmd(action),
         Command::Scenario { action } => {
             scenario_cmd(action);
             Ok(())
@@ -253,6 +273,30 @@ fn run_one(file: Option<&Path>, builtin: Option<&str>, controller: Option<String
     Ok(runner::Job { spec, scenario, base_dir })
 }
 
+fn robot_cmd(action: RobotAction) -> Result<(), Failure> {
+    match action {
+        RobotAction::List => {
+            println!("{:<20} 3 joints  explicit closed form of Armstrong, Khatib & Burdick (the paper's model)", "puma560-akb");
+            for name in &ROBOTS[1..] {
+                let m = ftc_core::scenario::engine_name(name).and_then(ftc_dynamics::builtin).ok_or_else(|| Failure::io(format!("built-in {name} missing")))?;
+                println!("{name:<20} {} joints  rigid-body engine (`ftc robot show {name}`)", m.dof());
+            }
+            Ok(())
+        }
+        RobotAction::Show { name, urdf } => {
+            let engine = ftc_core::scenario::engine_name(&name).ok_or_else(|| Failure::input(format!("unknown robot {name}")))?;
+            if urdf {
+                let m = ftc_dynamics::builtin(engine).ok_or_else(|| Failure::input(format!("unknown robot {name}")))?;
+                print!("{}", ftc_dynamics::to_urdf(&m));
+            } else {
+                let t = ftc_dynamics::builtin_table(engine).ok_or_else(|| Failure::input(format!("unknown robot {name}")))?;
+                print!("{}", toml::to_string(&t).map_err(Failure::io)?);
+            }
+            Ok(())
+        }
+    }
+}
+
 fn scenario_cmd(action: ScenarioAction) {
     match action {
         ScenarioAction::List => {
@@ -272,11 +316,12 @@ fn reproduce(jobs: Vec<runner::Job>, out: &Path, figures: bool) -> Result<(), Fa
     let metrics_path = output::write_metrics(&runs, out).map_err(Failure::io)?;
     let csv: Vec<_> = {
         use rayon::prelude::*;
-        runs.par_iter().map(|r| output::write_csv(&r.recording, &out.join("runs").join(format!("{}.csv", r.spec.id)))).collect()
+        runs.par_iter().filter(|r| r.scenario.outputs.csv).map(|r| output::write_csv(&r.recording, &out.join("runs").join(format!("{}.csv", r.spec.id)))).collect()
     };
     for c in csv {
         c.map_err(Failure::io)?;
     }
+    let figures = figures && runs.iter().any(|r| r.scenario.outputs.figures);
     if figures {
         report::figures(&runs, &out.join("figures")).map_err(Failure::io)?;
     }

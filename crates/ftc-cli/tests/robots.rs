@@ -82,3 +82,39 @@ fn bench_reports_every_call_as_json() {
         assert!(v["ns_per_call"][k].as_f64().unwrap() > 0.0, "{k}");
     }
 }
+
+#[test]
+fn dh_and_urdf_files_give_the_builtins_dynamics() {
+    let d = tmp("files");
+    let query = b"{\"q\":[0.1,0.2,0.3,0.4,0.5,0.6,0.7],\"qd\":[0.3,-0.2,0.1,0.5,-0.4,0.2,0.1],\"qdd\":[1,0,-1,0.5,0,0.2,-0.3]}\n";
+    let answer = |args: &[&str], q: &[u8]| {
+        let mut c = Command::new(env!("CARGO_BIN_EXE_ftc")).args(args).stdin(Stdio::piped()).stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().unwrap();
+        c.stdin.take().unwrap().write_all(q).unwrap();
+        let o = c.wait_with_output().unwrap();
+        assert!(o.status.success(), "{args:?}: {}", String::from_utf8_lossy(&o.stderr));
+        serde_json::from_slice::<serde_json::Value>(&o.stdout).unwrap()
+    };
+    for (name, n) in [("puma560", 6), ("panda", 7)] {
+        let q = format!("{}\n", {
+            let v: serde_json::Value = serde_json::from_slice(query).unwrap();
+            let cut = |k: &str| v[k].as_array().unwrap()[..n].to_vec();
+            serde_json::json!({"q": cut("q"), "qd": cut("qd"), "qdd": cut("qdd")})
+        });
+        let dh = d.join(format!("{name}.dh.toml"));
+        std::fs::write(&dh, ftc(&["robot", "show", name]).stdout).unwrap();
+        let builtin = answer(&["dynamics", "--robot", name], q.as_bytes());
+        assert_eq!(answer(&["dynamics", "--dh", dh.to_str().unwrap()], q.as_bytes()), builtin, "{name}: DH file differs from the built-in");
+        if name == "panda" {
+            let urdf = d.join("panda.urdf");
+            std::fs::write(&urdf, ftc(&["robot", "show", name, "--urdf"]).stdout).unwrap();
+            let u = answer(&["dynamics", "--urdf", urdf.to_str().unwrap()], q.as_bytes());
+            for k in ["tau", "G", "cqd"] {
+                for i in 0..n {
+                    let (a, b) = (u[k][i].as_f64().unwrap(), builtin[k][i].as_f64().unwrap());
+                    assert!((a - b).abs() <= 1e-9 * b.abs().max(1.0), "URDF {k}[{i}]: {a} vs {b}");
+                }
+            }
+        }
+    }
+    std::fs::remove_dir_all(&d).ok();
+}

@@ -58,6 +58,7 @@ impl Scenario {
             observers: ObserverConfig::default(),
             controllers: ControllerConfig { ctc: CtcParams::default(), nftsmc: NftsmcParams::default(), gfxtsmc: GfxtsmcParams::default() },
             detection: DetectionConfig { threshold: vec![threshold; N], dwell: 0.02 },
+            outputs: Outputs::default(),
         }
     }
 

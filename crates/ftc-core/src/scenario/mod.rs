@@ -134,6 +134,22 @@ pub struct DetectionConfig {
     pub dwell: f64,
 }
 
+/// Which files a run writes besides metrics.json (always written).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Outputs {
+    /// `runs/<id>.csv`, one row per control sample.
+    pub csv: bool,
+    /// SVG and PNG figures.
+    pub figures: bool,
+}
+
+impl Default for Outputs {
+    fn default() -> Self {
+        Self { csv: true, figures: true }
+    }
+}
+
 /// Everything one run needs. Joint numbers in faults, friction and locks are 1-based.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -164,6 +180,8 @@ pub struct Scenario {
     pub observers: ObserverConfig,
     pub controllers: ControllerConfig,
     pub detection: DetectionConfig,
+    #[serde(default)]
+    pub outputs: Outputs,
 }
 
 /// `model` with 1-based `[joint, angle]` locks applied.
