@@ -2,6 +2,7 @@
 //! allocations for a 0.5 s run as for a 5 s run (10x the samples).
 
 use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use ftc_core::scenario::{RunSpec, Scenario};
@@ -10,16 +11,27 @@ struct Counting;
 
 static ALLOCS: AtomicUsize = AtomicUsize::new(0);
 
+thread_local! {
+    // Only the test's own thread counts: the test harness allocates on other threads.
+    static COUNTING: Cell<bool> = const { Cell::new(false) };
+}
+
+fn count() {
+    if COUNTING.with(Cell::get) {
+        ALLOCS.fetch_add(1, Ordering::SeqCst);
+    }
+}
+
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, l: Layout) -> *mut u8 {
-        ALLOCS.fetch_add(1, Ordering::SeqCst);
+        count();
         unsafe { System.alloc(l) }
     }
     unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
         unsafe { System.dealloc(p, l) }
     }
     unsafe fn realloc(&self, p: *mut u8, l: Layout, n: usize) -> *mut u8 {
-        ALLOCS.fetch_add(1, Ordering::SeqCst);
+        count();
         unsafe { System.realloc(p, l, n) }
     }
 }
@@ -41,7 +53,7 @@ fn allocations_for(id: &str, duration: f64) -> usize {
 
 #[test]
 fn the_sample_loop_does_not_allocate() {
-    // One test function: the counter is global, and tests run in parallel threads.
+    COUNTING.with(|c| c.set(true));
     for id in ["fault-gfxtsmc", "lumped-gfxtsmc", "fault-nftsmc", "fault-ctc"] {
         let short = allocations_for(id, 0.5);
         let long = allocations_for(id, 5.0);

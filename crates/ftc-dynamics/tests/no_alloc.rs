@@ -1,9 +1,10 @@
 //! No call on the fixed path (nor on the dynamic path with a `Data`)
 //! allocates: a counting global allocator sees zero allocations across
 //! thousands of calls. This file is its own test binary, so the allocator
-//! counts only this thread's work between the two readings (one test only).
+//! counts only this thread's allocations between the two readings.
 
 use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use ftc_dynamics::{builtin, Data};
@@ -13,16 +14,27 @@ struct Counting;
 
 static ALLOCS: AtomicUsize = AtomicUsize::new(0);
 
+thread_local! {
+    // Only the test's own thread counts: the test harness allocates on other threads.
+    static COUNTING: Cell<bool> = const { Cell::new(false) };
+}
+
+fn count() {
+    if COUNTING.with(Cell::get) {
+        ALLOCS.fetch_add(1, Ordering::SeqCst);
+    }
+}
+
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCS.fetch_add(1, Ordering::SeqCst);
+        count();
         unsafe { System.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
         unsafe { System.dealloc(ptr, layout) }
     }
     unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCS.fetch_add(1, Ordering::SeqCst);
+        count();
         unsafe { System.realloc(ptr, layout, new_size) }
     }
 }
@@ -32,6 +44,7 @@ static GLOBAL: Counting = Counting;
 
 #[test]
 fn no_allocation_per_call() {
+    COUNTING.with(|c| c.set(true));
     let model = builtin("puma560").unwrap();
     let f = model.to_fixed::<6>().unwrap();
     let mut data = Data::new(&model);
