@@ -337,15 +337,17 @@ fn fig02_estimation(runs: &[Run]) -> Option<Figure> {
 
 fn fig03_adaptive_gain(runs: &[Run]) -> Option<Figure> {
     let run = find(runs, "fault-gfxtsmc")?;
-    let gain_col = |i: usize| run.observers.first().map_or(String::new(), |o| format!("{o}.k{i}"));
+    // k multiplies sign(e_o) in xi' for the FxTSOSMO and in v' for the FxTSMO, so the units
+    // differ: each legend entry carries its observer's unit.
+    let unit = |o: &str, i: usize| run.recording.columns().iter().find(|c| c.name == format!("{o}.k{i}")).map_or("-", |c| c.unit);
     let panels = joint_panels(
         &[run],
-        |i| axis_label(run, &format!("k_{i}"), &gain_col(i)),
+        |i| format!("k_{i} [units in legend]"),
         |i| {
             let observers = run.observers.iter().enumerate();
             observers
                 .filter_map(|(k, o)| {
-                    line(run, &format!("{o}.k{i}"), observer_name(o), observer_color(k), 2)
+                    line(run, &format!("{o}.k{i}"), format!("{} [{}]", observer_name(o), unit(o, i)), observer_color(k), 2)
                 })
                 .collect()
         },
