@@ -44,7 +44,12 @@ fn entries(b: &ScenarioBounds) -> [(&'static str, &'static str, &Bound); 5] {
 /// Prints the bounds of a built-in scenario as a table, or as JSON.
 pub fn run(name: &str, json: bool) -> Result<(), String> {
     let scenario = Scenario::builtin(name).ok_or_else(|| format!("unknown scenario '{name}'; valid names: {}", ftc_core::scenario::SCENARIOS.join(", ")))?;
-    let b = ScenarioBounds::of(&scenario).map_err(|e| e.to_string())?;
+    run_scenario(&scenario, json)
+}
+
+/// The same for any scenario (e.g. one read from a file, with the user's gains).
+pub fn run_scenario(scenario: &Scenario, json: bool) -> Result<(), String> {
+    let b = ScenarioBounds::of(scenario).map_err(|e| e.to_string())?;
     if json {
         let file = BoundsFile {
             schema: 1,

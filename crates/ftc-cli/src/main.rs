@@ -108,8 +108,10 @@ enum Command {
     },
     /// Fixed-time settling-time bounds (SPEC section 6) of a scenario's gains, with their conditions.
     Bounds {
-        #[arg(long, value_parser = clap::builder::PossibleValuesParser::new(SCENARIOS))]
-        scenario: String,
+        /// Scenario file (TOML) whose gains to check.
+        file: Option<PathBuf>,
+        #[arg(long, value_parser = clap::builder::PossibleValuesParser::new(SCENARIOS), conflicts_with = "file", required_unless_present = "file")]
+        scenario: Option<String>,
         /// JSON (schema 1) instead of a table.
         #[arg(long)]
         json: bool,
@@ -224,7 +226,11 @@ fn main() -> ExitCode {
         Command::Sweep { file, out, resume, shard, metric } => sweep::run(sweep::Options { file: &file, out: &out, resume, shard, metric }).map_err(Failure::input),
         Command::SweepMerge { file, out, inputs, metric } => sweep::merge(&file, &inputs, &out, metric.as_deref()).map_err(Failure::input),
         Command::ObserverStudy { out } => study::run(&out).map_err(Failure::io),
-        Command::Bounds { scenario, json } => bounds_cmd::run(&scenario, json).map_err(Failure::input),
+        Command::Bounds { file, scenario, json } => match (file, scenario) {
+            (Some(f), _) => scenario_file::load(&f).and_then(|s| bounds_cmd::run_scenario(&s, json)).map_err(Failure::input),
+            (None, Some(name)) => bounds_cmd::run(&name, json).map_err(Failure::input),
+            (None, None) => Err(Failure::input("give a scenario file or --scenario NAME")),
+        },
         Command::Settle { out, cases, seed, epsilon, max_error } => {
             let opt = settle::Options { out, cases, seed, epsilon, max_error, tolerance: 1e-9 };
             settle::check(&opt).map_err(Failure::input).and_then(|()| settle::run(&opt).map_err(Failure::io))

@@ -88,3 +88,25 @@ fn bad_files_get_clear_errors() {
     assert!(!d.join("out").exists(), "no output for a bad file");
     std::fs::remove_dir_all(&d).ok();
 }
+
+#[test]
+fn bounds_of_a_file_use_its_gains_and_refuse_bad_ones() {
+    let d = tmp("bounds");
+    let text = Scenario::paper_fault().to_toml().replacen("k1 = 3.0", "k1 = 6.0", 1);
+    let f = d.join("k1.toml");
+    std::fs::write(&f, &text).unwrap();
+    let o = ftc(&["bounds", f.to_str().unwrap(), "--json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    // T_s = 1/(k1 (alpha - 1)) + 1/(k2 (1 - gam)) with k1 = 6
+    let t_s = v["bounds"]["T_s"]["value"].as_f64().unwrap();
+    assert!((t_s - (1.0 / (6.0 * 0.75) + 1.0 / (3.0 * 0.25))).abs() < 1e-12, "{t_s}");
+    assert_eq!(v["bounds"]["T_max"]["applicable"], false);
+    assert!(v["bounds"]["T_max"]["value"].is_null());
+    let bad = d.join("bad.toml");
+    std::fs::write(&bad, text.replacen("gam = 0.75", "gam = 0.4", 1)).unwrap();
+    let o = ftc(&["bounds", bad.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("controllers.gfxtsmc.gam = 0.4: must lie in (0.5, 1)"), "{}", stderr(&o));
+    std::fs::remove_dir_all(&d).ok();
+}
