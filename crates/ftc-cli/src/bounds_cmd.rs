@@ -49,6 +49,9 @@ pub fn run(name: &str, json: bool) -> Result<(), String> {
 
 /// The same for any scenario (e.g. one read from a file, with the user's gains).
 pub fn run_scenario(scenario: &Scenario, json: bool) -> Result<(), String> {
+    if scenario.robot.builtin.as_deref() != Some("puma560-akb") {
+        return Err(format!("ftc bounds evaluates Omega(0) on the closed-form puma560-akb; scenario '{}' uses another robot (the gain-only bounds T_s and T_o(FxTSMO) are those of paper-fault with the same gains)", scenario.name));
+    }
     let b = ScenarioBounds::of(scenario).map_err(|e| e.to_string())?;
     if json {
         let file = BoundsFile {
