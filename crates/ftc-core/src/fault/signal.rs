@@ -50,16 +50,6 @@ impl TrigSeries {
         }
         Self { offset: self.offset, terms }
     }
-
-    /// Largest |d/dt| over all t: a bound used for the observers' Lipschitz constant L.
-    pub fn max_rate_bound(&self) -> f64 {
-        self.merged().terms.iter().map(|t| t.omega.abs() * t.sin.hypot(t.cos)).sum()
-    }
-
-    /// Largest |value| over all t (a bound; exact for one frequency).
-    pub fn max_abs_bound(&self) -> f64 {
-        self.offset.abs() + self.merged().terms.iter().map(|t| t.sin.hypot(t.cos)).sum::<f64>()
-    }
 }
 
 #[cfg(test)]
@@ -85,7 +75,5 @@ mod tests {
             assert!((s.eval(t) - direct).abs() < 1e-12);
             assert!((m.eval(t) - direct).abs() < 1e-12);
         }
-        // amplitude of 9 sin + 20.5 cos is hypot(9, 20.5) = 22.39
-        assert!((s.max_abs_bound() - (0.75 + 9f64.hypot(20.5) + 1.0)).abs() < 1e-12);
     }
 }

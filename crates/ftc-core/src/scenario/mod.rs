@@ -250,13 +250,6 @@ impl Scenario {
         Some(full.saturating_sub(self.robot.lock.len()))
     }
 
-    /// The engine model of a built-in robot with its locks applied (None for the closed form
-    /// or a file robot).
-    pub fn engine_model(&self) -> Option<Result<ftc_dynamics::Model, ftc_dynamics::ModelError>> {
-        let model = ftc_dynamics::builtin(engine_name(self.robot.builtin.as_deref()?)?)?;
-        Some(lock(&model, &self.robot.lock))
-    }
-
     /// Joint count used by validation: the built-in's, or the file robot's once known.
     pub fn dof(&self) -> usize {
         self.builtin_dof().unwrap_or(self.initial.position_offset.len())

@@ -42,13 +42,6 @@ impl Recording {
         &mut self.data[start..]
     }
 
-    /// Drops the last row (used when a sample turns out to be invalid).
-    pub fn pop_row(&mut self) {
-        let w = self.width();
-        let n = self.data.len().saturating_sub(w);
-        self.data.truncate(n);
-    }
-
     pub fn row(&self, i: usize) -> &[f64] {
         let w = self.width();
         &self.data[i * w..(i + 1) * w]
