@@ -1,23 +1,12 @@
 //! `ftc`: reproduce the paper, run one scenario, inspect the dynamics.
 
-mod bench;
-mod bounds_cmd;
-mod dynamics;
-mod figures;
-mod output;
-mod report;
-mod robots;
-mod runner;
-mod scenario_file;
-mod settle;
-mod study;
-mod sweep;
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
 
 use clap::{Parser, Subcommand};
+use ftc_cli::{bench, bounds_cmd, dynamics, output, report, robots, runner, scenario_file, settle, study, sweep};
 use ftc_core::scenario::{RunSpec, Scenario, CONTROLLERS, OBSERVERS, ROBOTS, SCENARIOS};
 
 #[derive(Parser)]
