@@ -31,21 +31,18 @@ fn control_sample(c: &mut Criterion) {
     let s = Scenario::paper_fault();
     let mut run = s.build(&RunSpec { monitors: vec![], ..spec("fault-gfxtsmc") }).unwrap();
     let x = JointState { q: Vector3::new(0.3, -0.7, 1.1), qd: Vector3::new(0.4, -0.2, 0.9) };
-    run.observers[0].observer.reset(&x.qd);
-    let r: Reference<3> = run.trajectory.at(12.0);
+    run.online.reset_with(&x.qd);
+    // The online block's whole step: reference, model, observer, detector, identification, law.
+    let mut t = 12.0;
     c.bench_function("control_sample/fxtsosmo+gfxtsmc", |b| {
         b.iter(|| {
-            let d = run.nominal.dynamics(&x.q, &x.qd);
-            let obs = &mut run.observers[0].observer;
-            let comp = obs.compensation(&x.qd);
-            let tau = run.controller.torque(black_box(&x), &r, &d, &comp);
-            let a = d.nominal_acceleration(&tau).unwrap();
-            obs.advance(1e-3, &x.qd, &a);
-            tau
+            t += 1e-3;
+            run.online.step(black_box(t), black_box(&x))
         })
     });
+    let r: Reference<3> = run.online.trajectory().at(12.0);
     let mut ctl = ftc_core::control::NonsingularFixedTimeSmc::new(s.controllers.gfxtsmc);
-    let d = run.nominal.dynamics(&x.q, &x.qd);
+    let d = run.online.nominal().dynamics(&x.q, &x.qd);
     c.bench_function("controller/gfxtsmc", |b| b.iter(|| ctl.torque(black_box(&x), &r, &d, &Vector3::zeros())));
 }
 

@@ -8,6 +8,7 @@ pub mod fault;
 pub mod math;
 pub mod metrics;
 pub mod observer;
+pub mod online;
 pub mod plant;
 pub mod robot;
 pub mod scenario;

@@ -5,6 +5,7 @@ use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 
+use crate::observer::IdentifiedKind;
 use crate::scenario::{RunSpec, Scenario};
 use crate::sim::{SimResult, StopReason};
 
@@ -14,6 +15,18 @@ pub struct DetectionMetrics {
     pub time: Vec<Option<f64>>,
     /// Alarms raised before the true fault time (or at all, on a joint without fault).
     pub false_alarms: Vec<u32>,
+}
+
+/// Fault identification per joint, from the recorded `NAME.kind` / `NAME.loss` columns.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct IdentificationMetrics {
+    /// The last kind identified while the joint's alarm was raised (null: never).
+    pub kind: Vec<Option<IdentifiedKind>>,
+    /// Loss fraction c gamma at the end of the run, for joints identified as a loss.
+    pub loss: Vec<Option<f64>>,
+    pub loss_std: Vec<Option<f64>>,
+    /// Time from which the loss estimate stays within 10 % of its final value, s.
+    pub settled: Vec<Option<f64>>,
 }
 
 /// One run's entry of `metrics.json` (schema 1).
@@ -44,6 +57,7 @@ pub struct RunMetrics {
     /// The same per window, [joint][window] (separates a reaching transient from steady state).
     pub torque_chatter_windows: Vec<Vec<Option<f64>>>,
     pub detection: BTreeMap<String, DetectionMetrics>,
+    pub identification: BTreeMap<String, IdentificationMetrics>,
 }
 
 /// Row ranges of each window: [start, end), the last window closed at its end.
@@ -69,6 +83,21 @@ fn max_abs(v: impl Iterator<Item = f64>) -> f64 {
     v.fold(0.0, |m, x| m.max(x.abs()))
 }
 
+/// Final kind and loss of one joint, and since when the loss stays within 10 % of it.
+fn identification(t: &[f64], kind: &[f64], loss: &[f64], loss_std: &[f64]) -> (Option<IdentifiedKind>, Option<f64>, Option<f64>, Option<f64>) {
+    let Some(last) = kind.iter().rposition(|&k| k != 0.0) else { return (None, None, None, None) };
+    if kind[last] != IdentifiedKind::code(Some(IdentifiedKind::Loss)) {
+        return (Some(IdentifiedKind::Additive), None, None, None);
+    }
+    let fin = loss[last];
+    let within = |k: usize| kind[k] == kind[last] && (loss[k] - fin).abs() <= 0.1 * fin.abs();
+    let mut first = last;
+    while first > 0 && within(first - 1) {
+        first -= 1;
+    }
+    (Some(IdentifiedKind::Loss), Some(fin), Some(loss_std[last]), Some(t[first]))
+}
+
 fn col<const N: usize>(result: &SimResult<N>, name: &str) -> Vec<f64> {
     result.recording.column(name).unwrap_or_default()
 }
@@ -90,7 +119,14 @@ pub fn compute<const N: usize>(run: &RunSpec, scenario: &Scenario, result: &SimR
     let omega = joints("omega");
     let mut estimation_rms = BTreeMap::new();
     let mut detection = BTreeMap::new();
+    let mut identified = BTreeMap::new();
     for (name, summary) in &result.detection {
+        let (kind, loss, loss_std) = (joints(&format!("{name}.kind")), joints(&format!("{name}.loss")), joints(&format!("{name}.loss_std")));
+        let per: Vec<_> = (0..N).map(|i| identification(&t, &kind[i], &loss[i], &loss_std[i])).collect();
+        identified.insert(
+            name.to_string(),
+            IdentificationMetrics { kind: per.iter().map(|p| p.0).collect(), loss: per.iter().map(|p| p.1).collect(), loss_std: per.iter().map(|p| p.2).collect(), settled: per.iter().map(|p| p.3).collect() },
+        );
         let est = joints(&format!("{name}.omega_hat"));
         let err: Vec<Vec<Option<f64>>> = (0..N)
             .map(|i| {
@@ -127,6 +163,7 @@ pub fn compute<const N: usize>(run: &RunSpec, scenario: &Scenario, result: &SimR
         torque_chatter,
         torque_chatter_windows,
         detection,
+        identification: identified,
     }
 }
 
@@ -143,6 +180,17 @@ mod tests {
         assert_eq!(w[3], None);
         let w = window_rows(&t, &[[0.0, 10.0], [20.0, 40.0]]);
         assert_eq!(w[1], Some((20, 41)));
+    }
+
+    #[test]
+    fn identification_takes_the_last_kind_and_the_settling_of_the_loss() {
+        let t = [0.0, 1.0, 2.0, 3.0, 4.0, 5.0];
+        let kind = [0.0, 1.0, 2.0, 2.0, 2.0, 0.0];
+        let loss = [0.0, 0.0, 0.2, 0.48, 0.5, 0.0];
+        let std = [0.0, 0.0, 0.1, 0.02, 0.01, 0.0];
+        assert_eq!(identification(&t, &kind, &loss, &std), (Some(IdentifiedKind::Loss), Some(0.5), Some(0.01), Some(3.0)));
+        assert_eq!(identification(&t, &[0.0, 1.0, 1.0, 0.0, 0.0, 0.0], &loss, &std), (Some(IdentifiedKind::Additive), None, None, None));
+        assert_eq!(identification(&t, &[0.0; 6], &loss, &std), (None, None, None, None));
     }
 
     #[test]

@@ -31,7 +31,7 @@ fn states(controller: &str, observer: Option<&str>) -> Vec<(f64, JointState<3>)>
 
 /// q_d(t) of the scenario, as the closed loop builds it.
 fn paper_trajectory(s: &Scenario) -> ftc_core::trajectory::AnyTrajectory<3> {
-    s.build(&RunSpec::paper_runs()[0]).unwrap().trajectory
+    s.build(&RunSpec::paper_runs()[0]).unwrap().online.trajectory().clone()
 }
 
 /// Error acceleration the torque actually produces on the exact, fault-free model.

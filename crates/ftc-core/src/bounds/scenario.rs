@@ -41,7 +41,7 @@ fn omega_at_start(s: &Scenario) -> Result<SVector<f64, N>, ScenarioError> {
     let p = s.build(&run)?;
     let tau = SVector::<f64, N>::zeros();
     let a = p.plant.acceleration(0.0, &p.x0, &tau);
-    let nominal = crate::robot::RobotModel::dynamics(&p.nominal, &p.x0.q, &p.x0.qd).nominal_acceleration(&tau);
+    let nominal = crate::robot::RobotModel::dynamics(p.online.nominal(), &p.x0.q, &p.x0.qd).nominal_acceleration(&tau);
     Ok(nominal.map_or(SVector::repeat(f64::NAN), |n| a - n))
 }
 

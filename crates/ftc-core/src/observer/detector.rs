@@ -10,45 +10,37 @@ pub struct DetectionSummary<const N: usize> {
     pub false_alarms: [u32; N],
 }
 
-/// Online threshold-and-dwell detector. It allocates nothing per sample.
+/// Online threshold-and-dwell detector. It allocates nothing per sample and knows nothing of
+/// the true faults: scoring its alarms against them is [`DetectionScore`]'s job.
 #[derive(Clone, Debug)]
 pub struct FaultDetector<const N: usize> {
     threshold: SVector<f64, N>,
     dwell: f64,
-    /// True fault time per joint (None: the joint never faults, every alarm is false).
-    fault_time: [Option<f64>; N],
     above_since: [Option<f64>; N],
     alarm: [bool; N],
-    summary: DetectionSummary<N>,
+    raised: [bool; N],
 }
 
 impl<const N: usize> FaultDetector<N> {
-    pub fn new(threshold: SVector<f64, N>, dwell: f64, fault_time: [Option<f64>; N]) -> Self {
-        Self {
-            threshold,
-            dwell,
-            fault_time,
-            above_since: [None; N],
-            alarm: [false; N],
-            summary: DetectionSummary { detection_time: [None; N], false_alarms: [0; N] },
-        }
+    pub fn new(threshold: SVector<f64, N>, dwell: f64) -> Self {
+        Self { threshold, dwell, above_since: [None; N], alarm: [false; N], raised: [false; N] }
+    }
+
+    pub fn reset(&mut self) {
+        self.above_since = [None; N];
+        self.alarm = [false; N];
+        self.raised = [false; N];
     }
 
     /// Feeds the estimate at sample time t; returns the alarm flags after this sample.
     pub fn update(&mut self, t: f64, estimate: &SVector<f64, N>) -> [bool; N] {
         for i in 0..N {
+            self.raised[i] = false;
             if estimate[i].abs() > self.threshold[i] {
                 let since = *self.above_since[i].get_or_insert(t);
                 if !self.alarm[i] && t - since >= self.dwell - 1e-12 {
                     self.alarm[i] = true;
-                    match self.fault_time[i] {
-                        Some(tf) if t >= tf => {
-                            if self.summary.detection_time[i].is_none() {
-                                self.summary.detection_time[i] = Some(t);
-                            }
-                        }
-                        _ => self.summary.false_alarms[i] += 1,
-                    }
+                    self.raised[i] = true;
                 }
             } else {
                 self.above_since[i] = None;
@@ -56,6 +48,44 @@ impl<const N: usize> FaultDetector<N> {
             }
         }
         self.alarm
+    }
+
+    pub fn alarm(&self) -> &[bool; N] {
+        &self.alarm
+    }
+
+    /// Joints whose alarm rose in the last update.
+    pub fn raised(&self) -> &[bool; N] {
+        &self.raised
+    }
+}
+
+/// Scores a detector's raised alarms against the true fault times (a simulation knows them,
+/// an online controller does not).
+#[derive(Clone, Debug)]
+pub struct DetectionScore<const N: usize> {
+    /// True fault time per joint (None: the joint never faults, every alarm is false).
+    fault_time: [Option<f64>; N],
+    summary: DetectionSummary<N>,
+}
+
+impl<const N: usize> DetectionScore<N> {
+    pub fn new(fault_time: [Option<f64>; N]) -> Self {
+        Self { fault_time, summary: DetectionSummary { detection_time: [None; N], false_alarms: [0; N] } }
+    }
+
+    /// The alarms raised at sample time t.
+    pub fn record(&mut self, t: f64, raised: &[bool; N]) {
+        for i in (0..N).filter(|&i| raised[i]) {
+            match self.fault_time[i] {
+                Some(tf) if t >= tf => {
+                    if self.summary.detection_time[i].is_none() {
+                        self.summary.detection_time[i] = Some(t);
+                    }
+                }
+                _ => self.summary.false_alarms[i] += 1,
+            }
+        }
     }
 
     pub fn summary(&self) -> &DetectionSummary<N> {
@@ -70,12 +100,14 @@ mod tests {
 
     #[test]
     fn dwell_filters_short_spikes_and_counts_false_alarms() {
-        let mut d = FaultDetector::<1>::new(Vector1::new(2.0), 0.02, [Some(10.0)]);
+        let mut d = FaultDetector::<1>::new(Vector1::new(2.0), 0.02);
+        let mut score = DetectionScore::<1>::new([Some(10.0)]);
         let h = 1e-3;
         let mut t = 0.0;
         let mut step = |d: &mut FaultDetector<1>, v: f64, n: usize| {
             for _ in 0..n {
                 d.update(t, &Vector1::new(v));
+                score.record(t, d.raised());
                 t += h;
             }
         };
@@ -84,7 +116,7 @@ mod tests {
         step(&mut d, -3.0, 50); // 50 ms excursion before the fault: a false alarm
         step(&mut d, 0.0, 9840);
         step(&mut d, 5.0, 100); // the fault, from t = 10.0
-        let s = d.summary();
+        let s = score.summary();
         assert_eq!(s.false_alarms[0], 1);
         let td = s.detection_time[0].unwrap();
         assert!((td - 10.02).abs() < 1.5e-3, "detected at {td}");

@@ -4,13 +4,15 @@ pub mod adaptive_gain;
 pub mod detector;
 pub mod fxtsmo;
 pub mod fxtsosmo;
+pub mod identification;
 
 use nalgebra::SVector;
 
 pub use adaptive_gain::{AdaptiveGain, AdaptiveGainParams};
-pub use detector::{DetectionSummary, FaultDetector};
+pub use detector::{DetectionScore, DetectionSummary, FaultDetector};
 pub use fxtsmo::{FixedTimeSlidingModeObserver, FxtsmoParams};
 pub use fxtsosmo::{Compensation, FixedTimeSuperTwistingObserver, FxtsosmoParams};
+pub use identification::{FaultIdentifier, IdentifiedKind, JointIdentification};
 
 /// An observer block. Inputs: measured q' and the nominal acceleration `M^-1 tau + f`
 /// (both held over a sample); output: the estimate of Omega and the compensation a

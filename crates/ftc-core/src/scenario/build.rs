@@ -5,28 +5,29 @@ use nalgebra::SVector;
 use super::*;
 use crate::control::{ComputedTorque, Controller, NonsingularFastTerminalSmc, NonsingularFixedTimeSmc};
 use crate::fault::{Friction, Uncertainty};
-use crate::observer::{FaultDetector, FixedTimeSlidingModeObserver, FixedTimeSuperTwistingObserver, Observer};
+use crate::observer::{FaultDetector, FaultIdentifier, FixedTimeSlidingModeObserver, FixedTimeSuperTwistingObserver, Observer};
+use crate::online::{FaultTolerantController, ObserverSlot, OnlineParts, Role};
 use crate::plant::{FaultyPlant, JointState};
 use crate::robot::{Puma560Akb, RobotModel};
-use crate::sim::{simulate, LoopExtras, MeasurementNoise, ObserverSlot, Role, SimResult};
+use crate::sim::{simulate, MeasurementNoise, SimResult};
 use crate::trajectory::{AnyTrajectory, HarmonicTrajectory, QuinticTrajectory, SineSumTrajectory, Trajectory};
 
-/// The blocks of one run, ready for [`PreparedRun::simulate`].
+/// The blocks of one run, ready for [`PreparedRun::simulate`]: the plant and the online block
+/// that drives it.
 pub struct PreparedRun<R, const N: usize> {
     pub plant: FaultyPlant<R, N>,
-    pub nominal: R,
-    pub trajectory: AnyTrajectory<N>,
-    pub controller: Box<dyn Controller<N>>,
-    pub observers: Vec<ObserverSlot<N>>,
+    pub online: FaultTolerantController<R, N>,
     pub x0: JointState<N>,
     pub timing: Timing,
     pub limits: Limits,
-    pub extras: LoopExtras<N>,
+    pub noise: Option<MeasurementNoise<N>>,
+    /// True onset per joint, to score the detector.
+    pub fault_times: [Option<f64>; N],
 }
 
 impl<R: RobotModel<N>, const N: usize> PreparedRun<R, N> {
     pub fn simulate(&mut self) -> SimResult<N> {
-        simulate(&self.plant, &self.nominal, &self.trajectory, self.controller.as_mut(), &mut self.observers, &self.timing, &self.limits, self.x0, self.extras.clone())
+        simulate(&self.plant, &mut self.online, &self.timing, &self.limits, self.x0, self.noise.as_ref(), self.fault_times)
     }
 }
 
@@ -64,9 +65,10 @@ impl Scenario {
         }
     }
 
-    /// Validates the scenario and the combination, then builds every block of the run on
-    /// `robot` (used both as the plant's true model and as the controllers' nominal model).
-    pub fn build_with<R: RobotModel<M> + Clone, const M: usize>(&self, run: &RunSpec, robot: R) -> Result<PreparedRun<R, M>, ScenarioError> {
+    /// The online block of a run: reference, observers, detector, identification, controller
+    /// and torque limits from the scenario's robot, [run], gains, timing and trajectory (no
+    /// plant, no faults). `nominal` is the controllers' model.
+    pub fn online_controller<R: RobotModel<M>, const M: usize>(&self, run: &RunSpec, nominal: R) -> Result<FaultTolerantController<R, M>, ScenarioError> {
         self.validate()?;
         if self.dof() != M {
             return Err(ScenarioError::Combination(format!("scenario '{}' describes {} joints but the model has {M}", self.name, self.dof())));
@@ -84,32 +86,45 @@ impl Scenario {
             )));
         }
         let names: Vec<(&str, Role)> = run.observer.iter().map(|o| (o.as_str(), Role::Driver)).chain(run.monitors.iter().map(|m| (m.as_str(), Role::Monitor))).collect();
-        let fault_times = self.fault_times();
-        let fault_times: [Option<f64>; M] = std::array::from_fn(|i| fault_times[i]);
+        let h = self.timing.sample_period;
         let mut observers = Vec::new();
         for (i, (name, role)) in names.iter().enumerate() {
             if names[..i].iter().any(|(n, _)| n == name) {
                 return Err(ScenarioError::Combination(format!("observer '{name}' is attached twice; each observer may appear once")));
             }
-            let detector = FaultDetector::new(vector(&self.detection.threshold), self.detection.dwell, fault_times);
-            observers.push(ObserverSlot { observer: self.observer(name)?, detector, role: *role });
+            let detector = FaultDetector::new(vector(&self.detection.threshold), self.detection.dwell);
+            let identifier = FaultIdentifier::new(self.detection.identification_window, h, run.observer.is_some());
+            observers.push(ObserverSlot::new(self.observer(name)?, detector, identifier, *role));
         }
+        Ok(FaultTolerantController::new(OnlineParts {
+            nominal,
+            trajectory: self.trajectory::<M>(),
+            controller,
+            observers,
+            torque_limit: self.torque_limit.as_ref().map(|l| vector(l)),
+            limits: self.limits,
+            sample_period: h,
+            safe_output: self.online.bad_measurement,
+        }))
+    }
 
+    /// Validates the scenario and the combination, then builds every block of the run on
+    /// `robot` (used both as the plant's true model and as the controllers' nominal model).
+    pub fn build_with<R: RobotModel<M> + Clone, const M: usize>(&self, run: &RunSpec, robot: R) -> Result<PreparedRun<R, M>, ScenarioError> {
+        let online = self.online_controller(run, robot.clone())?;
+        let fault_times = self.fault_times();
+        let fault_times: [Option<f64>; M] = std::array::from_fn(|i| fault_times[i]);
         let mut faults = self.faults.clone();
         for f in &mut faults {
             f.joint -= 1;
         }
         let friction = self.friction.as_ref().map(|fr| Friction { joints: std::array::from_fn(|i| FrictionTerm { position_joint: fr[i].position_joint - 1, ..fr[i] }) });
         let disturbance = self.disturbance.as_ref().map(|d| std::array::from_fn(|i| d[i].clone()));
-        let plant = FaultyPlant::new(robot.clone(), Uncertainty { faults, friction, disturbance });
-        let trajectory = self.trajectory::<M>();
-        let r0 = trajectory.at(0.0);
+        let plant = FaultyPlant::new(robot, Uncertainty { faults, friction, disturbance });
+        let r0 = self.trajectory::<M>().at(0.0);
         let x0 = JointState { q: r0.q + vector::<M>(&self.initial.position_offset), qd: vector(&self.initial.velocity) };
-        let extras = LoopExtras {
-            noise: self.noise.as_ref().map(|n| MeasurementNoise::new(n.seed, vector(&n.position_std), vector(&n.velocity_std))),
-            torque_limit: self.torque_limit.as_ref().map(|l| vector(l)),
-        };
-        Ok(PreparedRun { plant, nominal: robot, trajectory, controller, observers, x0, timing: self.timing, limits: self.limits, extras })
+        let noise = self.noise.as_ref().map(|n| MeasurementNoise::new(n.seed, vector(&n.position_std), vector(&n.velocity_std)));
+        Ok(PreparedRun { plant, online, x0, timing: self.timing, limits: self.limits, noise, fault_times })
     }
 }
 

@@ -57,7 +57,8 @@ impl Scenario {
             noise: None,
             observers: ObserverConfig::default(),
             controllers: ControllerConfig { ctc: CtcParams::default(), nftsmc: NftsmcParams::default(), gfxtsmc: GfxtsmcParams::default() },
-            detection: DetectionConfig { threshold: vec![threshold; N], dwell: 0.02 },
+            detection: DetectionConfig { threshold: vec![threshold; N], dwell: 0.02, identification_window: default_identification_window() },
+            online: OnlineConfig::default(),
             outputs: Outputs::default(),
         }
     }

@@ -12,6 +12,7 @@ use serde::{Deserialize, Serialize};
 use crate::control::{CtcParams, GfxtsmcParams, NftsmcParams};
 use crate::fault::{Fault, FrictionTerm, TrigSeries};
 use crate::observer::{FxtsmoParams, FxtsosmoParams};
+use crate::online::SafeOutput;
 use crate::sim::{Limits, Timing};
 use crate::trajectory::{HarmonicJoint, SineSumJoint};
 
@@ -132,6 +133,23 @@ pub struct DetectionConfig {
     pub threshold: Vec<f64>,
     /// s.
     pub dwell: f64,
+    /// Time constant of the fault identification's exponential window, s (beyond the paper).
+    #[serde(default = "default_identification_window")]
+    pub identification_window: f64,
+}
+
+fn default_identification_window() -> f64 {
+    1.0
+}
+
+/// How the online block behaves outside the ideal loop.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OnlineConfig {
+    /// Torque output when a step cannot be trusted (non-finite or out-of-range measurement,
+    /// non-finite law output): `hold` the last good torque or `zero` it.
+    #[serde(default)]
+    pub bad_measurement: SafeOutput,
 }
 
 /// Which files a run writes besides metrics.json (always written).
@@ -180,6 +198,8 @@ pub struct Scenario {
     pub observers: ObserverConfig,
     pub controllers: ControllerConfig,
     pub detection: DetectionConfig,
+    #[serde(default)]
+    pub online: OnlineConfig,
     #[serde(default)]
     pub outputs: Outputs,
 }

@@ -120,6 +120,7 @@ impl Scenario {
             }
         }
         c.non_negative("detection.dwell", self.detection.dwell);
+        c.positive("detection.identification_window", self.detection.identification_window);
         c.check(!self.windows.is_empty(), "windows", "[]", "must list at least one [start, end] window");
         for (i, w) in self.windows.iter().enumerate() {
             c.check(w[0].is_finite() && w[1].is_finite() && w[0] < w[1], format!("windows[{i}]"), format!("[{}, {}]", w[0], w[1]), "must be [start, end] with start < end");

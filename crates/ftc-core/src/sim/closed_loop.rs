@@ -6,11 +6,10 @@ use rand_distr::{Distribution, StandardNormal};
 use serde::{Deserialize, Serialize};
 
 use super::recording::{ColumnSpec, Recording};
-use crate::control::Controller;
-use crate::observer::{DetectionSummary, FaultDetector, Observer};
+use crate::observer::{DetectionScore, DetectionSummary, IdentifiedKind};
+use crate::online::{FaultTolerantController, ObserverSlot, Status, StepError};
 use crate::plant::{FaultyPlant, JointState};
 use crate::robot::RobotModel;
-use crate::trajectory::Trajectory;
 
 /// Rates and duration of a run.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -79,28 +78,6 @@ impl<const N: usize> MeasurementNoise<N> {
     }
 }
 
-/// What sits between the blocks and the plant besides the ideal wiring of Fig. 1.
-#[derive(Clone, Debug, Default)]
-pub struct LoopExtras<const N: usize> {
-    pub noise: Option<MeasurementNoise<N>>,
-    /// |tau_i| is clipped to this before it reaches the plant and the observers, N m.
-    pub torque_limit: Option<SVector<f64, N>>,
-}
-
-/// Whether an observer's compensation drives the controller or it only watches.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Role {
-    Driver,
-    Monitor,
-}
-
-pub struct ObserverSlot<const N: usize> {
-    pub observer: Box<dyn Observer<N>>,
-    pub detector: FaultDetector<N>,
-    pub role: Role,
-}
-
 /// Why a run ended before its duration.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct StopReason {
@@ -128,6 +105,9 @@ struct Layout {
 const JOINT_GROUPS: [(&str, &str); 6] =
     [("q", "rad"), ("q_d", "rad"), ("e", "rad"), ("qd", "rad/s"), ("tau", "N m"), ("omega", "rad/s^2")];
 
+/// Per observer: omega_hat, k, alarm, then the identification (kind code, loss, its std).
+const OBSERVER_GROUPS: usize = 6;
+
 fn columns<const N: usize>(observers: &[ObserverSlot<N>]) -> (Vec<ColumnSpec>, Layout) {
     let mut cols = vec![ColumnSpec { name: "t".into(), unit: "s" }];
     let joint = |cols: &mut Vec<ColumnSpec>, prefix: &str, unit: &'static str| {
@@ -140,10 +120,13 @@ fn columns<const N: usize>(observers: &[ObserverSlot<N>]) -> (Vec<ColumnSpec>, L
     }
     let obs_base = cols.len();
     for slot in observers {
-        let n = slot.observer.name();
+        let n = slot.name();
         joint(&mut cols, &format!("{n}.omega_hat"), "rad/s^2");
         joint(&mut cols, &format!("{n}.k"), slot_gain_unit(n));
         joint(&mut cols, &format!("{n}.alarm"), "1");
+        joint(&mut cols, &format!("{n}.kind"), "code");
+        joint(&mut cols, &format!("{n}.loss"), "1");
+        joint(&mut cols, &format!("{n}.loss_std"), "1");
     }
     let cart_base = cols.len();
     for c in ["x", "y", "z", "x_d", "y_d", "z_d"] {
@@ -175,34 +158,50 @@ fn check_state<const N: usize>(t: f64, x: &JointState<N>, lim: &Limits) -> Optio
     None
 }
 
+/// Why the online block refused a step, as a stop of the run.
+fn stop_reason<M: RobotModel<N>, const N: usize>(t: f64, h: f64, online: &FaultTolerantController<M, N>, e: &StepError<N>) -> StopReason {
+    let (signal, message) = match e.status {
+        Status::NonFiniteTorque => {
+            let signal = format!("tau{}", e.index + 1);
+            let message = format!("controller {} produced {signal} = {} at t = {t:.4} s", online.controller_name(), e.value);
+            (signal, message)
+        }
+        Status::SingularMassMatrix => ("M".into(), format!("nominal mass matrix is not positive definite at t = {t:.4} s")),
+        Status::ObserverDiverged => {
+            let name = online.observers()[e.index].name();
+            (name.into(), format!("observer {name} state turned non-finite over [{t:.4}, {:.4}] s", t + h))
+        }
+        Status::NonFiniteMeasurement | Status::MeasurementOutOfRange | Status::Ok => {
+            let signal = format!("measured joint {}", e.index + 1);
+            (signal, format!("the controller refused the measurement at t = {t:.4} s: {e}"))
+        }
+    };
+    StopReason { time: t, signal, value: e.value, message }
+}
+
 /// Runs the closed loop from x0 and records every control sample.
 ///
-/// Order within sample t_k: measure; controller from the driver's current compensation;
-/// observers advance over [t_k, t_k + h] with q'(t_k), tau_k held; plant RK4 over the same
-/// interval with tau_k held. Stops at the first non-finite or out-of-bound signal, keeping
-/// every sample before it.
-#[allow(clippy::too_many_arguments)]
-pub fn simulate<R: RobotModel<N>, M: RobotModel<N> + ?Sized, const N: usize>(
+/// Each sample t_k: the online block measures, computes tau_k and its diagnosis, and advances
+/// its observers over [t_k, t_k + h]; the plant integrates RK4 over the same interval with
+/// tau_k held. Stops at the first non-finite or out-of-bound signal, keeping every sample
+/// before it. `fault_times` (true onsets per joint) only score the detector's alarms.
+pub fn simulate<R: RobotModel<N>, M: RobotModel<N>, const N: usize>(
     plant: &FaultyPlant<R, N>,
-    nominal: &M,
-    trajectory: &dyn Trajectory<N>,
-    controller: &mut dyn Controller<N>,
-    observers: &mut [ObserverSlot<N>],
+    online: &mut FaultTolerantController<M, N>,
     timing: &Timing,
     limits: &Limits,
     x0: JointState<N>,
-    extras: LoopExtras<N>,
+    noise: Option<&MeasurementNoise<N>>,
+    fault_times: [Option<f64>; N],
 ) -> SimResult<N> {
-    let mut rng = rand::rngs::ChaCha8Rng::seed_from_u64(extras.noise.as_ref().map_or(0, |n| n.seed));
-    let (cols, lay) = columns(observers);
+    let mut rng = rand::rngs::ChaCha8Rng::seed_from_u64(noise.map_or(0, |n| n.seed));
+    let (cols, lay) = columns(online.observers());
     let intervals = timing.intervals();
     let mut rec = Recording::with_capacity(cols, intervals + 1);
     let h = timing.sample_period;
     let dt = h / timing.plant_substeps as f64;
-    let driver = observers.iter().position(|s| s.role == Role::Driver);
-    for s in observers.iter_mut() {
-        s.observer.reset(&x0.qd);
-    }
+    let mut scores: Vec<DetectionScore<N>> = online.observers().iter().map(|_| DetectionScore::new(fault_times)).collect();
+    online.reset_with(&x0.qd);
     let mut x = x0;
     let mut stop = None;
 
@@ -212,29 +211,21 @@ pub fn simulate<R: RobotModel<N>, M: RobotModel<N> + ?Sized, const N: usize>(
             stop = Some(s);
             break;
         }
-        let r = trajectory.at(t);
-        let meas = match &extras.noise {
+        let meas = match noise {
             Some(n) => n.measure(&mut rng, &x),
             None => x,
         };
-        let d = nominal.dynamics(&meas.q, &meas.qd);
-        let comp = match driver {
-            Some(j) => observers[j].observer.compensation(&meas.qd),
-            None => SVector::zeros(),
+        let step = online.step(t, &meas);
+        let diverged = match &step {
+            Ok(_) => false,
+            Err(e) if e.status == Status::ObserverDiverged => true,
+            Err(e) => {
+                stop = Some(stop_reason(t, h, online, e));
+                break;
+            }
         };
-        let mut tau = controller.torque(&meas, &r, &d, &comp);
-        if let Some(i) = tau.iter().position(|v| !v.is_finite()) {
-            let signal = format!("tau{}", i + 1);
-            stop = Some(StopReason { time: t, message: format!("controller {} produced {signal} = {} at t = {t:.4} s", controller.name(), tau[i]), signal, value: tau[i] });
-            break;
-        }
-        if let Some(lim) = &extras.torque_limit {
-            tau = tau.zip_map(lim, |v, l| v.clamp(-l, l));
-        }
-        let Some(a_nom) = d.nominal_acceleration(&tau) else {
-            stop = Some(StopReason { time: t, message: format!("nominal mass matrix is not positive definite at t = {t:.4} s"), signal: "M".into(), value: f64::NAN });
-            break;
-        };
+        let out = *online.output();
+        let (tau, r) = (out.tau, out.reference);
         // The plant's first RK4 stage is q''(t_k): the true Omega comes from it for free.
         let (x_next, qdd) = if k < intervals {
             plant.integrate_sample(t, &x, &tau, dt, timing.plant_substeps)
@@ -242,9 +233,9 @@ pub fn simulate<R: RobotModel<N>, M: RobotModel<N> + ?Sized, const N: usize>(
             (x, plant.acceleration(t, &x, &tau))
         };
         // Omega is defined on the true state; with noise the observers' a_nom is not that.
-        let omega = match extras.noise {
-            None => qdd - a_nom,
-            Some(_) => qdd - nominal.dynamics(&x.q, &x.qd).nominal_acceleration(&tau).unwrap_or(a_nom),
+        let omega = match noise {
+            None => qdd - out.nominal_acceleration,
+            Some(_) => qdd - online.nominal().dynamics(&x.q, &x.qd).nominal_acceleration(&tau).unwrap_or(out.nominal_acceleration),
         };
 
         let row = rec.push_row();
@@ -255,15 +246,16 @@ pub fn simulate<R: RobotModel<N>, M: RobotModel<N> + ?Sized, const N: usize>(
                 row[1 + g * N + i] = *v;
             }
         }
-        for (j, slot) in observers.iter_mut().enumerate() {
-            let est = slot.observer.estimate();
-            let gain = slot.observer.gain();
-            let alarm = slot.detector.update(t, &est);
-            let base = lay.obs_base + j * 3 * N;
+        for (j, slot) in online.observers().iter().enumerate() {
+            let d = slot.diagnosis();
+            scores[j].record(t, &d.raised);
+            let base = lay.obs_base + j * OBSERVER_GROUPS * N;
             for i in 0..N {
-                row[base + i] = est[i];
-                row[base + N + i] = gain[i];
-                row[base + 2 * N + i] = if alarm[i] { 1.0 } else { 0.0 };
+                let id = &d.identification[i];
+                let vals = [d.estimate[i], d.gain[i], if d.alarm[i] { 1.0 } else { 0.0 }, IdentifiedKind::code(id.kind), id.loss, id.loss_std];
+                for (g, v) in vals.iter().enumerate() {
+                    row[base + g * N + i] = *v;
+                }
             }
         }
         let p = plant.robot.tool_position(&x.q);
@@ -274,19 +266,14 @@ pub fn simulate<R: RobotModel<N>, M: RobotModel<N> + ?Sized, const N: usize>(
         if k == intervals {
             break;
         }
-        for slot in observers.iter_mut() {
-            slot.observer.advance(h, &meas.qd, &a_nom);
-            if !slot.observer.is_finite() {
-                let name = slot.observer.name();
-                stop = Some(StopReason { time: t, message: format!("observer {name} state turned non-finite over [{t:.4}, {:.4}] s", t + h), signal: name.into(), value: f64::NAN });
-                break;
+        if diverged {
+            if let Err(e) = &step {
+                stop = Some(stop_reason(t, h, online, e));
             }
-        }
-        if stop.is_some() {
             break;
         }
         x = x_next;
     }
-    let detection = observers.iter().map(|s| (s.observer.name(), s.detector.summary().clone())).collect();
+    let detection = online.observers().iter().zip(&scores).map(|(s, sc)| (s.name(), sc.summary().clone())).collect();
     SimResult { recording: rec, stop, detection }
 }

@@ -3,5 +3,5 @@
 pub mod closed_loop;
 pub mod recording;
 
-pub use closed_loop::{simulate, Limits, LoopExtras, MeasurementNoise, ObserverSlot, Role, SimResult, StopReason, Timing};
+pub use closed_loop::{simulate, Limits, MeasurementNoise, SimResult, StopReason, Timing};
 pub use recording::{ColumnSpec, Recording};

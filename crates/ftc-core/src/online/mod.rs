@@ -1,0 +1,273 @@
+//! The online fault-tolerant block: reference, driving observer, monitors, detector,
+//! identification, controller and torque limits behind one `step(t, q, q')` per control period.
+//!
+//! This is what a robot's control thread, a co-simulation or ftc's own closed loop calls; the
+//! simulator is only one of its users (`sim::simulate` drives the plant with it). It holds no
+//! plant and no faults. A step does, in the order of SPEC section 3: check the measurement;
+//! reference at t; nominal M and C q' + G at the measurement; the controller's torque from the
+//! driving observer's current compensation; clip to the torque limits; the diagnosis at t
+//! (estimates, gains, alarms, identification); then every observer advances over [t, t + h]
+//! with the measured q' and this torque held, ready for the next step at t + h.
+//! Fixed N, no allocation, no lock, no print, no panic; never a non-finite torque.
+
+mod status;
+
+use nalgebra::SVector;
+use serde::{Deserialize, Serialize};
+
+pub use status::{SafeOutput, Status, StepError};
+
+use crate::control::{Controller, Reference};
+use crate::observer::{FaultDetector, FaultIdentifier, JointIdentification, Observer};
+use crate::plant::JointState;
+use crate::robot::RobotModel;
+use crate::sim::Limits;
+use crate::trajectory::{AnyTrajectory, Trajectory};
+
+/// Whether an observer's compensation drives the controller or it only watches.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Role {
+    Driver,
+    Monitor,
+}
+
+/// What one observer says after a step, at the step's sample time.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ObserverDiagnosis<const N: usize> {
+    /// Omega_hat, rad/s^2.
+    pub estimate: SVector<f64, N>,
+    /// The adaptive gain k(t) of (26).
+    pub gain: SVector<f64, N>,
+    pub alarm: [bool; N],
+    /// Joints whose alarm rose at this step.
+    pub raised: [bool; N],
+    pub identification: [JointIdentification; N],
+}
+
+impl<const N: usize> Default for ObserverDiagnosis<N> {
+    fn default() -> Self {
+        Self { estimate: SVector::zeros(), gain: SVector::zeros(), alarm: [false; N], raised: [false; N], identification: [JointIdentification::default(); N] }
+    }
+}
+
+/// An observer with its detector and identifier.
+pub struct ObserverSlot<const N: usize> {
+    pub observer: Box<dyn Observer<N>>,
+    pub detector: FaultDetector<N>,
+    pub identifier: FaultIdentifier<N>,
+    pub role: Role,
+    diagnosis: ObserverDiagnosis<N>,
+}
+
+impl<const N: usize> ObserverSlot<N> {
+    pub fn new(observer: Box<dyn Observer<N>>, detector: FaultDetector<N>, identifier: FaultIdentifier<N>, role: Role) -> Self {
+        Self { observer, detector, identifier, role, diagnosis: ObserverDiagnosis::default() }
+    }
+
+    pub fn name(&self) -> &'static str {
+        self.observer.name()
+    }
+
+    pub fn diagnosis(&self) -> &ObserverDiagnosis<N> {
+        &self.diagnosis
+    }
+}
+
+/// Everything else a step computed, for a loop that records or integrates.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StepOutput<const N: usize> {
+    pub tau: SVector<f64, N>,
+    pub reference: Reference<N>,
+    /// `M^-1 (tau - C q' - G)` at the measurement: what the observers were fed.
+    pub nominal_acceleration: SVector<f64, N>,
+}
+
+/// The fault-tolerant controller of Fig. 1 as one online block.
+pub struct FaultTolerantController<M, const N: usize> {
+    nominal: M,
+    trajectory: AnyTrajectory<N>,
+    controller: Box<dyn Controller<N>>,
+    slots: Vec<ObserverSlot<N>>,
+    driver: Option<usize>,
+    torque_limit: Option<SVector<f64, N>>,
+    limits: Limits,
+    sample_period: f64,
+    safe_output: SafeOutput,
+    /// Observers start from the first measured q' after a reset.
+    fresh: bool,
+    diverged: Option<usize>,
+    last_tau: SVector<f64, N>,
+    output: StepOutput<N>,
+}
+
+/// How the block is put together (built from a scenario by `Scenario::online_controller`).
+pub struct OnlineParts<M, const N: usize> {
+    pub nominal: M,
+    pub trajectory: AnyTrajectory<N>,
+    pub controller: Box<dyn Controller<N>>,
+    pub observers: Vec<ObserverSlot<N>>,
+    pub torque_limit: Option<SVector<f64, N>>,
+    pub limits: Limits,
+    pub sample_period: f64,
+    pub safe_output: SafeOutput,
+}
+
+impl<M: RobotModel<N>, const N: usize> FaultTolerantController<M, N> {
+    pub fn new(p: OnlineParts<M, N>) -> Self {
+        let driver = p.observers.iter().position(|s| s.role == Role::Driver);
+        let reference = p.trajectory.at(0.0);
+        Self {
+            nominal: p.nominal,
+            trajectory: p.trajectory,
+            controller: p.controller,
+            slots: p.observers,
+            driver,
+            torque_limit: p.torque_limit,
+            limits: p.limits,
+            sample_period: p.sample_period,
+            safe_output: p.safe_output,
+            fresh: true,
+            diverged: None,
+            last_tau: SVector::zeros(),
+            output: StepOutput { tau: SVector::zeros(), reference, nominal_acceleration: SVector::zeros() },
+        }
+    }
+
+    pub fn dof(&self) -> usize {
+        N
+    }
+
+    pub fn sample_period(&self) -> f64 {
+        self.sample_period
+    }
+
+    pub fn controller_name(&self) -> &'static str {
+        self.controller.name()
+    }
+
+    /// Replaces the control law (e.g. with one written in Python), keeping observers and
+    /// diagnosis.
+    pub fn set_controller(&mut self, controller: Box<dyn Controller<N>>) {
+        self.controller = controller;
+    }
+
+    pub fn trajectory(&self) -> &AnyTrajectory<N> {
+        &self.trajectory
+    }
+
+    pub fn nominal(&self) -> &M {
+        &self.nominal
+    }
+
+    pub fn observers(&self) -> &[ObserverSlot<N>] {
+        &self.slots
+    }
+
+    pub fn output(&self) -> &StepOutput<N> {
+        &self.output
+    }
+
+    /// Back to the initial state; observers restart from the next measured q'.
+    pub fn reset(&mut self) {
+        self.fresh = true;
+        self.diverged = None;
+        self.last_tau = SVector::zeros();
+        for s in &mut self.slots {
+            s.detector.reset();
+            s.identifier.reset();
+            s.diagnosis = ObserverDiagnosis::default();
+        }
+    }
+
+    /// As [`Self::reset`], with the observers started from `qd0` (v(0) = q'(0)) now.
+    pub fn reset_with(&mut self, qd0: &SVector<f64, N>) {
+        self.reset();
+        for s in &mut self.slots {
+            s.observer.reset(qd0);
+        }
+        self.fresh = false;
+    }
+
+    fn safe_torque(&self) -> SVector<f64, N> {
+        match self.safe_output {
+            SafeOutput::Hold => self.last_tau,
+            SafeOutput::Zero => SVector::zeros(),
+        }
+    }
+
+    fn fail(&mut self, status: Status, index: usize, value: f64) -> StepError<N> {
+        let tau = self.safe_torque();
+        self.output.tau = tau;
+        StepError { status, index, value, tau }
+    }
+
+    fn check(&self, x: &JointState<N>) -> Option<(Status, usize, f64)> {
+        for i in 0..N {
+            for (v, bound) in [(x.q[i], self.limits.max_abs_position), (x.qd[i], self.limits.max_abs_velocity)] {
+                if !v.is_finite() {
+                    return Some((Status::NonFiniteMeasurement, i, v));
+                }
+                if v.abs() > bound {
+                    return Some((Status::MeasurementOutOfRange, i, v));
+                }
+            }
+        }
+        None
+    }
+
+    /// One control period at sample time t with the reference of the block's trajectory.
+    pub fn step(&mut self, t: f64, x: &JointState<N>) -> Result<SVector<f64, N>, StepError<N>> {
+        let r = self.trajectory.at(t);
+        self.step_with_reference(t, x, &r)
+    }
+
+    /// One control period with a reference given by the caller.
+    pub fn step_with_reference(&mut self, t: f64, x: &JointState<N>, r: &Reference<N>) -> Result<SVector<f64, N>, StepError<N>> {
+        if let Some(j) = self.diverged {
+            return Err(self.fail(Status::ObserverDiverged, j, f64::NAN));
+        }
+        if let Some((status, i, v)) = self.check(x) {
+            return Err(self.fail(status, i, v));
+        }
+        if self.fresh {
+            for s in &mut self.slots {
+                s.observer.reset(&x.qd);
+            }
+            self.fresh = false;
+        }
+        let d = self.nominal.dynamics(&x.q, &x.qd);
+        let comp = match self.driver {
+            Some(j) => self.slots[j].observer.compensation(&x.qd),
+            None => SVector::zeros(),
+        };
+        let mut tau = self.controller.torque(x, r, &d, &comp);
+        if let Some(i) = tau.iter().position(|v| !v.is_finite()) {
+            return Err(self.fail(Status::NonFiniteTorque, i, tau[i]));
+        }
+        if let Some(lim) = &self.torque_limit {
+            tau = tau.zip_map(lim, |v, l| v.clamp(-l, l));
+        }
+        let Some(a_nom) = d.nominal_acceleration(&tau) else {
+            return Err(self.fail(Status::SingularMassMatrix, 0, f64::NAN));
+        };
+        for s in &mut self.slots {
+            let estimate = s.observer.estimate();
+            let alarm = s.detector.update(t, &estimate);
+            let raised = *s.detector.raised();
+            s.identifier.update(&d.m, &estimate, &tau, &alarm, &raised);
+            s.diagnosis = ObserverDiagnosis { estimate, gain: s.observer.gain(), alarm, raised, identification: *s.identifier.joints() };
+        }
+        self.output = StepOutput { tau, reference: *r, nominal_acceleration: a_nom };
+        self.last_tau = tau;
+        let h = self.sample_period;
+        for (j, s) in self.slots.iter_mut().enumerate() {
+            s.observer.advance(h, &x.qd, &a_nom);
+            if !s.observer.is_finite() {
+                self.diverged = Some(j);
+                return Err(StepError { status: Status::ObserverDiverged, index: j, value: f64::NAN, tau });
+            }
+        }
+        Ok(tau)
+    }
+}
