@@ -283,6 +283,8 @@ impl Model {
                     link: format!("link{}", k + 1),
                     kind: l.joint,
                     qlim: l.qlim,
+                    damping: 0.0,
+                    frictionloss: 0.0,
                 },
             });
         }

@@ -32,6 +32,16 @@ pub enum ModelError {
     #[error("URDF: {0}")]
     Structure(String),
 
+    #[error("MJCF export: body '{body}': {problem}")]
+    MjcfExport { body: String, problem: String },
+
+    #[error("MJCF export option {field} = {value}; {allowed}")]
+    MjcfOption { field: &'static str, value: String, allowed: String },
+
+    /// `file:line: <element name="...">: problem` (the file an `<include>` brought in, if so).
+    #[error("{file}:{line}: {element}: {problem}")]
+    Mjcf { file: String, line: u32, element: String, problem: String },
+
     #[error("model '{model}' has {found} joints, not the {expected} of FixedModel<{expected}>")]
     DofMismatch { model: String, expected: usize, found: usize },
 

@@ -46,6 +46,13 @@ pub struct JointInfo {
     pub kind: JointKind,
     /// `[lower, upper]` in the model's joint coordinate, if known.
     pub qlim: Option<[f64; 2]>,
+    /// Viscous friction (N m s/rad or N s/m) the source file gives (URDF
+    /// `<dynamics damping>`, MJCF `damping`); kept for a plant that models
+    /// friction, never used by the rigid-body algorithms (no friction here).
+    pub damping: f64,
+    /// Dry friction (N m or N) the source gives (URDF `friction`, MJCF
+    /// `frictionloss`); kept like `damping`.
+    pub frictionloss: f64,
 }
 
 /// General model for any number of joints (heap storage, built once).

@@ -14,6 +14,12 @@
 //! `<drake:rotor_inertia value="Jm"/>` with `<drake:gear_ratio value="G"/>`
 //! (or `<mechanicalReduction>G</mechanicalReduction>`); armature = Jm G².
 //!
+//! Leniency (see [`crate::InertiaChecks`]): by default frame-only links,
+//! point masses, rod and plate inertias load, as in Pinocchio, each with a
+//! note; meshes (`package://` or not) and extension elements (`<gazebo>`,
+//! `<drake:...>`, ...) play no part in the dynamics and are noted too
+//! ([`Model::load_urdf_str`] returns the notes).
+//!
 //! Export ([`to_urdf`]) writes one URDF link per joint in its body frame
 //! (the frame right after the joint's motion; for standard DH that is DH
 //! frame i-1 turned by q_i, not DH frame i), joint offsets folded into the
@@ -23,10 +29,12 @@
 use std::collections::{HashMap, HashSet};
 use std::fmt::Write as _;
 
-use nalgebra::{Matrix3, SymmetricEigen, Vector3};
+use nalgebra::{Matrix3, Vector3};
 use urdf_rs::{JointType, Robot};
 
 use crate::error::ModelError;
+use crate::inertia_check::{check, InertiaChecks, Refusal};
+use crate::loaded::Loaded;
 use crate::model::{JointInfo, JointKind, Model, RawJoint, DEFAULT_GRAVITY};
 use crate::spatial::{Inertia, Iso};
 
@@ -35,17 +43,15 @@ use crate::spatial::{Inertia, Iso};
 pub struct UrdfOptions {
     /// Last link of the chain (default: follow the only moving branch).
     pub tip_link: Option<String>,
-    /// `true` (default): every link with mass must have a positive-definite
-    /// inertia obeying the triangle inequality, and a massless link zero
-    /// inertia. `false`: only mass >= 0 and a positive-semidefinite inertia,
-    /// which admits the rotor-like links of some DH tables (RTB's PUMA link 1).
-    pub physical: bool,
+    /// Which masses and inertias load (default: what robot files have, see
+    /// [`InertiaChecks`]); `Strict` is the CLI's `--strict`.
+    pub checks: InertiaChecks,
     pub gravity: Vector3<f64>,
 }
 
 impl Default for UrdfOptions {
     fn default() -> Self {
-        UrdfOptions { tip_link: None, physical: true, gravity: Vector3::from(DEFAULT_GRAVITY) }
+        UrdfOptions { tip_link: None, checks: InertiaChecks::default(), gravity: Vector3::from(DEFAULT_GRAVITY) }
     }
 }
 
@@ -53,44 +59,25 @@ fn pose_iso(p: &urdf_rs::Pose) -> Iso {
     Iso::from_xyz_rpy(*p.xyz, *p.rpy)
 }
 
-/// The link's inertia in its own frame, after validation.
-fn link_inertia(link: &urdf_rs::Link, physical: bool) -> Result<Inertia, ModelError> {
+/// The link's inertia in its own frame, after validation, with a note if it
+/// is degenerate.
+fn link_inertia(link: &urdf_rs::Link, checks: InertiaChecks) -> Result<(Inertia, Option<String>), ModelError> {
     let inl = &link.inertial;
     let m = inl.mass.value;
     let i = &inl.inertia;
     let values = [i.ixx, i.iyy, i.izz, i.ixy, i.ixz, i.iyz];
     let err = |problem: String| ModelError::Inertia { link: link.name.clone(), values, problem };
-    if !m.is_finite() || m < 0.0 {
-        return Err(ModelError::Mass { link: link.name.clone(), value: m });
-    }
-    if values.iter().any(|v| !v.is_finite()) {
-        return Err(err("has a non-finite entry".into()));
-    }
     if inl.origin.xyz.iter().chain(inl.origin.rpy.iter()).any(|v| !v.is_finite()) {
         return Err(err(format!("has a non-finite inertial origin {:?} {:?}", *inl.origin.xyz, *inl.origin.rpy)));
     }
     let mat = Matrix3::new(i.ixx, i.ixy, i.ixz, i.ixy, i.iyy, i.iyz, i.ixz, i.iyz, i.izz);
-    let zero = values.iter().all(|v| *v == 0.0);
-    let scale = mat.abs().max();
-    let mut e = SymmetricEigen::new(mat).eigenvalues;
-    e.as_mut_slice().sort_by(f64::total_cmp);
-    if physical {
-        if m == 0.0 && !zero {
-            return Err(ModelError::Mass { link: link.name.clone(), value: m });
-        }
-        if m > 0.0 {
-            if e[0] <= 0.0 {
-                return Err(err(format!("is not positive definite: principal moments {:?}", [e[0], e[1], e[2]])));
-            }
-            if e[0] + e[1] < e[2] * (1.0 - 1e-9) {
-                return Err(err(format!("violates the triangle inequality: principal moments {:?}, {} + {} < {}", [e[0], e[1], e[2]], e[0], e[1], e[2])));
-            }
-        }
-    } else if e[0] < -1e-12 * scale {
-        return Err(err(format!("is not positive semidefinite: principal moments {:?}", [e[0], e[1], e[2]])));
-    }
+    let note = match check(m, &mat, checks) {
+        Ok(n) => n.map(|n| format!("URDF link '{}': {n}", link.name)),
+        Err(Refusal::Mass(value)) => return Err(ModelError::Mass { link: link.name.clone(), value }),
+        Err(Refusal::Inertia(problem)) => return Err(err(problem)),
+    };
     let frame = pose_iso(&inl.origin);
-    Ok(Inertia::from_com(m, Vector3::zeros(), mat).to_parent(&frame))
+    Ok((Inertia::from_com(m, Vector3::zeros(), mat).to_parent(&frame), note))
 }
 
 /// Rotor inertia and gear ratio per joint name, from `<transmission>` elements.
@@ -155,11 +142,11 @@ struct Tree<'a> {
     links: HashMap<&'a str, &'a urdf_rs::Link>,
     children: HashMap<&'a str, Vec<&'a urdf_rs::Joint>>,
     parent: HashMap<&'a str, &'a urdf_rs::Joint>,
-    physical: bool,
+    checks: InertiaChecks,
 }
 
 impl<'a> Tree<'a> {
-    fn new(robot: &'a Robot, physical: bool) -> Result<Self, ModelError> {
+    fn new(robot: &'a Robot, checks: InertiaChecks) -> Result<Self, ModelError> {
         let mut links = HashMap::new();
         for l in &robot.links {
             if links.insert(l.name.as_str(), l).is_some() {
@@ -187,7 +174,7 @@ impl<'a> Tree<'a> {
             }
             children.entry(j.parent.link.as_str()).or_default().push(j);
         }
-        Ok(Tree { robot, links, children, parent, physical })
+        Ok(Tree { robot, links, children, parent, checks })
     }
 
     fn root(&self) -> Result<&'a str, ModelError> {
@@ -211,7 +198,7 @@ impl<'a> Tree<'a> {
     /// `pose` (pose of `link` in the target frame). `skip` is a child not to
     /// include (the next link of the chain).
     fn subtree_inertia(&self, link: &str, pose: &Iso, skip: Option<&str>, acc: &mut Inertia) -> Result<(), ModelError> {
-        *acc = acc.add(&link_inertia(self.links[link], self.physical)?.to_parent(pose));
+        *acc = acc.add(&link_inertia(self.links[link], self.checks)?.0.to_parent(pose));
         for j in self.kids(link) {
             if Some(j.child.link.as_str()) == skip {
                 continue;
@@ -244,12 +231,20 @@ impl Model {
     }
 
     pub fn from_urdf_str_with(xml: &str, opts: &UrdfOptions) -> Result<Model, ModelError> {
+        Self::load_urdf_str(xml, opts).map(|l| l.model)
+    }
+
+    /// Model from URDF text with the notes of what loaded leniently or was
+    /// ignored (see the module docs).
+    pub fn load_urdf_str(xml: &str, opts: &UrdfOptions) -> Result<Loaded, ModelError> {
         let robot = urdf_rs::read_from_string(xml).map_err(|e| ModelError::UrdfParse(e.to_string()))?;
         let arm = armatures(xml)?;
-        let tree = Tree::new(&robot, opts.physical)?;
+        let tree = Tree::new(&robot, opts.checks)?;
+        let mut notes = vec![];
         for l in &robot.links {
-            link_inertia(l, opts.physical)?;
+            notes.extend(link_inertia(l, opts.checks)?.1);
         }
+        notes.extend(crate::urdf_notes::scan(xml));
         let root = tree.root()?;
         // The chain of joints from the root to the tip.
         let path: Vec<&urdf_rs::Joint> = match &opts.tip_link {
@@ -335,7 +330,14 @@ impl Model {
                     inertia: Inertia::ZERO,
                     armature: arm.get(&j.name).copied().unwrap_or(0.0),
                     to_link: Iso::IDENTITY,
-                    info: JointInfo { name: j.name.clone(), link: j.child.link.clone(), kind, qlim },
+                    info: JointInfo {
+                        name: j.name.clone(),
+                        link: j.child.link.clone(),
+                        kind,
+                        qlim,
+                        damping: j.dynamics.as_ref().map_or(0.0, |d| d.damping),
+                        frictionloss: j.dynamics.as_ref().map_or(0.0, |d| d.friction),
+                    },
                 });
                 acc = Iso::IDENTITY;
             }
@@ -346,7 +348,7 @@ impl Model {
         };
         // The tip and everything below it ride on the last moving link.
         tree.subtree_inertia(link, &acc, None, &mut last.inertia)?;
-        Ok(Model::assemble(robot.name.clone(), raw, acc, opts.gravity))
+        Ok(Loaded { model: Model::assemble(robot.name.clone(), raw, acc, opts.gravity), notes })
     }
 }
 
@@ -358,7 +360,7 @@ fn xyz_rpy(x: &Iso) -> String {
 
 /// URDF text of a model (see the module docs for the frames used). Loading
 /// it back gives the same M, bias, gravity torque and end-effector pose;
-/// use [`UrdfOptions::physical`] = false for DH tables with non-physical links.
+/// use [`InertiaChecks::PsdOnly`] for DH tables with rotor-like links.
 pub fn to_urdf(model: &Model) -> String {
     let mut s = String::new();
     let _ = writeln!(s, "<?xml version=\"1.0\"?>");

@@ -2,8 +2,10 @@
 //! file with fixed joints, rotated frames and general axes checked against
 //! an independent mass matrix (Σ Jᵀ I J), and the error messages.
 
+mod common;
+
 use ftc_dynamics::spatial::Iso;
-use ftc_dynamics::{builtin, to_urdf, Data, Model, ModelError, UrdfOptions};
+use ftc_dynamics::{builtin, to_urdf, Data, InertiaChecks, Model, ModelError, UrdfOptions};
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 
 fn rel(a: &DMatrix<f64>, b: &DMatrix<f64>) -> f64 {
@@ -16,13 +18,7 @@ fn col(v: &DVector<f64>) -> DMatrix<f64> {
 
 /// Deterministic pseudo-random states (no extra dependency).
 fn states(n: usize, count: usize) -> Vec<(DVector<f64>, DVector<f64>, DVector<f64>)> {
-    let mut s: u64 = 0x2545F4914F6CDD1D;
-    let mut next = move || {
-        s ^= s << 13;
-        s ^= s >> 7;
-        s ^= s << 17;
-        (s >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-    };
+    let mut next = common::uniform(0x2545F4914F6CDD1D);
     (0..count).map(|_| (DVector::from_fn(n, |_, _| 3.0 * next()), DVector::from_fn(n, |_, _| 2.0 * next()), DVector::from_fn(n, |_, _| 2.0 * next()))).collect()
 }
 
@@ -56,13 +52,14 @@ fn exported_urdf_reproduces_dh_models() {
             let err = Model::from_urdf_str(&xml, None).unwrap_err();
             assert!(err.to_string().contains("link1"), "{err}");
         }
-        let back = Model::from_urdf_str_with(&xml, &UrdfOptions { physical, ..Default::default() }).unwrap_or_else(|e| panic!("{name}: {e}\n{xml}"));
+        let checks = if physical { InertiaChecks::Strict } else { InertiaChecks::PsdOnly };
+        let back = Model::from_urdf_str_with(&xml, &UrdfOptions { checks, ..Default::default() }).unwrap_or_else(|e| panic!("{name}: {e}\n{xml}"));
         assert_eq!(back.armature(), dh.armature());
         assert!(compare(name, &dh, &back) <= 1e-9);
     }
     // Joint offsets and prismatic joints survive too.
     let locked = builtin("puma560").unwrap().lock(&[(3, 0.4), (5, -1.0)]).unwrap();
-    let back = Model::from_urdf_str_with(&to_urdf(&locked), &UrdfOptions { physical: false, ..Default::default() }).unwrap();
+    let back = Model::from_urdf_str_with(&to_urdf(&locked), &UrdfOptions { checks: InertiaChecks::PsdOnly, ..Default::default() }).unwrap();
     assert!(compare("puma560 locked 4, 6", &locked, &back) <= 1e-9);
 }
 
@@ -226,7 +223,11 @@ fn transmission_armature_is_read() {
 }
 
 fn err_of(xml: &str) -> String {
-    let e = Model::from_urdf_str(xml, None).unwrap_err();
+    err_with(xml, InertiaChecks::Lenient)
+}
+
+fn err_with(xml: &str, checks: InertiaChecks) -> String {
+    let e = Model::from_urdf_str_with(xml, &UrdfOptions { checks, ..Default::default() }).unwrap_err();
     let s = e.to_string();
     println!("{s}");
     s
@@ -245,15 +246,18 @@ fn error_messages_name_the_culprit() {
     // Negative mass.
     let s = err_of(&arm_urdf("").replace("<mass value=\"2\"/>", "<mass value=\"-2\"/>"));
     assert!(s.contains("'l2'") && s.contains("-2"), "{s}");
-    // Zero mass with inertia.
-    let s = err_of(&arm_urdf("").replace("<mass value=\"2\"/>", "<mass value=\"0\"/>"));
+    // Zero mass with inertia (only --strict refuses it).
+    let s = err_with(&arm_urdf("").replace("<mass value=\"2\"/>", "<mass value=\"0\"/>"), InertiaChecks::Strict);
     assert!(s.contains("'l2'") && s.contains("mass = 0"), "{s}");
     // Triangle inequality: ixx + iyy < izz.
     let s = err_of(&arm_urdf("").replace("ixx=\"0.01\" iyy=\"0.03\" izz=\"0.035\"", "ixx=\"0.01\" iyy=\"0.03\" izz=\"0.05\""));
     assert!(s.contains("'l2'") && s.contains("triangle") && s.contains("0.05"), "{s}");
-    // Not positive definite.
-    let s = err_of(&arm_urdf("").replace("ixx=\"0.01\" iyy=\"0.03\" izz=\"0.035\"", "ixx=\"-0.01\" iyy=\"0.03\" izz=\"0.035\""));
+    // Not positive definite (strict), not positive semidefinite (default).
+    let bad = arm_urdf("").replace("ixx=\"0.01\" iyy=\"0.03\" izz=\"0.035\"", "ixx=\"-0.01\" iyy=\"0.03\" izz=\"0.035\"");
+    let s = err_with(&bad, InertiaChecks::Strict);
     assert!(s.contains("'l2'") && s.contains("positive definite") && s.contains("-0.01"), "{s}");
+    let s = err_of(&bad);
+    assert!(s.contains("'l2'") && s.contains("not positive semidefinite") && s.contains("-0.01"), "{s}");
     // Branching tree.
     let branch = link_xml("b", &L { m: 1.0, c: [0.0; 3], rpy: [0.0; 3], i: [0.01, 0.01, 0.01, 0.0, 0.0, 0.0] }) + &joint_xml("jb", "revolute", "l1", "b", [0.0; 3], [0.0; 3], [0.0, 0.0, 1.0]);
     let s = err_of(&arm_urdf(&branch));
