@@ -28,8 +28,9 @@
 //!    `L = max_i (armature_i + S_iᵀ I_i S_i)` (the body's own part of
 //!    `M_ii`, independent of q) is a lower bound of `‖M(q)‖₂` at every q: the
 //!    change stays below 2e-12 of the matrix norm. Both values are at least
-//!    1e-13 so MuJoCo's 1e-15 floor always passes (for arms whose `L` is below
-//!    about 1e-2 kg m² the bound is then that absolute 1e-13 n² (R² + 1)).
+//!    1e-14, ten times MuJoCo's 1e-15 floor; where that floor decides (small
+//!    arms: `L < 1e-2 n²` kg m²) the bound is the absolute
+//!    `n_k n 1e-14 (R² + 1)` instead.
 //!
 //! 3. **Exactly**, before either, for a body `j > 1` whose inertia breaks
 //!    `A + B >= C` (RTB's PUMA link 3 does: moments 0.066, 0.0125 about the
@@ -43,14 +44,14 @@
 //!    turn, down to the first body and rule 1. Only if no `a` works is the
 //!    body refused: MuJoCo cannot hold the arm.
 
-use nalgebra::{Matrix3, Rotation3, SymmetricEigen, UnitQuaternion, Vector3};
+use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
 
 use crate::error::ModelError;
 use crate::model::{JointKind, Model};
 use crate::spatial::Inertia;
 
 /// Smallest mass and principal moment written (MuJoCo's floor is 1e-15).
-const FLOOR: f64 = 1e-13;
+const FLOOR: f64 = 1e-14;
 
 /// One body's `<inertial>` and the armature of its joint.
 pub(crate) struct Written {
@@ -86,16 +87,41 @@ fn epsilons(model: &Model) -> (f64, f64) {
     (eps_m, eps_i)
 }
 
-/// Principal moments (ascending) and axes (a proper rotation).
+/// Principal moments (ascending) and axes (a proper rotation), by cyclic
+/// Jacobi rotations run to convergence: nalgebra's `SymmetricEigen` leaves
+/// errors of 1e-11 relative in the rebuilt tensor when two moments nearly
+/// coincide (Panda link 3: 0.041479, 0.041501), which would show in M.
 fn principal(i: &Matrix3<f64>) -> ([f64; 3], Matrix3<f64>) {
-    let e = SymmetricEigen::new(*i);
-    let mut idx = [0usize, 1, 2];
-    idx.sort_by(|&a, &b| e.eigenvalues[a].total_cmp(&e.eigenvalues[b]));
-    let mut v = Matrix3::from_columns(&[e.eigenvectors.column(idx[0]).into_owned(), e.eigenvectors.column(idx[1]).into_owned(), e.eigenvectors.column(idx[2]).into_owned()]);
-    if v.determinant() < 0.0 {
-        v.column_mut(2).neg_mut();
+    let mut a = *i;
+    let mut v = Matrix3::identity();
+    for _ in 0..100 {
+        let off = a[(0, 1)].abs() + a[(0, 2)].abs() + a[(1, 2)].abs();
+        if off <= f64::MIN_POSITIVE || off <= 1e-300 + 1e-20 * a.abs().max() {
+            break;
+        }
+        for (p, q) in [(0, 1), (0, 2), (1, 2)] {
+            if a[(p, q)] == 0.0 {
+                continue;
+            }
+            let theta = (a[(q, q)] - a[(p, p)]) / (2.0 * a[(p, q)]);
+            let t = theta.signum() / (theta.abs() + (theta * theta + 1.0).sqrt());
+            let c = 1.0 / (t * t + 1.0).sqrt();
+            let mut j = Matrix3::identity();
+            j[(p, p)] = c;
+            j[(q, q)] = c;
+            j[(p, q)] = t * c;
+            j[(q, p)] = -t * c;
+            a = j.transpose() * a * j;
+            v *= j;
+        }
     }
-    ([e.eigenvalues[idx[0]], e.eigenvalues[idx[1]], e.eigenvalues[idx[2]]], v)
+    let mut idx = [0usize, 1, 2];
+    idx.sort_by(|&x, &y| a[(x, x)].total_cmp(&a[(y, y)]));
+    let mut r = Matrix3::from_columns(&[v.column(idx[0]).into_owned(), v.column(idx[1]).into_owned(), v.column(idx[2]).into_owned()]);
+    if r.determinant() < 0.0 {
+        r.column_mut(2).neg_mut();
+    }
+    ([a[(idx[0], idx[0])], a[(idx[1], idx[1])], a[(idx[2], idx[2])]], r)
 }
 
 fn written(inertia: &Inertia, armature: f64, extra: f64, change: Option<&'static str>) -> Written {
@@ -105,22 +131,24 @@ fn written(inertia: &Inertia, armature: f64, extra: f64, change: Option<&'static
     Written { mass: inertia.m, com: inertia.com(), quat, diag, armature, change }
 }
 
-/// Triangle margin `A + B - C` (MuJoCo allows 1e-14 below zero; 1e-15 here).
+/// Triangle margin `A + B - C`, less what MuJoCo's own sum of the written
+/// moments may round away (it checks `A + B < C` exactly): >= 0 passes.
 fn margin(i: &Matrix3<f64>) -> f64 {
     let (d, _) = principal(i);
-    d[0] + d[1] - d[2]
+    d[0] + d[1] - d[2] - 16.0 * f64::EPSILON * d[2].abs()
 }
 
 fn loads(inertia: &Inertia) -> bool {
     let (d, _) = principal(&inertia.i_com());
-    inertia.m >= FLOOR && d[0] >= FLOOR && margin(&inertia.i_com()) >= -1e-15
+    inertia.m >= FLOOR && d[0] >= FLOOR && margin(&inertia.i_com()) >= 0.0
 }
 
 /// Rule 3 of the module docs on the bodies' inertias, last to second.
-fn regroup(model: &Model, inertias: &mut [Inertia]) -> Result<(), ModelError> {
+fn regroup(model: &Model, inertias: &mut [Inertia], eps_i: f64) -> Result<(), ModelError> {
     for j in (1..inertias.len()).rev() {
         let ic = inertias[j].i_com();
-        if margin(&ic) >= -1e-15 {
+        // Rounding-size deficits (point masses, plates) are rule 2's.
+        if margin(&ic) + eps_i >= 0.0 {
             continue;
         }
         let p = match model.bodies[j].kind {
@@ -128,7 +156,7 @@ fn regroup(model: &Model, inertias: &mut [Inertia]) -> Result<(), ModelError> {
             JointKind::Prismatic => Matrix3::identity(),
         };
         let mut hi = 4.0 * ic.trace().abs() + 1e-300;
-        if margin(&(ic + p * hi)) < 0.0 {
+        if margin(&(ic + p * hi)) < 1e-12 * ic.trace() {
             let (d, _) = principal(&ic);
             return Err(ModelError::MjcfExport {
                 body: model.joints[j].link.clone(),
@@ -138,7 +166,8 @@ fn regroup(model: &Model, inertias: &mut [Inertia]) -> Result<(), ModelError> {
         let mut lo = 0.0;
         for _ in 0..200 {
             let mid = 0.5 * (lo + hi);
-            if margin(&(ic + p * mid)) >= 0.0 {
+            // Any a keeps the dynamics; a margin of 1e-12 survives rounding.
+            if margin(&(ic + p * mid)) >= 1e-12 * ic.trace() {
                 hi = mid;
             } else {
                 lo = mid;
@@ -156,7 +185,7 @@ fn regroup(model: &Model, inertias: &mut [Inertia]) -> Result<(), ModelError> {
 pub(crate) fn inertials(model: &Model) -> Result<Vec<Written>, ModelError> {
     let (eps_m, eps_i) = epsilons(model);
     let mut inertias: Vec<Inertia> = model.bodies.iter().map(|b| b.inertia).collect();
-    regroup(model, &mut inertias)?;
+    regroup(model, &mut inertias, eps_i)?;
     let mut out = Vec::with_capacity(model.dof());
     for (k, b) in model.bodies.iter().enumerate() {
         let own = inertias[k];
@@ -179,7 +208,7 @@ pub(crate) fn inertials(model: &Model) -> Result<Vec<Written>, ModelError> {
         if inertia.m < eps_m {
             inertia = inertia.add(&Inertia::from_com(eps_m, Vector3::zeros(), Matrix3::zeros()));
         }
-        if margin(&inertia.i_com()) < -1e-15 {
+        if margin(&inertia.i_com()) + eps_i < 0.0 {
             let (d, _) = principal(&inertia.i_com());
             return Err(ModelError::MjcfExport { body: model.joints[k].link.clone(), problem: format!("its inertia about the centre of mass has principal moments {d:?}, which break A + B >= C; MuJoCo holds no such body") });
         }
