@@ -9,6 +9,7 @@ pub mod dynamics;
 pub mod figures;
 pub mod output;
 pub mod report;
+pub mod robot_args;
 pub mod robots;
 pub mod runner;
 pub mod scenario_file;

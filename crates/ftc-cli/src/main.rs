@@ -6,7 +6,7 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 use clap::{Parser, Subcommand};
-use ftc_cli::{bench, bounds_cmd, dynamics, output, report, robots, runner, scenario_file, settle, study, sweep};
+use ftc_cli::{bench, bounds_cmd, dynamics, output, report, robot_args, robots, runner, scenario_file, settle, study, sweep};
 use ftc_core::scenario::{RunSpec, Scenario, CONTROLLERS, OBSERVERS, ROBOTS, SCENARIOS};
 
 #[derive(Parser)]
@@ -53,8 +53,8 @@ enum Command {
         #[arg(long)]
         no_figures: bool,
     },
-    /// The built-in robot models as files: `list`, or `show NAME [--urdf]` (DH table as TOML,
-    /// or URDF) to copy and edit.
+    /// Robot models as files: `list`, or `show NAME [--urdf | --mjcf]` (DH table as TOML, URDF or
+    /// MJCF) to copy and edit; `show --urdf-file F | --dh F | --mjcf-file F` converts files.
     Robot {
         #[command(subcommand)]
         action: RobotAction,
@@ -136,28 +136,32 @@ enum Command {
     },
 }
 
-/// Which model: a built-in name, or a DH / URDF file; optionally with joints locked.
+/// Which model: a built-in name, or a DH / URDF / MJCF file; optionally with joints locked.
 #[derive(clap::Args)]
 struct RobotArgs {
-    #[arg(long, value_parser = clap::builder::PossibleValuesParser::new(ROBOTS), required_unless_present_any = ["urdf", "dh"])]
+    #[arg(long, value_parser = clap::builder::PossibleValuesParser::new(ROBOTS), required_unless_present_any = ["urdf", "dh", "mjcf"])]
     robot: Option<String>,
     /// URDF file of a serial chain.
-    #[arg(long, conflicts_with_all = ["robot", "dh"])]
+    #[arg(long, conflicts_with_all = ["robot", "dh", "mjcf"])]
     urdf: Option<PathBuf>,
     /// Link ending the URDF chain (default: the only leaf).
     #[arg(long, requires = "urdf")]
     tip: Option<String>,
     /// DH table (TOML, Robotics Toolbox conventions).
-    #[arg(long, conflicts_with_all = ["robot", "urdf"])]
+    #[arg(long, conflicts_with_all = ["robot", "urdf", "mjcf"])]
     dh: Option<PathBuf>,
-    /// Lock joints (1-based) at angles, e.g. 4=0,5=0,6=0.
-    #[arg(long, value_parser = robots::parse_locks)]
-    lock: Option<robots::Locks>,
+    /// MJCF (MuJoCo XML) file of a serial arm (includes and default classes resolved).
+    #[arg(long, conflicts_with_all = ["robot", "urdf", "dh"])]
+    mjcf: Option<PathBuf>,
+    #[command(flatten)]
+    load: robot_args::LoadFlags,
 }
 
 impl RobotArgs {
     fn resolve(&self) -> Result<robots::Robot, Failure> {
-        robots::resolve(self.robot.as_deref(), self.dh.as_deref(), self.urdf.as_deref(), self.tip.as_deref(), self.lock.as_ref().map_or(&[][..], |l| &l.0[..])).map_err(Failure::input)
+        self.load
+            .resolve(robots::Source { builtin: self.robot.as_deref(), dh: self.dh.as_deref(), urdf: self.urdf.as_deref(), mjcf: self.mjcf.as_deref(), tip: self.tip.as_deref(), strict: false })
+            .map_err(Failure::input)
     }
 }
 
@@ -165,13 +169,11 @@ impl RobotArgs {
 enum RobotAction {
     /// Built-in robot names and joint counts.
     List,
-    /// Print an engine model as a DH table (TOML) or, with --urdf, as URDF.
-    Show {
-        #[arg(value_parser = clap::builder::PossibleValuesParser::new(&ROBOTS[1..]))]
-        name: String,
-        #[arg(long)]
-        urdf: bool,
-    },
+    /// Print a model as a DH table (TOML, built-ins and DH files), or with --urdf / --mjcf as
+    /// URDF / MJCF. The model is a built-in NAME or a file (--urdf-file, --dh, --mjcf-file),
+    /// optionally with --lock; e.g. `ftc robot show panda --mjcf --integrator rk4`,
+    /// `ftc robot show --urdf-file arm.urdf --lock 6=0 --mjcf`.
+    Show(robot_args::ShowArgs),
 }
 
 #[derive(Subcommand)]
@@ -245,7 +247,7 @@ fn run_one(file: Option<&Path>, builtin: Option<&str>, controller: Option<String
         (None, None) => return Err(Failure::input("give a scenario file or --scenario NAME (built-ins: ".to_string() + &SCENARIOS.join(", ") + ")")),
     };
     if let Some(r) = robot {
-        scenario.robot = ftc_core::scenario::RobotSpec { builtin: Some(r), dh: None, urdf: None, tip_link: None, lock: vec![] };
+        scenario.robot = ftc_core::scenario::RobotSpec { builtin: Some(r), dh: None, urdf: None, mjcf: None, tip_link: None, lock: vec![] };
     }
     if let Some(l) = locks {
         scenario.robot.lock = l.0;
@@ -278,17 +280,7 @@ fn robot_cmd(action: RobotAction) -> Result<(), Failure> {
             }
             Ok(())
         }
-        RobotAction::Show { name, urdf } => {
-            let engine = ftc_core::scenario::engine_name(&name).ok_or_else(|| Failure::input(format!("unknown robot {name}")))?;
-            if urdf {
-                let m = ftc_dynamics::builtin(engine).ok_or_else(|| Failure::input(format!("unknown robot {name}")))?;
-                print!("{}", ftc_dynamics::to_urdf(&m));
-            } else {
-                let t = ftc_dynamics::builtin_table(engine).ok_or_else(|| Failure::input(format!("unknown robot {name}")))?;
-                print!("{}", toml::to_string(&t).map_err(Failure::io)?);
-            }
-            Ok(())
-        }
+        RobotAction::Show(args) => robot_args::show(args).map_err(Failure::input),
     }
 }
 

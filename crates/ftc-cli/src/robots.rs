@@ -1,11 +1,11 @@
-//! Resolving a scenario's robot (built-in, DH file, URDF file, locks) into a model, and the
+//! Resolving a scenario's robot (built-in, DH, URDF or MJCF file, locks) into a model, and the
 //! one dispatch per run on the model type and joint count.
 
 use std::path::Path;
 
 use ftc_core::robot::{Puma560Akb, RigidBodyArm};
 use ftc_core::scenario::{engine_name, lock, PreparedRun, RunSpec, Scenario, ScenarioError, ROBOTS};
-use ftc_dynamics::{DhTable, Model};
+use ftc_dynamics::{DhTable, InertiaChecks, Loaded, Model, UrdfOptions};
 
 /// A robot as the loop needs it.
 pub enum Robot {
@@ -23,29 +23,58 @@ pub fn dh_file(path: &Path) -> Result<Model, String> {
     Model::from_dh(&table).map_err(|e| format!("{}: {e}", path.display()))
 }
 
-pub fn urdf_file(path: &Path, tip: Option<&str>) -> Result<Model, String> {
-    let text = crate::scenario_file::read_text(path, "URDF")?;
-    Model::from_urdf_str(&text, tip).map_err(|e| format!("{}: {e}", path.display()))
+fn checks(strict: bool) -> InertiaChecks {
+    if strict {
+        InertiaChecks::Strict
+    } else {
+        InertiaChecks::Lenient
+    }
 }
 
-/// A built-in by name, or a DH/URDF file, with 1-based locks.
-pub fn resolve(builtin: Option<&str>, dh: Option<&Path>, urdf: Option<&Path>, tip: Option<&str>, locks: &[(usize, f64)]) -> Result<Robot, String> {
-    let model = match (builtin, dh, urdf) {
-        (Some("puma560-akb"), None, None) if locks.is_empty() => return Ok(Robot::Akb),
-        (Some("puma560-akb"), None, None) => return Err("the closed-form puma560-akb has only its 3 arm joints; lock wrist joints of puma560 or puma560-akb-links instead".into()),
-        (Some(name), None, None) => {
+/// A URDF file with the loader's notes (`strict`: the physical checks of `--strict`).
+pub fn urdf_file(path: &Path, tip: Option<&str>, strict: bool) -> Result<Loaded, String> {
+    let text = crate::scenario_file::read_text(path, "URDF")?;
+    let opts = UrdfOptions { tip_link: tip.map(str::to_string), checks: checks(strict), ..UrdfOptions::default() };
+    Model::load_urdf_str(&text, &opts).map_err(|e| format!("{}: {e}", path.display()))
+}
+
+/// An MJCF file with the loader's notes (its messages already name file and line).
+pub fn mjcf_file(path: &Path, strict: bool) -> Result<Loaded, String> {
+    Model::load_mjcf_file(path, checks(strict)).map_err(|e| e.to_string())
+}
+
+/// Where a model comes from: exactly one of a built-in name, a DH, URDF or MJCF file.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Source<'a> {
+    pub builtin: Option<&'a str>,
+    pub dh: Option<&'a Path>,
+    pub urdf: Option<&'a Path>,
+    pub mjcf: Option<&'a Path>,
+    /// Link ending a URDF chain.
+    pub tip: Option<&'a str>,
+    /// `--strict`: today's physical inertia checks instead of the lenient ones.
+    pub strict: bool,
+}
+
+/// The source's robot with 1-based locks, and the loader's notes (for `--verbose`).
+pub fn resolve(src: &Source, locks: &[(usize, f64)]) -> Result<(Robot, Vec<String>), String> {
+    let loaded = match (src.builtin, src.dh, src.urdf, src.mjcf) {
+        (Some("puma560-akb"), None, None, None) if locks.is_empty() => return Ok((Robot::Akb, vec![])),
+        (Some("puma560-akb"), None, None, None) => return Err("the closed-form puma560-akb has only its 3 arm joints; lock wrist joints of puma560 or puma560-akb-links instead".into()),
+        (Some(name), None, None, None) => {
             let engine = engine_name(name).ok_or_else(|| format!("unknown robot '{name}'; valid names: {}", ROBOTS.join(", ")))?;
-            ftc_dynamics::builtin(engine).ok_or_else(|| format!("robot '{name}' is missing from the engine"))?
+            Loaded { model: ftc_dynamics::builtin(engine).ok_or_else(|| format!("robot '{name}' is missing from the engine"))?, notes: vec![] }
         }
-        (None, Some(f), None) => dh_file(f)?,
-        (None, None, Some(f)) => urdf_file(f, tip)?,
-        _ => return Err("give exactly one robot: a built-in name, a DH file or a URDF file".into()),
+        (None, Some(f), None, None) => Loaded { model: dh_file(f)?, notes: vec![] },
+        (None, None, Some(f), None) => urdf_file(f, src.tip, src.strict)?,
+        (None, None, None, Some(f)) => mjcf_file(f, src.strict)?,
+        _ => return Err("give exactly one robot: a built-in name, a DH file, a URDF file or an MJCF file".into()),
     };
-    let model = lock(&model, locks).map_err(|e| e.to_string())?;
+    let model = lock(&loaded.model, locks).map_err(|e| e.to_string())?;
     if model.dof() == 0 || model.dof() > MAX_DOF {
         return Err(format!("robot '{}' has {} joints after locking; runs support 1..={MAX_DOF}", model.name(), model.dof()));
     }
-    Ok(Robot::Engine(model))
+    Ok((Robot::Engine(model), loaded.notes))
 }
 
 /// The scenario's robot; file paths are relative to `base_dir` (the scenario file's folder).
@@ -53,7 +82,9 @@ pub fn of_scenario(s: &Scenario, base_dir: &Path) -> Result<Robot, String> {
     let r = &s.robot;
     let dh = r.dh.as_ref().map(|p| base_dir.join(p));
     let urdf = r.urdf.as_ref().map(|p| base_dir.join(p));
-    resolve(r.builtin.as_deref(), dh.as_deref(), urdf.as_deref(), r.tip_link.as_deref(), &r.lock)
+    let mjcf = r.mjcf.as_ref().map(|p| base_dir.join(p));
+    let src = Source { builtin: r.builtin.as_deref(), dh: dh.as_deref(), urdf: urdf.as_deref(), mjcf: mjcf.as_deref(), tip: r.tip_link.as_deref(), strict: false };
+    resolve(&src, &r.lock).map(|(robot, _)| robot)
 }
 
 /// Joints to lock, `[(joint 1-based, angle rad)]` (a newtype so clap takes it as one value).

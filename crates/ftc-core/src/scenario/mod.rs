@@ -29,7 +29,7 @@ pub const OBSERVERS: [&str; 2] = ["fxtsmo", "fxtsosmo"];
 /// Built-in scenario names: the paper's three, then the same faults on the rigid-body engine.
 pub const SCENARIOS: [&str; 5] = ["paper-fault", "paper-lumped", "paper-fault-literal", "paper-fault-rtb", "puma560-6dof-fault"];
 
-/// Which arm: exactly one of a built-in model, a DH table file or a URDF file (paths
+/// Which arm: exactly one of a built-in model, a DH table, URDF or MJCF file (paths
 /// relative to the scenario file), with joints locked to make a reduced model.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -42,6 +42,9 @@ pub struct RobotSpec {
     pub dh: Option<String>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub urdf: Option<String>,
+    /// MJCF (MuJoCo XML) file of a serial arm.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mjcf: Option<String>,
     /// URDF link that ends the chain (default: the only leaf).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub tip_link: Option<String>,

@@ -64,8 +64,8 @@ impl Scenario {
     pub fn validate(&self) -> Result<(), ScenarioError> {
         let mut c = Checker { n: self.dof(), errors: Vec::new() };
         let r = &self.robot;
-        let sources = [r.builtin.is_some(), r.dh.is_some(), r.urdf.is_some()].iter().filter(|&&b| b).count();
-        c.check(sources == 1, "robot", format!("{sources} model sources"), "give exactly one of robot.builtin, robot.dh, robot.urdf");
+        let sources = [r.builtin.is_some(), r.dh.is_some(), r.urdf.is_some(), r.mjcf.is_some()].iter().filter(|&&b| b).count();
+        c.check(sources == 1, "robot", format!("{sources} model sources"), "give exactly one of robot.builtin, robot.dh, robot.urdf, robot.mjcf");
         if let Some(b) = &r.builtin {
             c.name("robot.builtin", b, &ROBOTS);
             if b == "puma560-akb" {
