@@ -1,6 +1,8 @@
 //! Rigid-body dynamics of serial manipulators (revolute and prismatic joints),
 //! in the style of Pinocchio: an immutable [`Model`] built from a DH table,
-//! a URDF file or a built-in name, and allocation-free algorithms.
+//! a URDF or MJCF file ([`Model::load_urdf_str`], [`Model::load_mjcf_file`],
+//! lenient as [`InertiaChecks`] says) or a built-in name, and allocation-free
+//! algorithms. [`to_urdf`] and [`to_mjcf`] write a model back out.
 //!
 //! * Fixed size: [`FixedModel<N>`] (from [`Model::to_fixed`]) keeps everything
 //!   in stack arrays and takes/returns `SVector`/`SMatrix`; no call allocates.
