@@ -87,6 +87,8 @@ fn include_and_nested_defaults_resolve_as_mujoco_does() {
     let q = DVector::from_vec(vec![0.2, -0.4, 0.9]);
     assert!((arm.model.end_effector_pose(&q) - plain.model.end_effector_pose(&q)).abs().max() < 1e-12);
     assert!(arm.notes.iter().any(|n| n.contains("damping")), "{:?}", arm.notes);
+    let exported = Model::load_mjcf_str(&to_mjcf(&plain.model, &MjcfOptions::default()).unwrap(), "exported", InertiaChecks::Lenient).unwrap();
+    assert!(exported.notes.iter().any(|n| n.contains("<actuator>") && n.contains("ignored")), "{:?}", exported.notes);
 }
 
 fn refusal(xml: &str) -> String {

@@ -23,9 +23,12 @@
 //! settings that rewrite inertias (`settotalmass`, `balanceinertia`,
 //! `boundmass`, `boundinertia`) are refused rather than imitated.
 //!
-//! `damping` and `frictionloss` are kept on the joints ([`crate::JointInfo`]);
-//! the rigid-body algorithms do not use them. MuJoCo's `qpos` is the model's
-//! `q` (a joint's `ref` becomes the offset `-ref`).
+//! Top-level `<actuator>`, `<equality>`, `<tendon>`, `<sensor>`, ... are
+//! ignored with a note (tendons and equality constraints would couple joints,
+//! which a serial-chain model does not). `damping` and `frictionloss` are
+//! kept on the joints ([`crate::JointInfo`]); the rigid-body algorithms do
+//! not use them. MuJoCo's `qpos` is the model's `q` (a joint's `ref` becomes
+//! the offset `-ref`).
 
 mod defaults;
 mod orient;
@@ -336,6 +339,15 @@ fn build(root: &El, checks: InertiaChecks) -> Result<Loaded, ModelError> {
         [(k, p, c)] => r.visit(k, *p, c)?,
         [] => return Err(root.err("has no body with a hinge or slide joint")),
         many => return Err(worlds[0].err(format!("has {} bodies with joints ({}); one serial arm loads", many.len(), many.iter().map(|(k, _, _)| k.label()).collect::<Vec<_>>().join(", ")))),
+    }
+    for c in &root.children {
+        let why = match c.tag.as_str() {
+            "actuator" => "actuators are not part of the arm's M and C qd + G",
+            "equality" | "tendon" => "constraints and tendons coupling joints are not modelled: the joints move independently here",
+            "contact" | "sensor" | "keyframe" | "asset" | "visual" | "statistic" | "extension" | "custom" | "deformable" => "plays no part in the rigid-body dynamics",
+            _ => continue,
+        };
+        r.notes.push(format!("MJCF: {} ignored: {why}", c.label()));
     }
     let name = root.attr("model").unwrap_or("mjcf").to_string();
     let ee = r.ee;
