@@ -1,11 +1,13 @@
 //! Body inertias as MuJoCo will take them, for [`crate::to_mjcf`].
 //!
 //! MuJoCo refuses a moving body whose mass or any principal moment is below
-//! `mjMINVAL` (1e-15), and an inertia breaking `A + B >= C` by more than
-//! 1e-14. Frame-only links, point masses, rods and plates (all of which the
-//! URDF and MJCF loaders accept, like Pinocchio) and the rotor-like links of
-//! DH tables would be refused, so each such body is written changed in one of
-//! two ways, chosen so the joint-space dynamics stay within 1e-9:
+//! `mjMINVAL` (1e-15), and any inertia breaking `A + B >= C` (checked
+//! exactly on the written moments, so rounding alone can fail a plate).
+//! Frame-only links, point masses, rods and plates (all of which the URDF and
+//! MJCF loaders accept, like Pinocchio), the rotor-like links of DH tables and
+//! RTB's non-physical PUMA link 3 would be refused, so each such body is
+//! written changed in one of three ways, chosen so the joint-space dynamics
+//! stay within 1e-9 (measured: 7e-13 at worst, README):
 //!
 //! 1. **Exactly** for the first body when its joint is revolute: its axis
 //!    is fixed in the world and its origin is on the axis, so of its inertia
