@@ -1,6 +1,8 @@
 //! Rigid-body dynamics of serial manipulators (revolute and prismatic joints),
 //! in the style of Pinocchio: an immutable [`Model`] built from a DH table,
-//! a URDF file or a built-in name, and allocation-free algorithms.
+//! a URDF or MJCF file ([`Model::load_urdf_str`], [`Model::load_mjcf_file`],
+//! lenient as [`InertiaChecks`] says) or a built-in name, and allocation-free
+//! algorithms. [`to_urdf`] and [`to_mjcf`] write a model back out.
 //!
 //! * Fixed size: [`FixedModel<N>`] (from [`Model::to_fixed`]) keeps everything
 //!   in stack arrays and takes/returns `SVector`/`SMatrix`; no call allocates.
@@ -47,15 +49,24 @@ mod energy;
 mod error;
 mod forward_dynamics;
 mod gravity;
+mod inertia_check;
 mod kinematics;
+mod loaded;
+mod mjcf;
+mod mjcf_inertia;
+mod mjcf_read;
 mod model;
 mod rnea;
 pub mod spatial;
 mod urdf;
+mod urdf_notes;
 
 pub use builtin::{builtin, builtin_table, BUILTIN_NAMES};
 pub use data::Data;
 pub use dh::{DhConvention, DhLink, DhTable, InertiaSpec, Placement};
 pub use error::ModelError;
+pub use inertia_check::{InertiaChecks, PSD_TOLERANCE, TRIANGLE_TOLERANCE};
+pub use loaded::Loaded;
+pub use mjcf::{to_mjcf, Integrator, MjcfOptions};
 pub use model::{FixedModel, JointInfo, JointKind, Model};
 pub use urdf::{to_urdf, UrdfOptions};
