@@ -1,6 +1,7 @@
 //! `ftc bench --robot NAME [--json]`: nanoseconds per call of the model's dynamics and per
 //! control sample of each controller with its observer — what a user asks before choosing a
-//! control rate. Wall-clock timing of this process: the median of 7 batches of ~30 ms.
+//! control rate. Wall-clock timing of this process: the median of 7 batches of ~30 ms; then the
+//! step-time distribution of the online block (see `latency`).
 
 use std::hint::black_box;
 use std::time::{Duration, Instant};
@@ -97,9 +98,10 @@ struct Report {
     robot: String,
     dof: usize,
     ns_per_call: serde_json::Map<String, serde_json::Value>,
+    online_step: Vec<crate::latency::Latency>,
 }
 
-pub fn report(robot: Robot, json: bool) {
+pub fn report(robot: Robot, json: bool, steps: usize) {
     let (name, dof, rows) = match &robot {
         Robot::Akb => {
             let r = Puma560Akb::new();
@@ -127,13 +129,27 @@ pub fn report(robot: Robot, json: bool) {
             (m.name().to_string(), m.dof(), rows)
         }
     };
+    let online_step = if steps == 0 {
+        vec![]
+    } else {
+        crate::latency::of(match &robot {
+            Robot::Akb => None,
+            Robot::Engine(m) => Some(m),
+        }, steps)
+    };
     if json {
         let map = rows.iter().map(|(k, v)| (k.clone(), serde_json::json!((v * 10.0).round() / 10.0))).collect();
-        println!("{}", serde_json::to_string(&Report { robot: name, dof, ns_per_call: map }).unwrap_or_default());
+        println!("{}", serde_json::to_string(&Report { robot: name, dof, ns_per_call: map, online_step }).unwrap_or_default());
     } else {
         println!("{name}, {dof} joints, one core (ns per call, median of 7 batches)");
         for (k, v) in rows {
             println!("  {k:<26} {v:>10.1}");
+        }
+        if !online_step.is_empty() {
+            println!("online block step, {} steps each (ns, clock read {:.0} ns included): median, p99, p99.9, max", online_step[0].steps, crate::latency::clock_overhead_ns());
+            for l in &online_step {
+                println!("  {:<34} {:>8.0} {:>8.0} {:>8.0} {:>9.0}", l.config, l.median_ns, l.p99_ns, l.p999_ns, l.max_ns);
+            }
         }
     }
 }

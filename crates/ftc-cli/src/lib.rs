@@ -7,6 +7,7 @@ pub mod bench;
 pub mod bounds_cmd;
 pub mod dynamics;
 pub mod figures;
+pub mod latency;
 pub mod output;
 pub mod report;
 pub mod robot_args;

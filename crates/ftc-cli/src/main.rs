@@ -133,6 +133,9 @@ enum Command {
         /// Print JSON instead of a table.
         #[arg(long)]
         json: bool,
+        /// Online-block steps timed one by one per configuration (0 skips the latency table).
+        #[arg(long, default_value_t = 1_000_000)]
+        steps: usize,
     },
 }
 
@@ -227,7 +230,7 @@ fn main() -> ExitCode {
             settle::check(&opt).map_err(Failure::input).and_then(|()| settle::run(&opt).map_err(Failure::io))
         }
         Command::Dynamics { robot } => robot.resolve().and_then(|r| dynamics::serve(r).map_err(Failure::input)),
-        Command::Bench { robot, json } => robot.resolve().map(|r| bench::report(r, json)),
+        Command::Bench { robot, json, steps } => robot.resolve().map(|r| bench::report(r, json, steps)),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
