@@ -3,23 +3,25 @@
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
-use std::sync::atomic::{AtomicUsize, Ordering};
 
 use ftc_core::scenario::{RunSpec, Scenario};
 
 struct Counting;
 
-static ALLOCS: AtomicUsize = AtomicUsize::new(0);
-
 thread_local! {
-    // Only the test's own thread counts: the test harness allocates on other threads.
+    // Per thread: the harness allocates on other threads, and tests run in parallel.
     static COUNTING: Cell<bool> = const { Cell::new(false) };
+    static ALLOCS: Cell<usize> = const { Cell::new(0) };
 }
 
 fn count() {
     if COUNTING.with(Cell::get) {
-        ALLOCS.fetch_add(1, Ordering::SeqCst);
+        ALLOCS.with(|a| a.set(a.get() + 1));
     }
+}
+
+fn allocs() -> usize {
+    ALLOCS.with(Cell::get)
 }
 
 unsafe impl GlobalAlloc for Counting {
@@ -44,9 +46,9 @@ fn allocations_for(id: &str, duration: f64) -> usize {
     let mut s = Scenario::builtin(&spec.scenario).unwrap();
     s.timing.duration = duration;
     let mut p = s.build(&spec).unwrap();
-    let before = ALLOCS.load(Ordering::SeqCst);
+    let before = allocs();
     let r = p.simulate();
-    let n = ALLOCS.load(Ordering::SeqCst) - before;
+    let n = allocs() - before;
     assert!(r.stop.is_none());
     n
 }
@@ -60,4 +62,25 @@ fn the_sample_loop_does_not_allocate() {
         assert_eq!(short, long, "{id}: {short} allocations for 500 samples, {long} for 5000");
         assert!(short > 0, "the counter must see the set-up allocations");
     }
+}
+
+/// The online block on its own, as a robot's control thread calls it: no allocation per step,
+/// with alarms and identification active (t from 9 s to 14 s crosses joint 1's fault).
+#[test]
+fn an_online_step_does_not_allocate() {
+    COUNTING.with(|c| c.set(true));
+    let spec = RunSpec::paper_runs().into_iter().find(|r| r.id == "fault-gfxtsmc").unwrap();
+    let mut s = Scenario::paper_fault();
+    s.timing.duration = 14.0;
+    let mut p = s.build(&spec).unwrap();
+    let rec = p.simulate().recording;
+    let (q, qd): (Vec<Vec<f64>>, Vec<Vec<f64>>) = ((1..=3).map(|i| rec.column(&format!("q{i}")).unwrap()).collect(), (1..=3).map(|i| rec.column(&format!("qd{i}")).unwrap()).collect());
+    p.online.reset();
+    let before = allocs();
+    for k in 9_000..14_000 {
+        let x = ftc_core::plant::JointState { q: nalgebra::Vector3::new(q[0][k], q[1][k], q[2][k]), qd: nalgebra::Vector3::new(qd[0][k], qd[1][k], qd[2][k]) };
+        std::hint::black_box(p.online.step(k as f64 * 1e-3, &x).ok());
+    }
+    assert_eq!(allocs() - before, 0, "allocations in 5000 online steps");
+    assert!(p.online.observers()[0].diagnosis().alarm[0], "joint 1's alarm is raised by 14 s");
 }
