@@ -49,23 +49,34 @@ pub fn run(name: &str, json: bool) -> Result<(), String> {
 
 /// The same for any scenario (e.g. one read from a file, with the user's gains).
 pub fn run_scenario(scenario: &Scenario, json: bool) -> Result<(), String> {
+    if json {
+        println!("{}", json_text(scenario)?);
+    } else {
+        print_text(&bounds_of(scenario)?);
+    }
+    Ok(())
+}
+
+/// The bounds, refusing robots other than the closed form (Omega(0) is evaluated on it).
+fn bounds_of(scenario: &Scenario) -> Result<ScenarioBounds, String> {
     if scenario.robot.builtin.as_deref() != Some("puma560-akb") {
         return Err(format!("ftc bounds evaluates Omega(0) on the closed-form puma560-akb; scenario '{}' uses another robot (the gain-only bounds T_s and T_o(FxTSMO) are those of paper-fault with the same gains)", scenario.name));
     }
-    let b = ScenarioBounds::of(scenario).map_err(|e| e.to_string())?;
-    if json {
-        let file = BoundsFile {
-            schema: 1,
-            scenario: &b.scenario,
-            bounds: Entries { t_o_fxtsmo: &b.t_o_fxtsmo, t_o_fxtsosmo: &b.t_o_fxtsosmo, t_r: &b.t_r, t_s: &b.t_s, t_max: &b.t_max },
-            rates: &b.rates,
-            omega0: &b.omega0,
-        };
-        println!("{}", serde_json::to_string_pretty(&file).map_err(|e| e.to_string())?);
-    } else {
-        print_text(&b);
-    }
-    Ok(())
+    ScenarioBounds::of(scenario).map_err(|e| e.to_string())
+}
+
+/// The document of `ftc bounds --json` (schema 1), pretty-printed; the Python package's
+/// `ftc.bounds` parses this same text.
+pub fn json_text(scenario: &Scenario) -> Result<String, String> {
+    let b = bounds_of(scenario)?;
+    let file = BoundsFile {
+        schema: 1,
+        scenario: &b.scenario,
+        bounds: Entries { t_o_fxtsmo: &b.t_o_fxtsmo, t_o_fxtsosmo: &b.t_o_fxtsosmo, t_r: &b.t_r, t_s: &b.t_s, t_max: &b.t_max },
+        rates: &b.rates,
+        omega0: &b.omega0,
+    };
+    serde_json::to_string_pretty(&file).map_err(|e| e.to_string())
 }
 
 fn secs(v: Option<f64>) -> String {

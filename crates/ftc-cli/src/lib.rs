@@ -9,6 +9,7 @@ pub mod dynamics;
 pub mod figures;
 pub mod output;
 pub mod report;
+pub mod reproduce;
 pub mod robots;
 pub mod runner;
 pub mod scenario_file;

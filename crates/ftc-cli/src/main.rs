@@ -3,10 +3,10 @@
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
-use std::time::Instant;
 
 use clap::{Parser, Subcommand};
-use ftc_cli::{bench, bounds_cmd, dynamics, output, report, robots, runner, scenario_file, settle, study, sweep};
+use ftc_cli::reproduce::ReproduceError;
+use ftc_cli::{bench, bounds_cmd, dynamics, report, robots, runner, scenario_file, settle, study, sweep};
 use ftc_core::scenario::{RunSpec, Scenario, CONTROLLERS, OBSERVERS, ROBOTS, SCENARIOS};
 
 #[derive(Parser)]
@@ -212,7 +212,7 @@ fn main() -> ExitCode {
             scenario_cmd(action);
             Ok(())
         }
-        Command::Sweep { file, out, resume, shard, metric } => sweep::run(sweep::Options { file: &file, out: &out, resume, shard, metric }).map_err(Failure::input),
+        Command::Sweep { file, out, resume, shard, metric } => sweep::run(sweep::Options { file: &file, out: &out, resume, shard, metric }).map(|o| println!("{}", o.summary)).map_err(Failure::input),
         Command::SweepMerge { file, out, inputs, metric } => sweep::merge(&file, &inputs, &out, metric.as_deref()).map_err(Failure::input),
         Command::ObserverStudy { out } => study::run(&out).map_err(Failure::io),
         Command::Bounds { file, scenario, json } => match (file, scenario) {
@@ -305,24 +305,11 @@ fn scenario_cmd(action: ScenarioAction) {
 }
 
 fn reproduce(jobs: Vec<runner::Job>, out: &Path, figures: bool) -> Result<(), Failure> {
-    let start = Instant::now();
-    output::prepare_dir(out).map_err(Failure::io)?;
-    let runs = runner::run_all(jobs).map_err(Failure::input)?;
-    let metrics_path = output::write_metrics(&runs, out).map_err(Failure::io)?;
-    let csv: Vec<_> = {
-        use rayon::prelude::*;
-        runs.par_iter().filter(|r| r.scenario.outputs.csv).map(|r| output::write_csv(&r.recording, &out.join("runs").join(format!("{}.csv", r.spec.id)))).collect()
-    };
-    for c in csv {
-        c.map_err(Failure::io)?;
-    }
-    let figures = figures && runs.iter().any(|r| r.scenario.outputs.figures);
-    if figures {
-        report::figures(&runs, &out.join("figures")).map_err(Failure::io)?;
-    }
-    let total = start.elapsed().as_secs_f64();
-    output::write_timing(&runs, total, out).map_err(Failure::io)?;
-    report::print_table(&runs);
-    println!("\nwrote {} ({} runs), runs/*.csv{}; {:.2} s wall", metrics_path.display(), runs.len(), if figures { ", figures/" } else { "" }, total);
+    let done = ftc_cli::reproduce::reproduce(jobs, out, figures).map_err(|e| match e {
+        ReproduceError::Input(m) => Failure::input(m),
+        ReproduceError::Io(m) => Failure::io(m),
+    })?;
+    report::print_table(&done.runs);
+    println!("\nwrote {} ({} runs), runs/*.csv{}; {:.2} s wall", done.metrics_path.display(), done.runs.len(), if done.figures { ", figures/" } else { "" }, done.total_seconds);
     Ok(())
 }

@@ -5,6 +5,9 @@ mod parquet_out;
 mod plot;
 mod table;
 
+pub use parquet_out::column_name;
+pub use table::{Layout, Row};
+
 use std::collections::BTreeMap;
 use std::fs::{self, File, OpenOptions};
 use std::io::Write;
@@ -18,7 +21,6 @@ use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 
 use crate::{runner, scenario_file};
-use table::{Layout, Row};
 
 const PARTIAL: &str = "cases.partial.csv";
 const RESULTS: &str = "results.csv";
@@ -39,26 +41,32 @@ pub fn parse_shard(s: &str) -> Result<Shard, String> {
     Ok(Shard { index, count })
 }
 
-struct Loaded {
-    spec: SweepSpec,
+/// A sweep file read and checked: its cases, base scenario and result columns.
+pub struct Loaded {
+    pub spec: SweepSpec,
     /// Folder that robot files of the base scenario are relative to.
     base_dir: PathBuf,
     base: Scenario,
     run: RunSpec,
-    layout: Layout,
+    pub layout: Layout,
 }
 
-fn load(file: &Path) -> Result<Loaded, String> {
+pub fn load(file: &Path) -> Result<Loaded, String> {
     let text = scenario_file::read_text(file, "sweep")?;
-    let spec: SweepSpec = toml::from_str(&text).map_err(|e| format!("{}: {e}", file.display()))?;
-    let dir = file.parent().unwrap_or(Path::new("."));
+    load_text(&text, &file.display().to_string(), file.parent().unwrap_or(Path::new(".")))
+}
+
+/// A sweep from its TOML text; `label` names it in messages, `dir` is the folder a
+/// `base_file` is relative to.
+pub fn load_text(text: &str, label: &str, dir: &Path) -> Result<Loaded, String> {
+    let spec: SweepSpec = toml::from_str(text).map_err(|e| format!("{label}: {e}"))?;
     let (base, base_dir) = match (&spec.base, &spec.base_file) {
-        (Some(name), None) => (runner::builtin_scenario(name).map_err(|e| format!("{}: base: {e}", file.display()))?, PathBuf::from(".")),
+        (Some(name), None) => (runner::builtin_scenario(name).map_err(|e| format!("{label}: base: {e}"))?, PathBuf::from(".")),
         (None, Some(f)) => {
             let path = dir.join(f);
             (scenario_file::load(&path)?, path.parent().unwrap_or(dir).to_path_buf())
         }
-        _ => return Err(format!("{}: give exactly one of `base` (a built-in scenario) or `base_file`", file.display())),
+        _ => return Err(format!("{label}: give exactly one of `base` (a built-in scenario) or `base_file`")),
     };
     base.validate().map_err(|e| e.to_string())?;
     let run = RunSpec::of(&base);
@@ -67,7 +75,9 @@ fn load(file: &Path) -> Result<Loaded, String> {
     Ok(Loaded { spec, base_dir, base, run, layout })
 }
 
-fn run_case(l: &Loaded, case: &Case) -> Row {
+/// One case on its own (the unit a distributed executor hands out); never fails: a case that
+/// cannot be built or run is a row with its error.
+pub fn run_case(l: &Loaded, case: &Case) -> Row {
     let empty = |error: String| Row { index: case.index, values: case.values.clone(), completed: None, t_end: None, metrics: vec![None; l.layout.metrics.len()], error: Some(error) };
     let scenario = match apply(&l.base, &l.spec.axes, case) {
         Ok(s) => s,
@@ -82,6 +92,13 @@ fn run_case(l: &Loaded, case: &Case) -> Row {
         }
         Err(e) => empty(e),
     }
+}
+
+/// The cases with these indices, in parallel, in the order given.
+pub fn run_cases(l: &Loaded, indices: &[usize]) -> Result<Vec<Row>, String> {
+    let cases = l.spec.cases().map_err(|e| e.to_string())?;
+    let picked: Vec<&Case> = indices.iter().map(|&i| cases.get(i).ok_or_else(|| format!("case {i} does not exist; the sweep has {} cases (0..{})", cases.len(), cases.len()))).collect::<Result<_, _>>()?;
+    Ok(picked.par_iter().map(|c| run_case(l, c)).collect())
 }
 
 /// Rows of a partial or results file; lines cut short by an interruption are dropped.
@@ -115,7 +132,14 @@ pub struct Options<'a> {
     pub metric: Option<String>,
 }
 
-pub fn run(o: Options) -> Result<(), String> {
+/// What a finished sweep leaves: every row in case order, and the line the CLI prints.
+pub struct Outcome {
+    pub rows: Vec<Row>,
+    pub summary: String,
+}
+
+/// Runs the cases not done yet, writes results.csv, results.parquet, the figure, timing.json.
+pub fn run(o: Options) -> Result<Outcome, String> {
     let l = load(o.file)?;
     let mut cases = l.spec.cases().map_err(|e| format!("{}: {e}", o.file.display()))?;
     if let Some(s) = o.shard {
@@ -130,8 +154,8 @@ pub fn run(o: Options) -> Result<(), String> {
         read_rows(&l.layout, &partial)?
     } else {
         if o.resume && o.out.join(RESULTS).exists() {
-            println!("sweep already complete in {}", o.out.display());
-            return Ok(());
+            let rows = read_rows(&l.layout, &o.out.join(RESULTS))?.into_values().collect();
+            return Ok(Outcome { rows, summary: format!("sweep already complete in {}", o.out.display()) });
         }
         BTreeMap::new()
     };
@@ -172,8 +196,8 @@ pub fn run(o: Options) -> Result<(), String> {
     let failed = rows.iter().filter(|r| r.completed != Some(true)).count();
     let timing = serde_json::json!({"schema": 1, "cases_run": todo.len(), "seconds": seconds, "cases_per_second": todo.len() as f64 / seconds.max(1e-9), "threads": rayon::current_num_threads()});
     fs::write(o.out.join("timing.json"), timing.to_string() + "\n").map_err(|e| e.to_string())?;
-    println!("{} cases ({} run now in {:.1} s, {:.1} cases/s), {} did not complete; wrote {}", rows.len(), todo.len(), seconds, todo.len() as f64 / seconds.max(1e-9), failed, o.out.join(RESULTS).display());
-    Ok(())
+    let summary = format!("{} cases ({} run now in {:.1} s, {:.1} cases/s), {} did not complete; wrote {}", rows.len(), todo.len(), seconds, todo.len() as f64 / seconds.max(1e-9), failed, o.out.join(RESULTS).display());
+    Ok(Outcome { rows, summary })
 }
 
 fn finish(layout: &Layout, rows: &[Row], out: &Path, metric: Option<&str>, grid: bool) -> Result<(), String> {
