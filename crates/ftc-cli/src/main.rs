@@ -250,20 +250,7 @@ fn run_one(file: Option<&Path>, builtin: Option<&str>, controller: Option<String
     if let Some(l) = locks {
         scenario.robot.lock = l.0;
     }
-    let mut spec = RunSpec::of(&scenario);
-    if let Some(c) = controller {
-        if spec.controller != c {
-            spec.observer = if c == "gfxtsmc" { spec.observer.or(Some("fxtsosmo".into())) } else { None };
-        }
-        spec.controller = c;
-    }
-    if observer.is_some() {
-        spec.observer = observer;
-    }
-    if !monitors.is_empty() {
-        spec.monitors = monitors;
-    }
-    spec.id = format!("{}-{}", scenario.name, spec.controller);
+    let spec = runner::run_spec(&scenario, controller, observer, monitors);
     let base_dir = file.and_then(Path::parent).map_or_else(|| PathBuf::from("."), Path::to_path_buf);
     Ok(runner::Job { spec, scenario, base_dir })
 }

@@ -77,6 +77,11 @@ pub fn parse_locks(s: &str) -> Result<Locks, String> {
         .map(Locks)
 }
 
+/// Makes a controller for whatever joint count the run was dispatched on.
+pub trait ControllerFactory {
+    fn make<const N: usize>(&self) -> Box<dyn ftc_core::control::Controller<N>>;
+}
+
 macro_rules! ready_enum {
     ($($n:literal => $v:ident),*) => {
         /// A run whose blocks are built: robot type and joint count fixed here, once per run.
@@ -92,6 +97,17 @@ macro_rules! ready_enum {
                     $($n => Ok(Ready::$v(scenario.build_with(spec, RigidBodyArm::<$n>::new(m).map_err(|e| ScenarioError::Combination(e.to_string()))?)?)),)*
                     n => Err(ScenarioError::Combination(format!("{n} joints: runs support 1..={MAX_DOF}"))),
                 },
+            }
+        }
+
+        impl Ready {
+            /// Puts another controller in the loop of a built run (e.g. one written in Python);
+            /// everything else (plant, observers, faults, recording) stays as built.
+            pub fn replace_controller<F: ControllerFactory>(&mut self, make: &F) {
+                match self {
+                    Ready::Akb(p) => p.controller = make.make::<3>(),
+                    $(Ready::$v(p) => p.controller = make.make::<$n>(),)*
+                }
             }
         }
 

@@ -55,6 +55,27 @@ pub fn run_all(jobs: Vec<Job>) -> Result<Vec<RunOutput>, String> {
     Ok(prepared.into_par_iter().map(|(spec, scenario, ready)| robots::simulate(spec, scenario, ready)).collect())
 }
 
+/// The scenario's `[run]` with a caller's choices on top (`ftc run --controller ..`,
+/// `ftc.run(controller=..)`): a new controller drops the observer unless it is gfxtsmc, which
+/// gets the FxTSOSMO by default; the id is `<scenario>-<controller>`.
+pub fn run_spec(scenario: &Scenario, controller: Option<String>, observer: Option<String>, monitors: Vec<String>) -> RunSpec {
+    let mut spec = RunSpec::of(scenario);
+    if let Some(c) = controller {
+        if spec.controller != c {
+            spec.observer = if c == "gfxtsmc" { spec.observer.or(Some("fxtsosmo".into())) } else { None };
+        }
+        spec.controller = c;
+    }
+    if observer.is_some() {
+        spec.observer = observer;
+    }
+    if !monitors.is_empty() {
+        spec.monitors = monitors;
+    }
+    spec.id = format!("{}-{}", scenario.name, spec.controller);
+    spec
+}
+
 /// Built-in scenario by name, with the list of valid names otherwise.
 pub fn builtin_scenario(name: &str) -> Result<Scenario, ScenarioError> {
     Scenario::builtin(name).ok_or_else(|| ScenarioError::UnknownName { what: "scenario", name: name.into(), valid: ftc_core::scenario::SCENARIOS.to_vec() })
