@@ -138,7 +138,9 @@ impl SweepSpec {
     }
 }
 
-fn set_path(root: &mut toml::Value, path: &str, value: f64) -> Result<(), String> {
+/// The value at a sweep key path (`controllers.gfxtsmc.k1`, `faults[1].onset`) of a
+/// scenario's TOML tree, or what is missing there (also used by the Python `Scenario[key]`).
+pub fn value_at<'v>(root: &'v mut toml::Value, path: &str) -> Result<&'v mut toml::Value, String> {
     let mut cur = root;
     let mut walked = String::new();
     for seg in path.split('.') {
@@ -157,7 +159,11 @@ fn set_path(root: &mut toml::Value, path: &str, value: f64) -> Result<(), String
             walked = format!("{walked}[{i}]");
         }
     }
-    match cur {
+    Ok(cur)
+}
+
+fn set_path(root: &mut toml::Value, path: &str, value: f64) -> Result<(), String> {
+    match value_at(root, path)? {
         toml::Value::Float(f) => *f = value,
         toml::Value::Integer(n) if value.fract() == 0.0 && value.abs() < 9e15 => *n = value as i64,
         toml::Value::Integer(_) => return Err(format!("'{path}' holds an integer; {value} is not one")),

@@ -1,0 +1,92 @@
+"""Type stubs of ftc._native (the compiled part of ftc)."""
+
+from os import PathLike
+from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence, Tuple, Union
+
+import numpy as np
+import numpy.typing as npt
+
+ArrayLike = npt.ArrayLike
+Path = Union[str, PathLike[str]]
+
+class ScenarioError(ValueError):
+    """A scenario problem; ``problems`` lists every one at once."""
+    problems: List[Problem]
+
+class Problem:
+    """One problem: where (file, 1-based line, key path), the value found, what is allowed."""
+    file: Optional[str]
+    line: Optional[int]
+    key: str
+    value: Optional[str]
+    allowed: str
+
+class Robot:
+    """A robot model. Methods take one state ``(dof,)`` or a batch ``(n, dof)`` of float64
+    (ints converted, non-contiguous arrays copied; NaN, complex and object arrays refused)."""
+    @staticmethod
+    def builtin(name: str) -> Robot:
+        """"puma560-akb" (closed form, 3 joints), "puma560" (6), "puma560-akb-links" (6), "panda" (7)."""
+    @staticmethod
+    def from_urdf(path: Path, tip: Optional[str] = None) -> Robot: ...
+    @staticmethod
+    def from_dh(path: Path) -> Robot: ...
+    def lock(self, joints: Mapping[int, float]) -> Robot:
+        """A new Robot with joints (1-based) held at angles (rad)."""
+    @property
+    def dof(self) -> int: ...
+    @property
+    def name(self) -> str: ...
+    def rnea(self, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike) -> np.ndarray:
+        """tau = M qdd + C qd + G: (dof,) or (n, dof)."""
+    def mass_matrix(self, q: ArrayLike) -> np.ndarray:
+        """M(q): (dof, dof) or (n, dof, dof)."""
+    def bias(self, q: ArrayLike, qd: ArrayLike) -> np.ndarray:
+        """C(q, qd) qd + G(q)."""
+    def gravity(self, q: ArrayLike) -> np.ndarray: ...
+    def forward_dynamics(self, q: ArrayLike, qd: ArrayLike, tau: ArrayLike) -> np.ndarray: ...
+    def tool_position(self, q: ArrayLike) -> np.ndarray:
+        """(3,) or (n, 3), m."""
+    def jacobian(self, q: ArrayLike) -> np.ndarray:
+        """(6, dof) or (n, 6, dof), linear rows first."""
+
+class Scenario:
+    """A scenario; items by sweep key path: ``s["controllers.gfxtsmc.k1"] = 2.0``."""
+    @staticmethod
+    def builtin(name: str) -> Scenario: ...
+    @staticmethod
+    def load(path: Path) -> Scenario: ...
+    @staticmethod
+    def from_toml(text: str, base_dir: Optional[Path] = None) -> Scenario: ...
+    def to_toml(self) -> str: ...
+    def validate(self) -> None: ...
+    def copy(self) -> Scenario: ...
+    @property
+    def name(self) -> str: ...
+    @property
+    def dof(self) -> int: ...
+    def __getitem__(self, key: str) -> Any: ...
+    def __setitem__(self, key: str, value: Any) -> None: ...
+
+class Reference:
+    """Desired trajectory at the sample."""
+    q: np.ndarray
+    qd: np.ndarray
+    qdd: np.ndarray
+    def __getitem__(self, key: str) -> np.ndarray: ...
+
+class Nominal:
+    """Nominal model at the sampled state."""
+    M: np.ndarray
+    bias: np.ndarray
+    def __getitem__(self, key: str) -> np.ndarray: ...
+
+def run(scenario: Union[Scenario, str, Path], controller: Union[None, str, Callable[..., Any]] = None, observer: Optional[str] = None, monitors: Optional[List[str]] = None) -> Tuple[Dict[str, Any], Optional[BaseException], Optional[float]]: ...
+def paper(out: Optional[Path] = None, figures: bool = True) -> List[Dict[str, Any]]: ...
+def bounds_json(scenario: Union[Scenario, str, Path]) -> str: ...
+def names() -> Dict[str, List[str]]: ...
+def sweep_layout(spec_text: str, base_dir: Path = ".") -> Tuple[List[str], int]:
+    """(results.parquet column names, number of cases)."""
+def sweep_cases(spec_text: str, base_dir: Path, indices: Sequence[int]) -> List[Dict[str, Any]]:
+    """Runs these cases (in parallel, GIL released); one dict per case keyed by column name."""
+def sweep_to_dir(file: Path, out: Path, resume: bool = False) -> str: ...

@@ -1,0 +1,72 @@
+//! Sweeps: the CLI's sweep (`ftc_cli::sweep`) with the table as Python rows, and the per-case
+//! runner on its own (`sweep_cases`) for executors that hand cases out elsewhere.
+
+use std::path::PathBuf;
+
+use ftc_cli::sweep::{self, column_name, Layout, Row};
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+
+fn err(e: String) -> PyErr {
+    PyValueError::new_err(e)
+}
+
+/// Column names of results.parquet (the CSV's, with characters outside [A-Za-z0-9_] as `_`).
+fn columns(l: &Layout) -> Vec<String> {
+    let mut c = vec!["case".to_string()];
+    c.extend(l.axes.iter().map(|a| column_name(a)));
+    c.extend(["completed".to_string(), "t_end".to_string()]);
+    c.extend(l.metrics.iter().map(|m| column_name(m)));
+    c.push("error".into());
+    c
+}
+
+fn row_dict<'py>(py: Python<'py>, names: &[String], r: &Row) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    let mut n = names.iter();
+    let mut put = |v: Py<PyAny>| -> PyResult<()> { d.set_item(n.next().map_or("?", |s| s.as_str()), v) };
+    put(r.index.into_pyobject(py)?.into_any().unbind())?;
+    for v in &r.values {
+        put(v.into_pyobject(py)?.into_any().unbind())?;
+    }
+    put(r.completed.into_pyobject(py)?.into_any().unbind())?;
+    put(r.t_end.into_pyobject(py)?.into_any().unbind())?;
+    for v in &r.metrics {
+        put(v.into_pyobject(py)?.into_any().unbind())?;
+    }
+    put(r.error.as_deref().into_pyobject(py)?.into_any().unbind())?;
+    Ok(d)
+}
+
+fn loaded(spec_text: &str, label: &str, base_dir: &std::path::Path) -> PyResult<sweep::Loaded> {
+    sweep::load_text(spec_text, label, base_dir).map_err(err)
+}
+
+/// (column names, number of cases) of a sweep given as TOML text.
+#[pyfunction]
+#[pyo3(signature = (spec_text, base_dir=PathBuf::from(".")))]
+pub fn sweep_layout(spec_text: &str, base_dir: PathBuf) -> PyResult<(Vec<String>, usize)> {
+    let l = loaded(spec_text, "<sweep>", &base_dir)?;
+    let n = l.spec.cases().map_err(|e| err(e.to_string()))?.len();
+    Ok((columns(&l.layout), n))
+}
+
+/// Runs the cases with these indices of a sweep (TOML text; `base_dir` is where its
+/// `base_file` lives), in parallel without the GIL; one dict per case, keyed by the
+/// results.parquet column names, in the order given.
+#[pyfunction]
+#[pyo3(signature = (spec_text, base_dir, indices))]
+pub fn sweep_cases<'py>(py: Python<'py>, spec_text: &str, base_dir: PathBuf, indices: Vec<usize>) -> PyResult<Bound<'py, PyList>> {
+    let l = loaded(spec_text, "<sweep>", &base_dir)?;
+    let rows = py.detach(|| sweep::run_cases(&l, &indices)).map_err(err)?;
+    let names = columns(&l.layout);
+    PyList::new(py, rows.iter().map(|r| row_dict(py, &names, r)).collect::<PyResult<Vec<_>>>()?)
+}
+
+/// `ftc sweep FILE --out OUT [--resume]`: every file the CLI writes; returns the summary line.
+#[pyfunction]
+#[pyo3(signature = (file, out, resume=false))]
+pub fn sweep_to_dir(py: Python<'_>, file: PathBuf, out: PathBuf, resume: bool) -> PyResult<String> {
+    py.detach(|| sweep::run(sweep::Options { file: &file, out: &out, resume, shard: None, metric: None })).map(|o| o.summary).map_err(err)
+}
