@@ -106,3 +106,10 @@ def test_nan_torque_stops_like_a_builtin():
 def test_observer_cannot_drive_a_python_controller():
     with pytest.raises(ValueError, match="monitors"):
         ftc.run("paper-fault", controller=lambda *a: np.zeros(3), observer="fxtsosmo")
+
+
+def test_python_vs_gfxtsmc_example_writes_its_figure(tmp_path):
+    import python_vs_gfxtsmc
+
+    png = python_vs_gfxtsmc.main(str(tmp_path / "cmp.png"))
+    assert png.stat().st_size > 20_000 and png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
