@@ -102,25 +102,29 @@ def test_bounds_equal_the_cli(cli, tmp_path):
         ftc.bounds("paper-fault-rtb")
 
 
-def _longest_stall(work) -> float:
-    """Longest time the main thread waited for the GIL while `work` ran in another thread, s."""
+def _longest_stall(work) -> "tuple[float, float]":
+    """(longest time the main thread waited while `work` ran in another thread, work's duration), s."""
     import threading
     import time
 
     done = threading.Event()
     th = threading.Thread(target=lambda: (work(), done.set()))
+    start = time.perf_counter()
     th.start()
-    last, gap = time.perf_counter(), 0.0
+    last, gap = start, 0.0
     while not done.is_set():
         now = time.perf_counter()
         gap, last = max(gap, now - last), now
     th.join()
-    return gap
+    return gap, time.perf_counter() - start
 
 
 def test_runs_and_batches_release_the_gil():
-    # a 40 s run takes ~130 ms, a batch of 2e5 states ~30 ms: holding the GIL would stall us that long
-    assert _longest_stall(lambda: ftc.run("paper-fault")) < 0.05
+    # Holding the GIL would stall this thread for the whole call; with it released the
+    # longest stall is a scheduler or switch-interval slice (a loaded machine gives tens of ms).
+    gap, took = _longest_stall(lambda: ftc.run("paper-fault"))
+    assert gap < 0.4 * took, (gap, took)
     robot = ftc.Robot.builtin("panda")
-    q = np.zeros((200_000, 7))
-    assert _longest_stall(lambda: robot.mass_matrix(q)) < 0.05
+    q = np.zeros((300_000, 7))
+    gap, took = _longest_stall(lambda: robot.forward_dynamics(q, q, q))
+    assert gap < 0.4 * took, (gap, took)
