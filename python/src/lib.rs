@@ -14,7 +14,7 @@ use std::path::PathBuf;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyTuple};
 
-pyo3::create_exception!(_native, ScenarioError, pyo3::exceptions::PyValueError, "A scenario problem; `.problems` lists every one (file, line, key, value, allowed).");
+pyo3::create_exception!(ftc, ScenarioError, pyo3::exceptions::PyValueError, "A scenario problem; `.problems` lists every one (file, line, key, value, allowed).");
 
 /// Runs a scenario and returns `(result, error)`: `error` is the exception a Python
 /// controller raised (the run stopped at that sample), None otherwise; `error_time` its time.

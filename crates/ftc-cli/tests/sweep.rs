@@ -90,3 +90,22 @@ fn bad_axes_and_files_are_reported() {
     assert_eq!(o.status.code(), Some(2));
     std::fs::remove_dir_all(&d).ok();
 }
+
+/// The library's per-case runner (what the Python package and distributed executors call):
+/// the cases asked for, in the order asked, equal to the CLI's results.csv rows.
+#[test]
+fn cases_run_on_their_own_equal_the_full_sweep() {
+    let d = tmp("cases");
+    let f = files(&d);
+    let out = d.join("out");
+    ok(&ftc(&["sweep", f.to_str().unwrap(), "--out", out.to_str().unwrap()], "2"));
+    let loaded = ftc_cli::sweep::load(&f).unwrap();
+    let rows = ftc_cli::sweep::run_cases(&loaded, &[4, 1]).unwrap();
+    assert_eq!(rows.iter().map(|r| r.index).collect::<Vec<_>>(), vec![4, 1]);
+    let csv = std::fs::read_to_string(out.join("results.csv")).unwrap();
+    let lines: Vec<&str> = csv.lines().collect();
+    assert_eq!(loaded.layout.format(&rows[0]), lines[1 + 4]);
+    assert_eq!(loaded.layout.format(&rows[1]), lines[1 + 1]);
+    let e = ftc_cli::sweep::run_cases(&loaded, &[6]).err().unwrap();
+    assert!(e.contains("case 6 does not exist; the sweep has 6 cases"), "{e}");
+}
