@@ -128,3 +128,13 @@ def test_runs_and_batches_release_the_gil():
     q = np.zeros((300_000, 7))
     gap, took = _longest_stall(lambda: robot.forward_dynamics(q, q, q))
     assert gap < 0.4 * took, (gap, took)
+
+
+@pytest.mark.parametrize("module,method", [("matplotlib.pyplot", "plot"), ("pyarrow", "to_arrow"), ("pandas", "to_pandas")])
+def test_missing_optional_packages_are_a_clear_import_error(monkeypatch, module, method):
+    s = ftc.Scenario.builtin("paper-fault")
+    s["timing.duration"] = 0.01
+    r = ftc.run(s)
+    monkeypatch.setitem(__import__("sys").modules, module, None)  # what an absent package looks like to import
+    with pytest.raises(ImportError, match=f"pip install {module.split('.')[0]}"):
+        getattr(r, method)()
