@@ -37,7 +37,7 @@ def best(stmt, number, repeat=7):
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--ftc-bin", default=str(ROOT / "target" / "release" / "ftc"))
-    p.add_argument("--runs", type=int, default=5, help="repetitions of each 40 s run (best is kept)")
+    p.add_argument("--runs", type=int, default=7, help="repetitions of each 40 s run (best is kept)")
     a = p.parse_args()
     rows = []
 
@@ -53,12 +53,13 @@ def main() -> None:
     rows.append(("puma560 mass_matrix, batch of 10^4", f"{mbatch / 1e4 * 1e6:.3f} us / state", "-"))
 
     s = ftc.Scenario.builtin("paper-fault")
-    py_sim = min(ftc.run(s).wall_seconds for _ in range(a.runs))
-    cli_sim = []
+    py_runs, cli_sim = [], []
     with tempfile.TemporaryDirectory() as d:
-        for _ in range(a.runs):
+        for _ in range(a.runs):  # alternated, so that a change of load on the machine hits both
+            py_runs.append(ftc.run(s).wall_seconds)
             subprocess.run([a.ftc_bin, "run", "--scenario", "paper-fault", "--out", d, "--no-figures"], check=True, capture_output=True)
             cli_sim.append(json.loads((Path(d) / "timing.json").read_text())["runs"][0]["simulation_seconds"])
+    py_sim = min(py_runs)
     ratio = py_sim / min(cli_sim)
     rows.append(("ftc.run(paper-fault) simulation", f"{py_sim * 1e3:.1f} ms (CLI {min(cli_sim) * 1e3:.1f} ms, x{ratio:.3f})", "within 10 %"))
 
