@@ -10,6 +10,7 @@ pub mod figures;
 pub mod latency;
 pub mod output;
 pub mod report;
+pub mod reproduce;
 pub mod robot_args;
 pub mod robots;
 pub mod runner;
