@@ -214,14 +214,23 @@ impl Robot {
     /// (Robotics Toolbox, 6), "puma560-akb-links" (AKB's link table, 6), "panda" (7).
     #[staticmethod]
     fn builtin(name: &str) -> PyResult<Self> {
-        Self::make(robots::resolve(Some(name), None, None, None, &[]).map_err(value_err)?)
+        let src = robots::Source { builtin: Some(name), ..Default::default() };
+        Self::make(robots::resolve(&src, &[]).map_err(value_err)?.0)
     }
 
-    /// A serial chain from a URDF file; `tip` names the link that ends it (default: the only leaf).
+    /// A serial chain from a URDF file; `tip` names the link that ends it (default: the only
+    /// leaf). `strict=True` applies the physical inertia checks of `ftc ... --strict`.
     #[staticmethod]
-    #[pyo3(signature = (path, tip=None))]
-    fn from_urdf(path: PathBuf, tip: Option<&str>) -> PyResult<Self> {
-        Self::make(robots::Robot::Engine(robots::urdf_file(&path, tip).map_err(value_err)?))
+    #[pyo3(signature = (path, tip=None, strict=false))]
+    fn from_urdf(path: PathBuf, tip: Option<&str>, strict: bool) -> PyResult<Self> {
+        Self::make(robots::Robot::Engine(robots::urdf_file(&path, tip, strict).map_err(value_err)?.model))
+    }
+
+    /// A serial arm from a MuJoCo MJCF file (`<include>` and default classes resolved).
+    #[staticmethod]
+    #[pyo3(signature = (path, strict=false))]
+    fn from_mjcf(path: PathBuf, strict: bool) -> PyResult<Self> {
+        Self::make(robots::Robot::Engine(robots::mjcf_file(&path, strict).map_err(value_err)?.model))
     }
 
     /// A DH table (TOML, Robotics Toolbox conventions; see `ftc robot show puma560`).
