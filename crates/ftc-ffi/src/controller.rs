@@ -1,0 +1,156 @@
+//! `FtcController`: the scenario's online block (reference, observers, detector,
+//! identification, control law, torque limits) stepped by the caller once per sample.
+
+use std::ffi::{c_char, c_int};
+
+use ftc_core::online::FaultTolerantController;
+use ftc_core::plant::JointState;
+use ftc_core::robot::RobotModel;
+use nalgebra::SVector;
+
+use crate::dispatch::{dispatch, from_ready, run_types};
+use crate::error::*;
+use crate::handle::{build, free, get, get_mut, Handle};
+
+run_types!(
+    /// The online block for each run type.
+    Online,
+    FaultTolerantController
+);
+
+/// An online fault-tolerant controller built from a scenario (opaque to C).
+pub struct FtcController {
+    mark: u64,
+    pub(crate) online: Online,
+}
+
+impl Handle for FtcController {
+    const MARK: u64 = 0x4654_432d_4354_524c;
+    fn mark(&mut self) -> &mut u64 {
+        &mut self.mark
+    }
+    fn is_live(&self) -> bool {
+        self.mark == Self::MARK
+    }
+}
+
+/// Builds the controller of a scenario's `[run]` from its TOML text (NUL-terminated UTF-8).
+/// Robot files named in the scenario are read relative to the current directory.
+///
+/// Returns NULL on any problem and writes the full message into `err` (every problem of the
+/// text, each with its line and key, as `ftc run FILE` prints them), NUL-terminated and
+/// truncated to `err_len` bytes; `err` may be NULL. On success `err` receives "".
+/// Observers start from the first measured velocity.
+///
+/// # Safety
+/// `scenario_toml` is NULL or NUL-terminated; `err` is NULL or valid for `err_len` bytes.
+#[no_mangle]
+pub unsafe extern "C" fn ftc_controller_new(scenario_toml: *const c_char, err: *mut c_char, err_len: usize) -> *mut FtcController {
+    // SAFETY: forwarded caller contract.
+    unsafe { build(scenario_toml, err, err_len, "controller", |ready| FtcController { mark: FtcController::MARK, online: from_ready!(ready, Online, p => p.online) }) }
+}
+
+/// Frees a controller (NULL is ignored). The handle must not be used afterwards.
+///
+/// # Safety
+/// `h` is NULL or a live handle from `ftc_controller_new`, freed at most once.
+#[no_mangle]
+pub unsafe extern "C" fn ftc_controller_free(h: *mut FtcController) {
+    // SAFETY: forwarded caller contract.
+    unsafe { free(h) }
+}
+
+/// Joint count N (the length of every per-joint array); 0 for an invalid handle.
+///
+/// # Safety
+/// `h` is NULL or a live handle.
+#[no_mangle]
+pub unsafe extern "C" fn ftc_controller_dof(h: *const FtcController) -> usize {
+    // SAFETY: forwarded caller contract.
+    guard(0, || unsafe { get(h) }.map_or(0, |c| dispatch!(&c.online, Online, o => o.dof())))
+}
+
+/// Control period h of the scenario, s (the caller steps at t = k h); NaN for an invalid handle.
+///
+/// # Safety
+/// `h` is NULL or a live handle.
+#[no_mangle]
+pub unsafe extern "C" fn ftc_controller_sample_period(h: *const FtcController) -> f64 {
+    // SAFETY: forwarded caller contract.
+    guard(f64::NAN, || unsafe { get(h) }.map_or(f64::NAN, |c| dispatch!(&c.online, Online, o => o.sample_period())))
+}
+
+/// Back to the initial state: detector, identification and held torque cleared; observers
+/// restart from the next measured velocity.
+///
+/// # Safety
+/// `h` is NULL or a live handle.
+#[no_mangle]
+pub unsafe extern "C" fn ftc_controller_reset(h: *mut FtcController) -> c_int {
+    guard(FTC_ERR_PANIC, || {
+        // SAFETY: forwarded caller contract.
+        match unsafe { get_mut(h) } {
+            Ok(c) => {
+                dispatch!(&mut c.online, Online, o => o.reset());
+                FTC_OK
+            }
+            Err(e) => e,
+        }
+    })
+}
+
+fn read<const N: usize>(p: *const f64) -> SVector<f64, N> {
+    // SAFETY: the caller of ftc_controller_step passes N readable doubles.
+    SVector::from_fn(|i, _| unsafe { *p.add(i) })
+}
+
+fn write<const N: usize>(p: *mut f64, v: &SVector<f64, N>) {
+    if !p.is_null() {
+        // SAFETY: the caller passes N writable doubles.
+        unsafe { std::ptr::copy_nonoverlapping(v.as_ptr(), p, N) };
+    }
+}
+
+fn step<R: RobotModel<N>, const N: usize>(o: &mut FaultTolerantController<R, N>, t: f64, q: *const f64, qd: *const f64, tau_out: *mut f64) -> c_int {
+    let missing = q.is_null() || qd.is_null();
+    // Without a measurement the block is still asked, with a non-finite one, so that the
+    // caller gets exactly the safe output the scenario configures.
+    let x = if missing { JointState { q: SVector::repeat(f64::NAN), qd: SVector::repeat(f64::NAN) } } else { JointState { q: read(q), qd: read(qd) } };
+    let (code, tau) = match o.step(t, &x) {
+        Ok(tau) => (FTC_OK, tau),
+        Err(e) => (e.status.code(), e.tau),
+    };
+    write(tau_out, &tau);
+    if missing {
+        FTC_ERR_NULL
+    } else {
+        code
+    }
+}
+
+/// One control period at sample time `t` (s) with measured positions `q` and velocities `qd`
+/// (N doubles each); writes the torque to apply into `tau_out` (N doubles) whenever it is
+/// non-NULL: on a step status other than 0 that is the safe output of the scenario's
+/// `online.bad_measurement` (never NaN). Returns 0, a step status 1..=5, or a negative ABI
+/// error (`q` or `qd` NULL: FTC_ERR_NULL with the safe output). Does not allocate.
+///
+/// # Safety
+/// `h` is NULL or a live handle; `q`, `qd` are NULL or valid for N reads, `tau_out` NULL or
+/// valid for N writes.
+#[no_mangle]
+pub unsafe extern "C" fn ftc_controller_step(h: *mut FtcController, t: f64, q: *const f64, qd: *const f64, tau_out: *mut f64) -> c_int {
+    let code = guard(FTC_ERR_PANIC, || {
+        // SAFETY: forwarded caller contract.
+        match unsafe { get_mut(h) } {
+            Ok(c) => dispatch!(&mut c.online, Online, o => step(o, t, q, qd, tau_out)),
+            Err(e) => e,
+        }
+    });
+    if code == FTC_ERR_PANIC && !tau_out.is_null() {
+        // SAFETY: as above; zero torque rather than whatever the panic left.
+        let n = unsafe { ftc_controller_dof(h) };
+        // SAFETY: tau_out is valid for N writes.
+        unsafe { std::ptr::write_bytes(tau_out, 0, n) };
+    }
+    code
+}

@@ -1,0 +1,110 @@
+//! Reading what the controller's observers say: their names and, per observer slot, the
+//! fault estimate, adaptive gain, alarm and identification of the last step.
+
+use std::ffi::{c_char, c_int};
+
+use ftc_core::observer::IdentifiedKind;
+use ftc_core::online::FaultTolerantController;
+use ftc_core::robot::RobotModel;
+
+use crate::controller::{FtcController, Online};
+use crate::dispatch::dispatch;
+use crate::error::*;
+use crate::handle::get;
+
+/// Number of observer slots (driver first, then monitors, as in the scenario's `[run]`);
+/// 0 for an invalid handle.
+///
+/// # Safety
+/// `h` is NULL or a live handle.
+#[no_mangle]
+pub unsafe extern "C" fn ftc_controller_observer_count(h: *const FtcController) -> usize {
+    // SAFETY: forwarded caller contract.
+    guard(0, || unsafe { get(h) }.map_or(0, |c| dispatch!(&c.online, Online, o => o.observers().len())))
+}
+
+/// The name of observer slot `i` (e.g. "fxtsosmo"), NUL-terminated into `buf` of `len`
+/// bytes. Returns FTC_ERR_TRUNCATED if it did not fit, FTC_ERR_ARGUMENT for a bad index.
+///
+/// # Safety
+/// `h` is NULL or a live handle; `buf` is NULL or valid for `len` bytes.
+#[no_mangle]
+pub unsafe extern "C" fn ftc_controller_observer_name(h: *const FtcController, i: usize, buf: *mut c_char, len: usize) -> c_int {
+    guard(FTC_ERR_PANIC, || {
+        // SAFETY: forwarded caller contract.
+        let c = match unsafe { get(h) } {
+            Ok(c) => c,
+            Err(e) => return e,
+        };
+        let Some(name) = dispatch!(&c.online, Online, o => o.observers().get(i).map(|s| s.name())) else { return FTC_ERR_ARGUMENT };
+        if buf.is_null() {
+            return FTC_ERR_NULL;
+        }
+        // SAFETY: forwarded caller contract on `buf`.
+        if unsafe { write_text(buf, len, name) } {
+            FTC_OK
+        } else {
+            FTC_ERR_TRUNCATED
+        }
+    })
+}
+
+/// Per-joint outputs of `ftc_controller_diagnosis`; each pointer NULL or N elements.
+struct DiagnosisOut {
+    omega_hat: *mut f64,
+    gain: *mut f64,
+    alarm: *mut c_int,
+    kind: *mut c_int,
+    loss: *mut f64,
+    loss_std: *mut f64,
+}
+
+fn put<T>(p: *mut T, i: usize, v: T) {
+    if !p.is_null() {
+        // SAFETY: the caller passes N writable elements.
+        unsafe { *p.add(i) = v };
+    }
+}
+
+fn diagnosis<R: RobotModel<N>, const N: usize>(o: &FaultTolerantController<R, N>, observer: usize, out: &DiagnosisOut) -> c_int {
+    let Some(slot) = o.observers().get(observer) else { return FTC_ERR_ARGUMENT };
+    let d = slot.diagnosis();
+    for i in 0..N {
+        let id = &d.identification[i];
+        put(out.omega_hat, i, d.estimate[i]);
+        put(out.gain, i, d.gain[i]);
+        put(out.alarm, i, c_int::from(d.alarm[i]));
+        put(out.kind, i, IdentifiedKind::code(id.kind) as c_int);
+        put(out.loss, i, id.loss);
+        put(out.loss_std, i, id.loss_std);
+    }
+    FTC_OK
+}
+
+/// What observer slot `observer` said at the last step, per joint (N elements each; any
+/// pointer may be NULL when not wanted): the fault estimate Omega_hat (rad/s^2), the adaptive
+/// gain, the alarm (0/1), the identified kind (0 none, 1 additive, 2 loss of effectiveness),
+/// the identified loss fraction and its standard deviation. Zeros before the first step.
+///
+/// # Safety
+/// `h` is NULL or a live handle; every non-NULL output is valid for N writes.
+#[no_mangle]
+pub unsafe extern "C" fn ftc_controller_diagnosis(
+    h: *const FtcController,
+    observer: usize,
+    omega_hat: *mut f64,
+    gain: *mut f64,
+    alarm: *mut c_int,
+    kind: *mut c_int,
+    loss: *mut f64,
+    loss_std: *mut f64,
+) -> c_int {
+    let out = DiagnosisOut { omega_hat, gain, alarm, kind, loss, loss_std };
+    guard(FTC_ERR_PANIC, || {
+        // SAFETY: forwarded caller contract.
+        match unsafe { get(h) } {
+            Ok(c) => dispatch!(&c.online, Online, o => diagnosis(o, observer, &out)),
+            Err(e) => e,
+        }
+    })
+}
