@@ -1,0 +1,194 @@
+//! The C ABI under misuse and faults: NULL pointers, invalid handles, bad scenario text and
+//! non-finite measurements give error codes and messages, never a crash or a NaN torque; and
+//! the diagnosis read through the ABI is the simulator's.
+
+use std::ffi::{c_char, c_int, CStr, CString};
+use std::ptr::{null, null_mut};
+
+use ftc_core::scenario::{RunSpec, Scenario};
+use ftc_ffi::*;
+
+fn paper_fault() -> String {
+    std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/paper-fault.toml")).unwrap()
+}
+
+fn new_controller(text: &str) -> Result<*mut FtcController, String> {
+    let text = CString::new(text).unwrap();
+    let mut err = vec![0 as c_char; 8192];
+    let h = unsafe { ftc_controller_new(text.as_ptr(), err.as_mut_ptr(), err.len()) };
+    let msg = unsafe { CStr::from_ptr(err.as_ptr()) }.to_str().unwrap().to_string();
+    if h.is_null() {
+        Err(msg)
+    } else {
+        assert_eq!(msg, "");
+        Ok(h)
+    }
+}
+
+fn new_plant(text: &str) -> *mut FtcPlant {
+    let text = CString::new(text).unwrap();
+    let h = unsafe { ftc_plant_new(text.as_ptr(), null_mut(), 0) };
+    assert!(!h.is_null());
+    h
+}
+
+#[test]
+fn null_pointers_and_handles_are_error_codes() {
+    unsafe {
+        assert!(ftc_controller_new(null(), null_mut(), 0).is_null());
+        assert!(ftc_plant_new(null(), null_mut(), 0).is_null());
+        assert_eq!(ftc_controller_dof(null()), 0);
+        assert_eq!(ftc_controller_observer_count(null()), 0);
+        assert!(ftc_controller_sample_period(null()).is_nan());
+        assert_eq!(ftc_controller_reset(null_mut()), FTC_ERR_NULL);
+        let mut tau = [7.0; 3];
+        assert_eq!(ftc_controller_step(null_mut(), 0.0, [0.0; 3].as_ptr(), [0.0; 3].as_ptr(), tau.as_mut_ptr()), FTC_ERR_NULL);
+        assert_eq!(ftc_controller_diagnosis(null(), 0, null_mut(), null_mut(), null_mut(), null_mut(), null_mut(), null_mut()), FTC_ERR_NULL);
+        assert_eq!(ftc_controller_observer_name(null(), 0, null_mut(), 0), FTC_ERR_NULL);
+        assert_eq!(ftc_plant_dof(null()), 0);
+        assert_eq!(ftc_plant_intervals(null()), 0);
+        assert!(ftc_plant_time(null()).is_nan());
+        assert_eq!(ftc_plant_state(null(), null_mut(), null_mut()), FTC_ERR_NULL);
+        assert_eq!(ftc_plant_step(null_mut(), null(), null_mut(), null_mut()), FTC_ERR_NULL);
+        ftc_controller_free(null_mut());
+        ftc_plant_free(null_mut());
+
+        // Memory that is not a handle: refused by its missing mark, not trusted.
+        let mut junk = vec![0u64; std::mem::size_of::<FtcController>() / 8 + 8];
+        let fake = junk.as_mut_ptr().cast::<FtcController>();
+        assert_eq!(ftc_controller_reset(fake), FTC_ERR_INVALID_HANDLE);
+        assert_eq!(ftc_controller_dof(fake), 0);
+        assert_eq!(ftc_plant_state(junk.as_mut_ptr().cast::<FtcPlant>(), null_mut(), null_mut()), FTC_ERR_INVALID_HANDLE);
+
+        let c = new_controller(&paper_fault()).unwrap();
+        // No measurement: the safe output (hold, zero before any good step), and an error.
+        let mut tau = [f64::NAN; 3];
+        assert_eq!(ftc_controller_step(c, 0.0, null(), [0.0; 3].as_ptr(), tau.as_mut_ptr()), FTC_ERR_NULL);
+        assert_eq!(tau, [0.0; 3]);
+        assert_eq!(ftc_controller_step(c, 0.0, [0.0; 3].as_ptr(), [0.0; 3].as_ptr(), null_mut()), FTC_OK);
+        assert_eq!(ftc_controller_observer_name(c, 0, null_mut(), 16), FTC_ERR_NULL);
+        let mut name = [0 as c_char; 4];
+        assert_eq!(ftc_controller_observer_name(c, 0, name.as_mut_ptr(), name.len()), FTC_ERR_TRUNCATED);
+        assert_eq!(CStr::from_ptr(name.as_ptr()).to_str().unwrap(), "fxt");
+        assert_eq!(ftc_controller_observer_name(c, 9, name.as_mut_ptr(), name.len()), FTC_ERR_ARGUMENT);
+        assert_eq!(ftc_controller_diagnosis(c, 2, null_mut(), null_mut(), null_mut(), null_mut(), null_mut(), null_mut()), FTC_ERR_ARGUMENT);
+        ftc_controller_free(c);
+
+        let p = new_plant(&paper_fault());
+        assert_eq!(ftc_plant_step(p, [f64::NAN, 0.0, 0.0].as_ptr(), null_mut(), null_mut()), FTC_ERR_ARGUMENT);
+        assert_eq!(ftc_plant_time(p), 0.0);
+        ftc_plant_free(p);
+    }
+}
+
+#[test]
+fn a_bad_scenario_names_every_problem() {
+    let text = paper_fault().replacen("gam = 0.75", "gam = 1.25", 1).replacen("kp = 200.0", "kp = 200.0\nki = 2.0", 1);
+    assert_ne!(text, paper_fault(), "the scenario no longer has the fields this test breaks");
+    let msg = new_controller(&text).unwrap_err();
+    assert!(msg.contains("controllers.gfxtsmc.gam = 1.25: must lie in (0.5, 1)"), "{msg}");
+    assert!(msg.contains("controllers.ctc.ki: unknown field `ki`"), "{msg}");
+    // Exactly what `ftc run FILE` prints after "error: " (with the text named "scenario").
+    assert_eq!(msg, Scenario::from_toml(&text, "scenario").unwrap_err().to_string());
+
+    let short = CString::new(text.as_str()).unwrap();
+    let mut err = [1 as c_char; 16];
+    assert!(unsafe { ftc_plant_new(short.as_ptr(), err.as_mut_ptr(), err.len()) }.is_null());
+    assert_eq!(unsafe { CStr::from_ptr(err.as_ptr()) }.to_bytes(), &msg.as_bytes()[..15]);
+
+    let msg = new_controller("name = \"x\"\n[timing\n").unwrap_err();
+    assert!(msg.contains("scenario:2: (syntax)"), "{msg}");
+    let msg = new_controller(&paper_fault().replacen("builtin = \"puma560-akb\"", "dh = \"no/such/file.toml\"", 1)).unwrap_err();
+    assert!(msg.contains("no/such/file.toml"), "{msg}");
+}
+
+#[test]
+fn a_non_finite_measurement_outputs_the_safe_torque() {
+    for (mode, hold) in [("hold", true), ("zero", false)] {
+        let text = paper_fault().replacen("bad_measurement = \"hold\"", &format!("bad_measurement = \"{mode}\""), 1);
+        assert!(text.contains(&format!("bad_measurement = \"{mode}\"")));
+        let c = new_controller(&text).unwrap();
+        let p = new_plant(&text);
+        let (mut q, mut qd, mut tau) = ([0.0; 3], [0.0; 3], [0.0; 3]);
+        unsafe {
+            let h = ftc_controller_sample_period(c);
+            for k in 0..100 {
+                ftc_plant_state(p, q.as_mut_ptr(), qd.as_mut_ptr());
+                assert_eq!(ftc_controller_step(c, k as f64 * h, q.as_ptr(), qd.as_ptr(), tau.as_mut_ptr()), FTC_OK);
+                assert_eq!(ftc_plant_step(p, tau.as_ptr(), null_mut(), null_mut()), FTC_OK);
+            }
+            let good = tau;
+            let mut bad = q;
+            bad[1] = f64::NAN;
+            let status = ftc_controller_step(c, 100.0 * h, bad.as_ptr(), qd.as_ptr(), tau.as_mut_ptr());
+            assert_eq!(status, FTC_NON_FINITE_MEASUREMENT);
+            assert_eq!(CStr::from_ptr(ftc_status_message(status)).to_str().unwrap(), "a measured position or velocity is not finite");
+            assert!(tau.iter().all(|v| v.is_finite()), "{tau:?}");
+            assert_eq!(tau, if hold { good } else { [0.0; 3] }, "{mode}");
+            bad[1] = 1e9;
+            assert_eq!(ftc_controller_step(c, 100.0 * h, bad.as_ptr(), qd.as_ptr(), tau.as_mut_ptr()), FTC_MEASUREMENT_OUT_OF_RANGE);
+            assert_eq!(ftc_controller_reset(c), FTC_OK);
+            assert_eq!(ftc_controller_step(c, 100.0 * h, q.as_ptr(), qd.as_ptr(), tau.as_mut_ptr()), FTC_OK);
+            ftc_controller_free(c);
+            ftc_plant_free(p);
+        }
+    }
+}
+
+#[test]
+fn every_status_code_has_a_message() {
+    for code in [FTC_OK, FTC_NON_FINITE_MEASUREMENT, FTC_MEASUREMENT_OUT_OF_RANGE, FTC_NON_FINITE_TORQUE, FTC_SINGULAR_MASS_MATRIX, FTC_OBSERVER_DIVERGED, FTC_ERR_NULL, FTC_ERR_INVALID_HANDLE, FTC_ERR_PANIC, FTC_ERR_ARGUMENT, FTC_ERR_TRUNCATED, 99 as c_int] {
+        let m = unsafe { CStr::from_ptr(ftc_status_message(code)) }.to_str().unwrap();
+        assert!(!m.is_empty(), "{code}");
+    }
+    assert_eq!(unsafe { CStr::from_ptr(ftc_version()) }.to_str().unwrap(), env!("CARGO_PKG_VERSION"));
+}
+
+/// Through the fault onsets at 10 s (joint 1) and 20 s (joints 2, 3): every observer's
+/// estimate, gain, alarm and identification read through the ABI equal the recording.
+#[test]
+fn the_diagnosis_is_the_simulators() {
+    let text = paper_fault().replacen("duration = 40.0", "duration = 21.0", 1);
+    let scenario = Scenario::from_toml(&text, "x").unwrap();
+    let rec = scenario.build(&RunSpec::of(&scenario)).unwrap().simulate().recording;
+    let c = new_controller(&text).unwrap();
+    let p = new_plant(&text);
+    let (mut q, mut qd, mut tau) = ([0.0; 3], [0.0; 3], [0.0; 3]);
+    unsafe {
+        assert_eq!(ftc_controller_dof(c), 3);
+        assert_eq!(ftc_plant_dof(p), 3);
+        assert_eq!(ftc_controller_observer_count(c), 2);
+        let h = ftc_controller_sample_period(c);
+        let mut alarms = 0;
+        for k in 0..=ftc_plant_intervals(p) {
+            ftc_plant_state(p, q.as_mut_ptr(), qd.as_mut_ptr());
+            assert_eq!(ftc_controller_step(c, k as f64 * h, q.as_ptr(), qd.as_ptr(), tau.as_mut_ptr()), FTC_OK);
+            for j in 0..2 {
+                let mut name = [0 as c_char; 32];
+                assert_eq!(ftc_controller_observer_name(c, j, name.as_mut_ptr(), name.len()), FTC_OK);
+                let name = CStr::from_ptr(name.as_ptr()).to_str().unwrap();
+                let (mut est, mut gain, mut alarm, mut kind, mut loss, mut loss_std) = ([0.0; 3], [0.0; 3], [0 as c_int; 3], [0 as c_int; 3], [0.0; 3], [0.0; 3]);
+                let r = ftc_controller_diagnosis(c, j, est.as_mut_ptr(), gain.as_mut_ptr(), alarm.as_mut_ptr(), kind.as_mut_ptr(), loss.as_mut_ptr(), loss_std.as_mut_ptr());
+                assert_eq!(r, FTC_OK);
+                if k % 500 != 0 {
+                    continue;
+                }
+                for i in 0..3 {
+                    let col = |g: &str| rec.row(k)[rec.column_index(&format!("{name}.{g}{}", i + 1)).unwrap()];
+                    assert_eq!(est[i], col("omega_hat"), "{name} joint {i} at sample {k}");
+                    assert_eq!(gain[i], col("k"));
+                    assert_eq!(alarm[i] as f64, col("alarm"));
+                    assert_eq!(kind[i] as f64, col("kind"));
+                    assert!(loss[i] == col("loss") || (loss[i].is_nan() && col("loss").is_nan()));
+                    assert!(loss_std[i] == col("loss_std") || (loss_std[i].is_nan() && col("loss_std").is_nan()));
+                    alarms += alarm[i];
+                }
+            }
+            ftc_plant_step(p, tau.as_ptr(), null_mut(), null_mut());
+        }
+        assert!(alarms > 0, "no alarm through both fault onsets");
+        assert!((ftc_plant_time(p) - 21.001).abs() < 1e-9);
+        ftc_controller_free(c);
+        ftc_plant_free(p);
+    }
+}
