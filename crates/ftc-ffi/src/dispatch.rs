@@ -6,6 +6,9 @@
 macro_rules! run_types {
     ($(#[$m:meta])* $name:ident, $inner:ident) => {
         $(#[$m])*
+        // The handle holding the enum is boxed once; boxing the variants would only add an
+        // indirection to every step.
+        #[allow(clippy::large_enum_variant)]
         pub(crate) enum $name {
             Akb($inner<ftc_core::robot::Puma560Akb, 3>),
             R1($inner<ftc_core::robot::RigidBodyArm<1>, 1>),
