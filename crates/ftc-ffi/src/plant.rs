@@ -136,7 +136,8 @@ pub unsafe extern "C" fn ftc_plant_intervals(h: *const FtcPlant) -> usize {
 }
 
 /// The true state: positions into `q_out`, velocities into `qd_out` (N doubles each; either
-/// may be NULL).
+/// may be NULL). The scenario's `noise` is not added: measurement noise belongs to the
+/// caller's sensors (a loop that wants it adds it before `ftc_controller_step`).
 ///
 /// # Safety
 /// `h` is NULL or a live handle; outputs NULL or valid for N writes.
