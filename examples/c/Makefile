@@ -12,13 +12,13 @@ CFLAGS  ?= -std=c99 -O2 -Wall -Wextra
 LDLIBS  := -lpthread -ldl -lm
 
 paper_fault_loop: paper_fault_loop.c $(ROOT)/include/ftc.h lib
-	$(CC) $(CFLAGS) -I$(ROOT)/include paper_fault_loop.c $(LIB) $(LDLIBS) -o $@
+	@$(CC) $(CFLAGS) -I$(ROOT)/include paper_fault_loop.c $(LIB) $(LDLIBS) -o $@
 
 lib:
-	cd $(ROOT) && cargo build -p ftc-ffi $(CARGO_FLAGS)
+	@cd $(ROOT) && cargo build -p ftc-ffi $(CARGO_FLAGS)
 
 run: paper_fault_loop
-	cd $(ROOT) && examples/c/paper_fault_loop scenarios/paper-fault.toml
+	@cd $(ROOT) && examples/c/paper_fault_loop scenarios/paper-fault.toml
 
 clean:
 	rm -f paper_fault_loop
