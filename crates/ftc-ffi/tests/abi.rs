@@ -192,3 +192,35 @@ fn the_diagnosis_is_the_simulators() {
         ftc_plant_free(p);
     }
 }
+
+/// A rigid-body-engine robot (the 6-joint `puma560`) goes through the same handles: the loop
+/// over the ABI reproduces `ftc run`'s own run of that scenario.
+#[test]
+fn an_engine_robot_runs_through_the_abi() {
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/puma560-6dof-fault.toml")).unwrap();
+    let text = text.replacen("duration = 40.0", "duration = 0.5", 1);
+    let scenario = Scenario::from_toml(&text, "x").unwrap();
+    let spec = RunSpec::of(&scenario);
+    let robot = ftc_cli::robots::of_scenario(&scenario, std::path::Path::new(".")).unwrap();
+    let ftc_cli::robots::Ready::R6(mut run) = ftc_cli::robots::prepare(&spec, &scenario, &robot).unwrap() else { panic!("puma560 has 6 joints") };
+    let rec = run.simulate().recording;
+    let c = new_controller(&text).unwrap();
+    let p = new_plant(&text);
+    let (mut q, mut qd, mut tau) = ([0.0; 6], [0.0; 6], [0.0; 6]);
+    unsafe {
+        assert_eq!((ftc_controller_dof(c), ftc_plant_dof(p)), (6, 6));
+        let h = ftc_controller_sample_period(c);
+        for k in 0..=ftc_plant_intervals(p) {
+            ftc_plant_state(p, q.as_mut_ptr(), qd.as_mut_ptr());
+            assert_eq!(ftc_controller_step(c, k as f64 * h, q.as_ptr(), qd.as_ptr(), tau.as_mut_ptr()), FTC_OK);
+            for i in 0..6 {
+                assert_eq!(q[i], rec.row(k)[rec.column_index(&format!("q{}", i + 1)).unwrap()], "q{} at sample {k}", i + 1);
+                assert_eq!(tau[i], rec.row(k)[rec.column_index(&format!("tau{}", i + 1)).unwrap()], "tau{} at sample {k}", i + 1);
+            }
+            ftc_plant_step(p, tau.as_ptr(), null_mut(), null_mut());
+        }
+        assert_eq!(ftc_plant_intervals(p) + 1, rec.rows());
+        ftc_controller_free(c);
+        ftc_plant_free(p);
+    }
+}

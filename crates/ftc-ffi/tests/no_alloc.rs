@@ -46,7 +46,11 @@ static GLOBAL: Counting = Counting;
 fn stepping_the_controller_does_not_allocate() {
     let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/paper-fault.toml")).unwrap();
     let text = CString::new(text).unwrap();
+    // Construction does allocate: proof that the counter sees this thread's allocations.
+    COUNTING.with(|f| f.set(true));
     let c = unsafe { ftc_controller_new(text.as_ptr(), null_mut(), 0) };
+    COUNTING.with(|f| f.set(false));
+    assert!(ALLOCS.load(Ordering::SeqCst) > 0, "the counting allocator saw nothing");
     let p = unsafe { ftc_plant_new(text.as_ptr(), null_mut(), 0) };
     assert!(!c.is_null() && !p.is_null());
     let (mut q, mut qd, mut tau) = ([0.0; 3], [0.0; 3], [0.0; 3]);
