@@ -101,8 +101,8 @@ int ftc_controller_reset(struct FtcController *h);
 
 // One control period at sample time `t` (s) with measured positions `q` and velocities `qd`
 // (N doubles each); writes the torque to apply into `tau_out` (N doubles) whenever it is
-// non-NULL: on a step status other than 0 that is the safe output of the scenario's
-// `online.bad_measurement` (never NaN). Returns 0, a step status 1..=5, or a negative ABI
+// non-NULL, never NaN: on statuses 1..=4 and later 5s the safe output of the scenario's
+// `online.bad_measurement`, on the step where an observer diverges that step's valid torque. Returns 0, a step status 1..=5, or a negative ABI
 // error (`q` or `qd` NULL: FTC_ERR_NULL with the safe output). Does not allocate.
 //
 // # Safety

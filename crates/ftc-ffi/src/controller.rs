@@ -99,28 +99,36 @@ pub unsafe extern "C" fn ftc_controller_reset(h: *mut FtcController) -> c_int {
     })
 }
 
-fn read<const N: usize>(p: *const f64) -> SVector<f64, N> {
-    // SAFETY: the caller of ftc_controller_step passes N readable doubles.
+/// # Safety
+/// `p` is valid for N reads.
+unsafe fn read<const N: usize>(p: *const f64) -> SVector<f64, N> {
+    // SAFETY: per the contract.
     SVector::from_fn(|i, _| unsafe { *p.add(i) })
 }
 
-fn write<const N: usize>(p: *mut f64, v: &SVector<f64, N>) {
+/// # Safety
+/// `p` is NULL or valid for N writes.
+unsafe fn write<const N: usize>(p: *mut f64, v: &SVector<f64, N>) {
     if !p.is_null() {
-        // SAFETY: the caller passes N writable doubles.
+        // SAFETY: per the contract.
         unsafe { std::ptr::copy_nonoverlapping(v.as_ptr(), p, N) };
     }
 }
 
-fn step<R: RobotModel<N>, const N: usize>(o: &mut FaultTolerantController<R, N>, t: f64, q: *const f64, qd: *const f64, tau_out: *mut f64) -> c_int {
+/// # Safety
+/// `q`, `qd` are NULL or valid for N reads; `tau_out` is NULL or valid for N writes.
+unsafe fn step<R: RobotModel<N>, const N: usize>(o: &mut FaultTolerantController<R, N>, t: f64, q: *const f64, qd: *const f64, tau_out: *mut f64) -> c_int {
     let missing = q.is_null() || qd.is_null();
     // Without a measurement the block is still asked, with a non-finite one, so that the
     // caller gets exactly the safe output the scenario configures.
-    let x = if missing { JointState { q: SVector::repeat(f64::NAN), qd: SVector::repeat(f64::NAN) } } else { JointState { q: read(q), qd: read(qd) } };
+    // SAFETY: both pointers are non-NULL here, so valid for N reads per the contract.
+    let x = if missing { JointState { q: SVector::repeat(f64::NAN), qd: SVector::repeat(f64::NAN) } } else { unsafe { JointState { q: read(q), qd: read(qd) } } };
     let (code, tau) = match o.step(t, &x) {
         Ok(tau) => (FTC_OK, tau),
         Err(e) => (e.status.code(), e.tau),
     };
-    write(tau_out, &tau);
+    // SAFETY: per the contract.
+    unsafe { write(tau_out, &tau) };
     if missing {
         FTC_ERR_NULL
     } else {
@@ -130,8 +138,8 @@ fn step<R: RobotModel<N>, const N: usize>(o: &mut FaultTolerantController<R, N>,
 
 /// One control period at sample time `t` (s) with measured positions `q` and velocities `qd`
 /// (N doubles each); writes the torque to apply into `tau_out` (N doubles) whenever it is
-/// non-NULL: on a step status other than 0 that is the safe output of the scenario's
-/// `online.bad_measurement` (never NaN). Returns 0, a step status 1..=5, or a negative ABI
+/// non-NULL, never NaN: on statuses 1..=4 and later 5s the safe output of the scenario's
+/// `online.bad_measurement`, on the step where an observer diverges that step's valid torque. Returns 0, a step status 1..=5, or a negative ABI
 /// error (`q` or `qd` NULL: FTC_ERR_NULL with the safe output). Does not allocate.
 ///
 /// # Safety
@@ -142,7 +150,8 @@ pub unsafe extern "C" fn ftc_controller_step(h: *mut FtcController, t: f64, q: *
     let code = guard(FTC_ERR_PANIC, || {
         // SAFETY: forwarded caller contract.
         match unsafe { get_mut(h) } {
-            Ok(c) => dispatch!(&mut c.online, Online, o => step(o, t, q, qd, tau_out)),
+            // SAFETY: forwarded caller contract on the arrays.
+            Ok(c) => dispatch!(&mut c.online, Online, o => unsafe { step(o, t, q, qd, tau_out) }),
             Err(e) => e,
         }
     });

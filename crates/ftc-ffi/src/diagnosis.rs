@@ -59,24 +59,31 @@ struct DiagnosisOut {
     loss_std: *mut f64,
 }
 
-fn put<T>(p: *mut T, i: usize, v: T) {
+/// # Safety
+/// `p` is NULL or valid for writes at index `i`.
+unsafe fn put<T>(p: *mut T, i: usize, v: T) {
     if !p.is_null() {
-        // SAFETY: the caller passes N writable elements.
+        // SAFETY: per the contract.
         unsafe { *p.add(i) = v };
     }
 }
 
-fn diagnosis<R: RobotModel<N>, const N: usize>(o: &FaultTolerantController<R, N>, observer: usize, out: &DiagnosisOut) -> c_int {
+/// # Safety
+/// Every non-NULL pointer of `out` is valid for N writes.
+unsafe fn diagnosis<R: RobotModel<N>, const N: usize>(o: &FaultTolerantController<R, N>, observer: usize, out: &DiagnosisOut) -> c_int {
     let Some(slot) = o.observers().get(observer) else { return FTC_ERR_ARGUMENT };
     let d = slot.diagnosis();
     for i in 0..N {
         let id = &d.identification[i];
-        put(out.omega_hat, i, d.estimate[i]);
-        put(out.gain, i, d.gain[i]);
-        put(out.alarm, i, c_int::from(d.alarm[i]));
-        put(out.kind, i, IdentifiedKind::code(id.kind) as c_int);
-        put(out.loss, i, id.loss);
-        put(out.loss_std, i, id.loss_std);
+        // SAFETY: per the contract, and i < N.
+        unsafe {
+            put(out.omega_hat, i, d.estimate[i]);
+            put(out.gain, i, d.gain[i]);
+            put(out.alarm, i, c_int::from(d.alarm[i]));
+            put(out.kind, i, IdentifiedKind::code(id.kind) as c_int);
+            put(out.loss, i, id.loss);
+            put(out.loss_std, i, id.loss_std);
+        }
     }
     FTC_OK
 }
@@ -103,7 +110,8 @@ pub unsafe extern "C" fn ftc_controller_diagnosis(
     guard(FTC_ERR_PANIC, || {
         // SAFETY: forwarded caller contract.
         match unsafe { get(h) } {
-            Ok(c) => dispatch!(&c.online, Online, o => diagnosis(o, observer, &out)),
+            // SAFETY: forwarded caller contract on the outputs.
+            Ok(c) => dispatch!(&c.online, Online, o => unsafe { diagnosis(o, observer, &out) }),
             Err(e) => e,
         }
     })

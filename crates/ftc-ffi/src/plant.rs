@@ -37,17 +37,21 @@ impl<R: RobotModel<N>, const N: usize> PlantRun<R, N> {
         self.k as f64 * self.h
     }
 
-    fn state(&self, q: *mut f64, qd: *mut f64) {
+    /// # Safety
+    /// `q`, `qd` are NULL or valid for N writes.
+    unsafe fn state(&self, q: *mut f64, qd: *mut f64) {
         for (p, v) in [(q, &self.x.q), (qd, &self.x.qd)] {
             if !p.is_null() {
-                // SAFETY: the caller passes N writable doubles.
+                // SAFETY: per the contract.
                 unsafe { std::ptr::copy_nonoverlapping(v.as_ptr(), p, N) };
             }
         }
     }
 
-    fn step(&mut self, tau: *const f64, q: *mut f64, qd: *mut f64) -> c_int {
-        // SAFETY: the caller passes N readable doubles.
+    /// # Safety
+    /// `tau` is valid for N reads; `q`, `qd` are NULL or valid for N writes.
+    unsafe fn step(&mut self, tau: *const f64, q: *mut f64, qd: *mut f64) -> c_int {
+        // SAFETY: per the contract.
         let tau: SVector<f64, N> = SVector::from_fn(|i, _| unsafe { *tau.add(i) });
         if tau.iter().any(|v| !v.is_finite()) {
             return FTC_ERR_ARGUMENT;
@@ -55,7 +59,8 @@ impl<R: RobotModel<N>, const N: usize> PlantRun<R, N> {
         let dt = self.h / self.substeps as f64;
         self.x = self.plant.integrate_sample(self.time(), &self.x, &tau, dt, self.substeps).0;
         self.k += 1;
-        self.state(q, qd);
+        // SAFETY: per the contract.
+        unsafe { self.state(q, qd) };
         FTC_OK
     }
 }
@@ -147,7 +152,8 @@ pub unsafe extern "C" fn ftc_plant_state(h: *const FtcPlant, q_out: *mut f64, qd
         // SAFETY: forwarded caller contract.
         match unsafe { get(h) } {
             Ok(p) => {
-                dispatch!(&p.plant, Plant, r => r.state(q_out, qd_out));
+                // SAFETY: forwarded caller contract on the outputs.
+                dispatch!(&p.plant, Plant, r => unsafe { r.state(q_out, qd_out) });
                 FTC_OK
             }
             Err(e) => e,
@@ -168,7 +174,8 @@ pub unsafe extern "C" fn ftc_plant_step(h: *mut FtcPlant, tau: *const f64, q_out
         // SAFETY: forwarded caller contract.
         match unsafe { get_mut(h) } {
             Ok(_) if tau.is_null() => FTC_ERR_NULL,
-            Ok(p) => dispatch!(&mut p.plant, Plant, r => r.step(tau, q_out, qd_out)),
+            // SAFETY: `tau` is non-NULL here; forwarded caller contract on the arrays.
+            Ok(p) => dispatch!(&mut p.plant, Plant, r => unsafe { r.step(tau, q_out, qd_out) }),
             Err(e) => e,
         }
     })
