@@ -99,6 +99,13 @@ double ftc_controller_sample_period(const struct FtcController *h);
 // `h` is NULL or a live handle.
 int ftc_controller_reset(struct FtcController *h);
 
+// As `ftc_controller_reset`, with the observers started now from the velocities `qd0`
+// (N doubles; v(0) = q'(0)) instead of the next measurement.
+//
+// # Safety
+// `h` is NULL or a live handle; `qd0` NULL or valid for N reads.
+int ftc_controller_reset_with(struct FtcController *h, const double *qd0);
+
 // One control period at sample time `t` (s) with measured positions `q` and velocities `qd`
 // (N doubles each); writes the torque to apply into `tau_out` (N doubles) whenever it is
 // non-NULL, never NaN: on statuses 1..=4 and later 5s the safe output of the scenario's

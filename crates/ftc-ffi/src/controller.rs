@@ -99,6 +99,27 @@ pub unsafe extern "C" fn ftc_controller_reset(h: *mut FtcController) -> c_int {
     })
 }
 
+/// As `ftc_controller_reset`, with the observers started now from the velocities `qd0`
+/// (N doubles; v(0) = q'(0)) instead of the next measurement.
+///
+/// # Safety
+/// `h` is NULL or a live handle; `qd0` NULL or valid for N reads.
+#[no_mangle]
+pub unsafe extern "C" fn ftc_controller_reset_with(h: *mut FtcController, qd0: *const f64) -> c_int {
+    guard(FTC_ERR_PANIC, || {
+        // SAFETY: forwarded caller contract.
+        match unsafe { get_mut(h) } {
+            Ok(_) if qd0.is_null() => FTC_ERR_NULL,
+            Ok(c) => {
+                // SAFETY: `qd0` is non-NULL, so valid for N reads per the contract.
+                dispatch!(&mut c.online, Online, o => o.reset_with(&unsafe { read(qd0) }));
+                FTC_OK
+            }
+            Err(e) => e,
+        }
+    })
+}
+
 /// # Safety
 /// `p` is valid for N reads.
 unsafe fn read<const N: usize>(p: *const f64) -> SVector<f64, N> {

@@ -41,6 +41,7 @@ fn null_pointers_and_handles_are_error_codes() {
         assert_eq!(ftc_controller_observer_count(null()), 0);
         assert!(ftc_controller_sample_period(null()).is_nan());
         assert_eq!(ftc_controller_reset(null_mut()), FTC_ERR_NULL);
+        assert_eq!(ftc_controller_reset_with(null_mut(), [0.0; 3].as_ptr()), FTC_ERR_NULL);
         let mut tau = [7.0; 3];
         assert_eq!(ftc_controller_step(null_mut(), 0.0, [0.0; 3].as_ptr(), [0.0; 3].as_ptr(), tau.as_mut_ptr()), FTC_ERR_NULL);
         assert_eq!(ftc_controller_diagnosis(null(), 0, null_mut(), null_mut(), null_mut(), null_mut(), null_mut(), null_mut()), FTC_ERR_NULL);
@@ -128,6 +129,9 @@ fn a_non_finite_measurement_outputs_the_safe_torque() {
             bad[1] = 1e9;
             assert_eq!(ftc_controller_step(c, 100.0 * h, bad.as_ptr(), qd.as_ptr(), tau.as_mut_ptr()), FTC_MEASUREMENT_OUT_OF_RANGE);
             assert_eq!(ftc_controller_reset(c), FTC_OK);
+            assert_eq!(ftc_controller_step(c, 100.0 * h, q.as_ptr(), qd.as_ptr(), tau.as_mut_ptr()), FTC_OK);
+            assert_eq!(ftc_controller_reset_with(c, null()), FTC_ERR_NULL);
+            assert_eq!(ftc_controller_reset_with(c, qd.as_ptr()), FTC_OK);
             assert_eq!(ftc_controller_step(c, 100.0 * h, q.as_ptr(), qd.as_ptr(), tau.as_mut_ptr()), FTC_OK);
             ftc_controller_free(c);
             ftc_plant_free(p);
