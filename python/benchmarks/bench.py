@@ -6,7 +6,8 @@
   batch of 10^4 states (target <= 0.3 us per state);
 * `ftc.run(paper-fault)` against the CLI's simulation time of the same run (timing.json's
   simulation_seconds; target within 10 %);
-* the per-sample cost of a controller written in Python (CTC) over the built-in CTC.
+* the per-sample cost of a controller written in Python (CTC) over the built-in CTC;
+* `OnlineController.step` from Python (target <= 3 us per call).
 """
 
 from __future__ import annotations
@@ -51,6 +52,12 @@ def main() -> None:
     rows.append(("puma560 rnea, batch of 10^4", f"{batch / 1e4 * 1e6:.3f} us / state", "<= 0.3 us"))
     mbatch = best(lambda: robot.mass_matrix(Q), 20)
     rows.append(("puma560 mass_matrix, batch of 10^4", f"{mbatch / 1e4 * 1e6:.3f} us / state", "-"))
+
+    online = ftc.OnlineController("paper-fault")
+    q0, qd0 = np.array([-0.1, 1.0, 0.1]), np.zeros(3)
+    clock = iter(range(10**9))
+    step = best(lambda: online.step(next(clock) * 1e-3, q0, qd0), 20000)
+    rows.append(("OnlineController.step (GFxTSMC + FxTSOSMO + FxTSMO monitor)", f"{step * 1e6:.3f} us / call", "<= 3 us"))
 
     s = ftc.Scenario.builtin("paper-fault")
     py_runs, cli_sim = [], []

@@ -19,7 +19,7 @@ from typing import Any, Callable, Dict, List, Optional, Sequence, Union
 import numpy as np
 
 from . import _native
-from ._native import Nominal, Problem, Reference, Robot, Scenario, ScenarioError
+from ._native import Nominal, OnlineController, Problem, Reference, Robot, Scenario, ScenarioError
 
 __all__ = [
     "Robot",
@@ -28,6 +28,7 @@ __all__ = [
     "Problem",
     "Reference",
     "Nominal",
+    "OnlineController",
     "Result",
     "run",
     "paper",

@@ -72,6 +72,28 @@ class Scenario:
     def __getitem__(self, key: str) -> Any: ...
     def __setitem__(self, key: str, value: Any) -> None: ...
 
+class OnlineController:
+    """The scenario's online fault-tolerant block (observers, detector, identification, control
+    law, torque limits) for a user's own loop. Call ``step`` once per ``sample_period`` at
+    t = 0, h, 2h, ...; it always returns a finite torque: on a step that cannot be trusted the
+    scenario's safe output, with ``status`` != 0 and ``status_message`` saying why."""
+    def __init__(self, scenario: Union[Scenario, str, Path], controller: Optional[str] = None, observer: Optional[str] = None, monitors: Optional[List[str]] = None) -> None: ...
+    @property
+    def dof(self) -> int: ...
+    @property
+    def sample_period(self) -> float: ...
+    @property
+    def status(self) -> int:
+        """0 ok, 1 non-finite measurement, 2 out of range, 3 non-finite torque, 4 singular M, 5 observer diverged."""
+    @property
+    def status_message(self) -> str: ...
+    def step(self, t: float, q: ArrayLike, qd: ArrayLike, reference: Optional[Tuple[ArrayLike, ArrayLike, ArrayLike]] = None) -> np.ndarray:
+        """Torque (dof,) for sample time t from the measured q, qd; ``reference`` = (q_d, qd_d, qdd_d) overrides the scenario's trajectory."""
+    def reset(self) -> None:
+        """Back to the initial state; observers restart from the next measured velocity."""
+    def diagnosis(self) -> List[Dict[str, Any]]:
+        """Per observer (driver first): name, role, omega_hat, gain, alarm, kind ("additive"/"loss"/None), loss, loss_std."""
+
 class Reference:
     """Desired trajectory at the sample."""
     q: np.ndarray

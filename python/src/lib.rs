@@ -4,6 +4,7 @@
 
 mod arrays;
 mod controller;
+mod online;
 mod robot;
 mod runs;
 mod scenario;
@@ -58,6 +59,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("ScenarioError", m.py().get_type::<ScenarioError>())?;
     m.add_class::<robot::Robot>()?;
     m.add_class::<scenario::Scenario>()?;
+    m.add_class::<online::OnlineController>()?;
     m.add_class::<scenario::Problem>()?;
     m.add_class::<controller::Reference>()?;
     m.add_class::<controller::Nominal>()?;

@@ -3,7 +3,7 @@
 
 use std::path::Path;
 
-use ftc_core::robot::{Puma560Akb, RigidBodyArm};
+use ftc_core::robot::{Puma560Akb, RigidBodyArm, RobotModel};
 use ftc_core::scenario::{engine_name, lock, PreparedRun, RunSpec, Scenario, ScenarioError, ROBOTS};
 use ftc_dynamics::{DhTable, InertiaChecks, Loaded, Model, UrdfOptions};
 
@@ -113,6 +113,13 @@ pub trait ControllerFactory {
     fn make<const N: usize>(&self) -> Box<dyn ftc_core::control::Controller<N>>;
 }
 
+/// An operation on a built run of whatever type it was dispatched on (for fronts that hold a
+/// run and call into it repeatedly: the Python online controller).
+pub trait RunVisitor {
+    type Output;
+    fn visit<R: RobotModel<N>, const N: usize>(self, run: &mut PreparedRun<R, N>) -> Self::Output;
+}
+
 macro_rules! ready_enum {
     ($($n:literal => $v:ident),*) => {
         /// A run whose blocks are built: robot type and joint count fixed here, once per run.
@@ -135,9 +142,21 @@ macro_rules! ready_enum {
             /// Puts another controller in the loop of a built run (e.g. one written in Python);
             /// everything else (plant, observers, faults, recording) stays as built.
             pub fn replace_controller<F: ControllerFactory>(&mut self, make: &F) {
+                struct Replace<'a, F>(&'a F);
+                impl<F: ControllerFactory> RunVisitor for Replace<'_, F> {
+                    type Output = ();
+                    fn visit<R: RobotModel<N>, const N: usize>(self, run: &mut PreparedRun<R, N>) {
+                        run.online.set_controller(self.0.make::<N>());
+                    }
+                }
+                self.visit(Replace(make))
+            }
+
+            /// `v` applied to the run, monomorphised for its type.
+            pub fn visit<V: RunVisitor>(&mut self, v: V) -> V::Output {
                 match self {
-                    Ready::Akb(p) => p.online.set_controller(make.make::<3>()),
-                    $(Ready::$v(p) => p.online.set_controller(make.make::<$n>()),)*
+                    Ready::Akb(p) => v.visit(p),
+                    $(Ready::$v(p) => v.visit(p),)*
                 }
             }
         }

@@ -1,0 +1,181 @@
+//! `ftc.OnlineController`: the scenario's online block (ftc_core::online, the same one `ftc
+//! run` and the C ABI drive) for a user's own loop: a MuJoCo model, a robot driver.
+
+use ftc_cli::robots::{self, Ready, RunVisitor};
+use ftc_core::control::Reference;
+use ftc_core::observer::IdentifiedKind;
+use ftc_core::online::Role;
+use ftc_core::plant::JointState;
+use ftc_core::robot::RobotModel;
+use ftc_core::scenario::PreparedRun;
+use nalgebra::SVector;
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+
+use crate::arrays;
+use crate::runs::scenario_arg;
+use crate::scenario::core_error;
+
+/// One step's inputs, in the caller's slices.
+struct Step<'a> {
+    t: f64,
+    q: &'a [f64],
+    qd: &'a [f64],
+    reference: Option<[&'a [f64]; 3]>,
+}
+
+/// Torque to apply, status code, and the status message (empty on success).
+type StepOut = (Vec<f64>, i32, String);
+
+impl RunVisitor for Step<'_> {
+    type Output = StepOut;
+    fn visit<R: RobotModel<N>, const N: usize>(self, run: &mut PreparedRun<R, N>) -> StepOut {
+        let v = |s: &[f64]| SVector::<f64, N>::from_column_slice(s);
+        let x = JointState { q: v(self.q), qd: v(self.qd) };
+        let result = match self.reference {
+            Some([q, qd, qdd]) => run.online.step_with_reference(self.t, &x, &Reference { q: v(q), qd: v(qd), qdd: v(qdd) }),
+            None => run.online.step(self.t, &x),
+        };
+        match result {
+            Ok(tau) => (tau.as_slice().to_vec(), 0, String::new()),
+            Err(e) => (e.tau.as_slice().to_vec(), e.status.code(), e.to_string()),
+        }
+    }
+}
+
+struct Reset;
+
+impl RunVisitor for Reset {
+    type Output = ();
+    fn visit<R: RobotModel<N>, const N: usize>(self, run: &mut PreparedRun<R, N>) {
+        run.online.reset();
+    }
+}
+
+/// Per observer: name, role, estimate, gain, alarms, identification kind, loss, loss std.
+type Diag = (String, &'static str, Vec<f64>, Vec<f64>, Vec<bool>, Vec<Option<&'static str>>, Vec<f64>, Vec<f64>);
+
+struct Diagnose;
+
+impl RunVisitor for Diagnose {
+    type Output = Vec<Diag>;
+    fn visit<R: RobotModel<N>, const N: usize>(self, run: &mut PreparedRun<R, N>) -> Vec<Diag> {
+        run.online
+            .observers()
+            .iter()
+            .map(|s| {
+                let d = s.diagnosis();
+                let kind = d.identification.iter().map(|j| j.kind.map(|k| if k == IdentifiedKind::Loss { "loss" } else { "additive" })).collect();
+                let role = if s.role == Role::Driver { "driver" } else { "monitor" };
+                (s.name().to_string(), role, d.estimate.as_slice().to_vec(), d.gain.as_slice().to_vec(), d.alarm.to_vec(), kind, d.identification.iter().map(|j| j.loss).collect(), d.identification.iter().map(|j| j.loss_std).collect())
+            })
+            .collect()
+    }
+}
+
+/// The online fault-tolerant controller of a scenario: call `step(t, q, qd)` once per control
+/// period (`sample_period`), at t = 0, h, 2h, ...; it returns the torque to apply. A step that
+/// cannot be trusted (non-finite or out-of-range measurement, non-finite law output, singular
+/// M, diverged observer) still returns a finite torque, the scenario's safe output
+/// (`[online] bad_measurement`), and sets `status` (0 = ok) and `status_message`.
+#[pyclass(module = "ftc._native", unsendable)]
+pub struct OnlineController {
+    run: Ready,
+    dof: usize,
+    sample_period: f64,
+    status: i32,
+    message: String,
+}
+
+#[pymethods]
+impl OnlineController {
+    #[new]
+    #[pyo3(signature = (scenario, controller=None, observer=None, monitors=None))]
+    fn new(py: Python<'_>, scenario: &Bound<'_, PyAny>, controller: Option<String>, observer: Option<String>, monitors: Option<Vec<String>>) -> PyResult<Self> {
+        let s = scenario_arg(py, scenario)?;
+        let spec = ftc_cli::runner::run_spec(&s.inner, controller, observer, monitors.unwrap_or_default());
+        let robot = robots::of_scenario(&s.inner, &s.base_dir).map_err(PyValueError::new_err)?;
+        let run = robots::prepare(&spec, &s.inner, &robot).map_err(|e| core_error(py, e))?;
+        Ok(Self { run, dof: s.inner.dof(), sample_period: s.inner.timing.sample_period, status: 0, message: String::new() })
+    }
+
+    /// Joint count.
+    #[getter]
+    fn dof(&self) -> usize {
+        self.dof
+    }
+
+    /// The control period h the scenario's observers integrate over, s.
+    #[getter]
+    fn sample_period(&self) -> f64 {
+        self.sample_period
+    }
+
+    /// Status code of the last step: 0 ok, 1 non-finite measurement, 2 out of range,
+    /// 3 non-finite torque, 4 singular mass matrix, 5 observer diverged.
+    #[getter]
+    fn status(&self) -> i32 {
+        self.status
+    }
+
+    #[getter]
+    fn status_message(&self) -> &str {
+        &self.message
+    }
+
+    /// The torque for sample time t from the measured q, qd (shape (dof,)); `reference`, if
+    /// given, is (q_d, qd_d, qdd_d) instead of the scenario's trajectory.
+    #[pyo3(signature = (t, q, qd, reference=None))]
+    fn step<'py>(&mut self, py: Python<'py>, t: f64, q: &Bound<'py, PyAny>, qd: &Bound<'py, PyAny>, reference: Option<(Bound<'py, PyAny>, Bound<'py, PyAny>, Bound<'py, PyAny>)>) -> PyResult<Bound<'py, PyAny>> {
+        let q = self.joint_values(q, "q")?;
+        let qd = self.joint_values(qd, "qd")?;
+        let r = match &reference {
+            Some((a, b, c)) => Some([self.joint_values(a, "reference[0] (q_d)")?, self.joint_values(b, "reference[1] (qd_d)")?, self.joint_values(c, "reference[2] (qdd_d)")?]),
+            None => None,
+        };
+        if !t.is_finite() {
+            return Err(PyValueError::new_err(format!("t = {t}: the sample time must be finite")));
+        }
+        let step = Step { t, q: &q, qd: &qd, reference: r.as_ref().map(|[a, b, c]| [a.as_slice(), b.as_slice(), c.as_slice()]) };
+        let (tau, status, message) = self.run.visit(step);
+        (self.status, self.message) = (status, message);
+        arrays::array(py, vec![self.dof], tau)
+    }
+
+    /// Back to the initial state; observers restart from the next measured velocity.
+    fn reset(&mut self) {
+        self.run.visit(Reset);
+        (self.status, self.message) = (0, String::new());
+    }
+
+    /// Per observer (driver first): name, role, omega_hat, gain, alarm, and the identification
+    /// kind ("additive" / "loss" / None), loss and loss_std, after the last step.
+    fn diagnosis<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
+        let out = PyList::empty(py);
+        for (name, role, est, gain, alarm, kind, loss, std) in self.run.visit(Diagnose) {
+            let d = PyDict::new(py);
+            d.set_item("name", name)?;
+            d.set_item("role", role)?;
+            d.set_item("omega_hat", arrays::array(py, vec![self.dof], est)?)?;
+            d.set_item("gain", arrays::array(py, vec![self.dof], gain)?)?;
+            d.set_item("alarm", alarm)?;
+            d.set_item("kind", kind)?;
+            d.set_item("loss", arrays::array(py, vec![self.dof], loss)?)?;
+            d.set_item("loss_std", arrays::array(py, vec![self.dof], std)?)?;
+            out.append(d)?;
+        }
+        Ok(out)
+    }
+}
+
+impl OnlineController {
+    /// One joint vector, NaN allowed (the block answers it with a status, not an exception).
+    fn joint_values(&self, obj: &Bound<'_, PyAny>, arg: &str) -> PyResult<Vec<f64>> {
+        let v = arrays::values(obj, arg)?;
+        if v.shape != [self.dof] {
+            return Err(PyValueError::new_err(format!("{arg}: got shape {:?}; expected ({},) for this {}-joint controller", v.shape, self.dof, self.dof)));
+        }
+        Ok(v.data)
+    }
+}

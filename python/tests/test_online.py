@@ -1,0 +1,71 @@
+"""ftc.OnlineController: the same online block as the simulator, for a user's own loop."""
+
+import numpy as np
+import pytest
+
+import ftc
+
+
+@pytest.fixture(scope="module")
+def fault_run():
+    return ftc.run("paper-fault")
+
+
+def states(r, k):
+    return np.array([r[f"q{i}"][k] for i in (1, 2, 3)]), np.array([r[f"qd{i}"][k] for i in (1, 2, 3)])
+
+
+def test_replaying_the_simulated_states_gives_the_simulated_torques_bit_for_bit(fault_run):
+    r = fault_run
+    c = ftc.OnlineController("paper-fault")
+    assert (c.dof, c.sample_period) == (3, 0.001)
+    tau = np.array([r[f"tau{i}"] for i in (1, 2, 3)]).T
+    for k in range(0, 25_001):
+        q, qd = states(r, k)
+        out = c.step(r.t[k], q, qd)
+        assert c.status == 0
+        assert out.tobytes() == tau[k].tobytes(), f"sample {k}: {out} != {tau[k]}"
+    # The diagnosis at 25 s is the recorded one.
+    d = {o["name"]: o for o in c.diagnosis()}
+    assert list(d) == ["fxtsosmo", "fxtsmo"] and d["fxtsosmo"]["role"] == "driver"
+    for name, o in d.items():
+        for i in (1, 2, 3):
+            assert o["omega_hat"][i - 1] == r[f"{name}.omega_hat{i}"][25_000]
+            assert o["alarm"][i - 1] == bool(r[f"{name}.alarm{i}"][25_000])
+            assert o["loss"][i - 1] == r[f"{name}.loss{i}"][25_000]
+        assert o["kind"][0] == "additive"
+
+
+def test_a_bad_measurement_gets_a_status_and_a_finite_torque(fault_run):
+    c = ftc.OnlineController("paper-fault")
+    q, qd = states(fault_run, 0)
+    good = c.step(0.0, q, qd)
+    held = c.step(0.001, np.array([np.nan, 0.0, 0.0]), qd)
+    assert c.status == 1 and "not finite" in c.status_message
+    assert np.array_equal(held, good)
+    far = c.step(0.002, q, np.array([0.0, 1e4, 0.0]))
+    assert c.status == 2 and np.isfinite(far).all()
+    c.reset()
+    assert c.status == 0
+
+
+def test_a_reference_can_be_passed_per_call(fault_run):
+    a, b = ftc.OnlineController("paper-fault"), ftc.OnlineController("paper-fault")
+    q, qd = states(fault_run, 0)
+    s = ftc.Scenario.builtin("paper-fault")
+    # the scenario's own q_d(0): cos(0) - 1, cos(pi/2), sin(pi/2) - 1, and its derivatives
+    w = s["trajectory.omega"]
+    ref = (np.array([0.0, np.cos(np.pi / 2), 0.0]), np.array([0.0, -w, 0.0]), np.array([-w * w, 0.0, -w * w]))
+    assert np.allclose(a.step(0.0, q, qd, reference=ref), b.step(0.0, q, qd), rtol=1e-12, atol=1e-9)
+
+
+def test_wrong_inputs_are_named():
+    c = ftc.OnlineController("paper-fault", controller="ctc")
+    with pytest.raises(ValueError, match=r"q: got shape \[2\]; expected \(3,\)"):
+        c.step(0.0, [0.0, 0.0], [0.0, 0.0, 0.0])
+    with pytest.raises(TypeError, match="qd: got an array of complex"):
+        c.step(0.0, [0.0] * 3, np.zeros(3, dtype=complex))
+    with pytest.raises(ValueError, match="t = NaN: the sample time must be finite"):
+        c.step(float("nan"), [0.0] * 3, [0.0] * 3)
+    with pytest.raises(ftc.ScenarioError):
+        ftc.OnlineController("paper-fault", controller="ctc", observer="fxtsosmo")
