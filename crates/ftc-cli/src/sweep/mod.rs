@@ -9,14 +9,14 @@ pub use parquet_out::column_name;
 pub use table::{Layout, Row};
 
 use std::collections::BTreeMap;
-use std::fs::{self, File, OpenOptions};
+use std::fs::{self, OpenOptions};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 use std::time::Instant;
 
 use ftc_core::scenario::{RunSpec, Scenario};
-use ftc_core::sweep::{apply, Case, SweepMode, SweepSpec};
+use ftc_core::sweep::{apply, value_at, Case, SweepMode, SweepSpec};
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 
@@ -94,11 +94,20 @@ pub fn run_case(l: &Loaded, case: &Case) -> Row {
     }
 }
 
+fn pick(l: &Loaded, indices: &[usize]) -> Result<Vec<Case>, String> {
+    let cases = l.spec.cases().map_err(|e| e.to_string())?;
+    indices.iter().map(|&i| cases.get(i).cloned().ok_or_else(|| format!("case {i} does not exist; the sweep has {} cases (0..{})", cases.len(), cases.len()))).collect()
+}
+
 /// The cases with these indices, in parallel, in the order given.
 pub fn run_cases(l: &Loaded, indices: &[usize]) -> Result<Vec<Row>, String> {
-    let cases = l.spec.cases().map_err(|e| e.to_string())?;
-    let picked: Vec<&Case> = indices.iter().map(|&i| cases.get(i).ok_or_else(|| format!("case {i} does not exist; the sweep has {} cases (0..{})", cases.len(), cases.len()))).collect::<Result<_, _>>()?;
-    Ok(picked.par_iter().map(|c| run_case(l, c)).collect())
+    Ok(pick(l, indices)?.par_iter().map(|c| run_case(l, c)).collect())
+}
+
+/// The partial-file lines of the cases with these indices, one after the other on this
+/// thread: the task of a distributed executor, whose scheduler already keeps each core busy.
+pub fn case_lines(l: &Loaded, indices: &[usize]) -> Result<Vec<(usize, String)>, String> {
+    Ok(pick(l, indices)?.iter().map(|c| (c.index, case_line(l, c).1)).collect())
 }
 
 /// Rows of a partial or results file; lines cut short by an interruption are dropped.
@@ -145,30 +154,11 @@ pub fn run(o: Options) -> Result<Outcome, String> {
     if let Some(s) = o.shard {
         cases.retain(|c| c.index % s.count == s.index);
     }
-    crate::output::prepare_dir(o.out).map_err(|e| e.to_string())?;
-    let partial = o.out.join(PARTIAL);
-    let done = if partial.exists() {
-        if !o.resume {
-            return Err(format!("{} holds an unfinished sweep; add --resume to complete it, or choose another --out", o.out.display()));
-        }
-        read_rows(&l.layout, &partial)?
-    } else {
-        if o.resume && o.out.join(RESULTS).exists() {
-            let rows = read_rows(&l.layout, &o.out.join(RESULTS))?.into_values().collect();
-            return Ok(Outcome { rows, summary: format!("sweep already complete in {}", o.out.display()) });
-        }
-        BTreeMap::new()
+    let done = match begin(&l, o.out, o.resume)? {
+        Begun::Complete(rows) => return Ok(Outcome { rows, summary: format!("sweep already complete in {}", o.out.display()) }),
+        Begun::Partial(done) => done,
     };
-    // Rewrite the partial file with only whole rows, so appends after a torn line stay parseable.
-    let mut f = File::create(&partial).map_err(|e| format!("cannot write {}: {e}", partial.display()))?;
-    let mut head = l.layout.header();
-    head.push('\n');
-    for r in done.values() {
-        head.push_str(&l.layout.format(r));
-        head.push('\n');
-    }
-    f.write_all(head.as_bytes()).map_err(|e| format!("cannot write {}: {e}", partial.display()))?;
-    drop(f);
+    let partial = o.out.join(PARTIAL);
     let todo: Vec<&Case> = cases.iter().filter(|c| !done.contains_key(&c.index)).collect();
     let bar = ProgressBar::new(cases.len() as u64).with_position((cases.len() - todo.len()) as u64);
     bar.set_style(ProgressStyle::with_template("{bar:40} {pos}/{len} cases, {per_sec}, ETA {eta}").unwrap_or_else(|_| ProgressStyle::default_bar()));
@@ -177,8 +167,7 @@ pub fn run(o: Options) -> Result<Outcome, String> {
     let fresh: Vec<Row> = todo
         .par_iter()
         .map(|c| {
-            let row = run_case(&l, c);
-            let line = l.layout.format(&row) + "\n";
+            let (row, line) = case_line(&l, c);
             if let Ok(mut f) = sink.lock() {
                 // A failed append only costs a re-run of this case on --resume.
                 let _ = f.write_all(line.as_bytes()).and_then(|_| f.flush());
@@ -189,14 +178,102 @@ pub fn run(o: Options) -> Result<Outcome, String> {
         .collect();
     bar.finish_and_clear();
     let seconds = start.elapsed().as_secs_f64();
-    let mut rows: Vec<Row> = done.into_values().chain(fresh).collect();
+    let rows: Vec<Row> = done.into_values().chain(fresh).collect();
+    complete(&l, o.out, rows, o.metric.as_deref(), Timing { cases_run: todo.len(), seconds, threads: rayon::current_num_threads() })
+}
+
+/// Every axis names a number of the base scenario: a mistyped key path fails the sweep before
+/// any case runs, rather than as an error row in every case.
+pub fn check_axes(l: &Loaded) -> Result<(), String> {
+    let mut tree = toml::Value::try_from(&l.base).map_err(|e| e.to_string())?;
+    for a in &l.spec.axes {
+        match value_at(&mut tree, &a.path).map_err(|e| format!("axis '{}': {e}", a.path))? {
+            toml::Value::Float(_) | toml::Value::Integer(_) => {}
+            other => return Err(format!("axis '{}': the base scenario holds {} there, not a number", a.path, other.type_str())),
+        }
+    }
+    Ok(())
+}
+
+/// What `out` holds of a sweep when it starts.
+pub enum Begun {
+    /// results.csv of a finished sweep (and `resume` was asked): nothing to run.
+    Complete(Vec<Row>),
+    /// The rows already in cases.partial.csv (none for a fresh sweep), by case index; the file
+    /// now holds exactly them, ready for appends.
+    Partial(BTreeMap<usize, Row>),
+}
+
+/// Prepares `out` for a sweep, as `ftc sweep` does: refuses an unfinished sweep without
+/// `resume`, and rewrites the partial file with only whole rows, so appends after a torn line
+/// stay parseable. Other executors (the Python package's Dask sweep) start here too, so their
+/// partial file is one the CLI's `--resume` completes, and the other way round.
+pub fn begin(l: &Loaded, out: &Path, resume: bool) -> Result<Begun, String> {
+    check_axes(l)?;
+    crate::output::prepare_dir(out).map_err(|e| e.to_string())?;
+    let partial = out.join(PARTIAL);
+    let done = if partial.exists() {
+        if !resume {
+            return Err(format!("{} holds an unfinished sweep; add --resume to complete it, or choose another --out", out.display()));
+        }
+        read_rows(&l.layout, &partial)?
+    } else {
+        if resume && out.join(RESULTS).exists() {
+            return Ok(Begun::Complete(read_rows(&l.layout, &out.join(RESULTS))?.into_values().collect()));
+        }
+        BTreeMap::new()
+    };
+    let mut head = l.layout.header();
+    head.push('\n');
+    for r in done.values() {
+        head.push_str(&l.layout.format(r));
+        head.push('\n');
+    }
+    fs::write(&partial, head).map_err(|e| format!("cannot write {}: {e}", partial.display()))?;
+    Ok(Begun::Partial(done))
+}
+
+/// Runs one case; its row as the table will hold it (read back from its partial-file line,
+/// so a fresh row equals a resumed one even where the error text was cleaned of separators)
+/// and that line, newline included.
+pub fn case_line(l: &Loaded, c: &Case) -> (Row, String) {
+    let row = run_case(l, c);
+    let line = l.layout.format(&row);
+    let row = l.layout.parse(&line).unwrap_or(row);
+    (row, line + "\n")
+}
+
+/// How long the cases run by this executor took, for timing.json.
+pub struct Timing {
+    pub cases_run: usize,
+    pub seconds: f64,
+    /// Threads of the CLI, worker threads of a cluster.
+    pub threads: usize,
+}
+
+/// The rows of the partial file in `out`, checked to cover every case of the sweep.
+pub fn partial_rows(l: &Loaded, out: &Path) -> Result<Vec<Row>, String> {
+    let rows = read_rows(&l.layout, &out.join(PARTIAL))?;
+    let n = l.spec.cases().map_err(|e| e.to_string())?.len();
+    let missing: Vec<usize> = (0..n).filter(|i| !rows.contains_key(i)).collect();
+    if !missing.is_empty() {
+        return Err(format!("{}: {} of {n} cases have no row yet (first: case {}); run the missing ones (--resume) before finishing", out.join(PARTIAL).display(), missing.len(), missing[0]));
+    }
+    Ok(rows.into_values().collect())
+}
+
+/// Ends a sweep: results.csv, results.parquet, the figure and timing.json from every row,
+/// then removes the partial file; returns the outcome with the CLI's summary line.
+pub fn complete(l: &Loaded, out: &Path, mut rows: Vec<Row>, metric: Option<&str>, t: Timing) -> Result<Outcome, String> {
     rows.sort_by_key(|r| r.index);
-    finish(&l.layout, &rows, o.out, o.metric.as_deref(), l.spec.mode == SweepMode::Grid)?;
+    finish(&l.layout, &rows, out, metric, l.spec.mode == SweepMode::Grid)?;
+    let partial = out.join(PARTIAL);
     fs::remove_file(&partial).map_err(|e| format!("cannot remove {}: {e}", partial.display()))?;
     let failed = rows.iter().filter(|r| r.completed != Some(true)).count();
-    let timing = serde_json::json!({"schema": 1, "cases_run": todo.len(), "seconds": seconds, "cases_per_second": todo.len() as f64 / seconds.max(1e-9), "threads": rayon::current_num_threads()});
-    fs::write(o.out.join("timing.json"), timing.to_string() + "\n").map_err(|e| e.to_string())?;
-    let summary = format!("{} cases ({} run now in {:.1} s, {:.1} cases/s), {} did not complete; wrote {}", rows.len(), todo.len(), seconds, todo.len() as f64 / seconds.max(1e-9), failed, o.out.join(RESULTS).display());
+    let rate = t.cases_run as f64 / t.seconds.max(1e-9);
+    let timing = serde_json::json!({"schema": 1, "cases_run": t.cases_run, "seconds": t.seconds, "cases_per_second": rate, "threads": t.threads});
+    fs::write(out.join("timing.json"), timing.to_string() + "\n").map_err(|e| e.to_string())?;
+    let summary = format!("{} cases ({} run now in {:.1} s, {:.1} cases/s), {} did not complete; wrote {}", rows.len(), t.cases_run, t.seconds, rate, failed, out.join(RESULTS).display());
     Ok(Outcome { rows, summary })
 }
 
