@@ -94,3 +94,9 @@ def sweep_layout(spec_text: str, base_dir: Path = ".") -> Tuple[List[str], int]:
 def sweep_cases(spec_text: str, base_dir: Path, indices: Sequence[int]) -> List[Dict[str, Any]]:
     """Runs these cases (in parallel, GIL released); one dict per case keyed by column name."""
 def sweep_to_dir(file: Path, out: Path, resume: bool = False) -> str: ...
+def sweep_begin(spec_text: str, base_dir: Path, out: Path, resume: bool = False) -> Optional[List[int]]:
+    """Prepares `out` as `ftc sweep --out` does; indices still to run, None if already finished."""
+def sweep_case_lines(spec_text: str, base_dir: Path, indices: Sequence[int]) -> List[Tuple[int, str]]:
+    """Runs these cases one after the other (GIL released); (index, cases.partial.csv line) each."""
+def sweep_finish(spec_text: str, base_dir: Path, out: Path, cases_run: int, seconds: float, threads: int) -> str:
+    """results.csv / results.parquet / figure / timing.json from a complete cases.partial.csv."""

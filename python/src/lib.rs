@@ -68,5 +68,8 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(sweep::sweep_layout, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::sweep_cases, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::sweep_to_dir, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::sweep_begin, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::sweep_case_lines, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::sweep_finish, m)?)?;
     Ok(())
 }

@@ -1,5 +1,8 @@
 //! Sweeps: the CLI's sweep (`ftc_cli::sweep`) with the table as Python rows, and the per-case
-//! runner on its own (`sweep_cases`) for executors that hand cases out elsewhere.
+//! runner on its own (`sweep_cases`) for executors that hand cases out elsewhere. A distributed
+//! sweep (ftc/_dask.py) goes through the CLI's own steps: `sweep_begin` prepares the output
+//! folder, `sweep_case_lines` runs a chunk on a worker and gives its partial-file lines,
+//! `sweep_finish` writes the final files, so its files equal `ftc sweep`'s byte for byte.
 
 use std::path::PathBuf;
 
@@ -69,4 +72,41 @@ pub fn sweep_cases<'py>(py: Python<'py>, spec_text: &str, base_dir: PathBuf, ind
 #[pyo3(signature = (file, out, resume=false))]
 pub fn sweep_to_dir(py: Python<'_>, file: PathBuf, out: PathBuf, resume: bool) -> PyResult<String> {
     py.detach(|| sweep::run(sweep::Options { file: &file, out: &out, resume, shard: None, metric: None })).map(|o| o.summary).map_err(err)
+}
+
+/// Prepares `out` as `ftc sweep --out OUT [--resume]` does; the indices of the cases still to
+/// run, or None when `out` holds a finished sweep (and `resume` was asked).
+#[pyfunction]
+#[pyo3(signature = (spec_text, base_dir, out, resume=false))]
+pub fn sweep_begin(spec_text: &str, base_dir: PathBuf, out: PathBuf, resume: bool) -> PyResult<Option<Vec<usize>>> {
+    let l = loaded(spec_text, "<sweep>", &base_dir)?;
+    let n = l.spec.cases().map_err(|e| err(e.to_string()))?.len();
+    Ok(match sweep::begin(&l, &out, resume).map_err(err)? {
+        sweep::Begun::Complete(_) => None,
+        sweep::Begun::Partial(done) => Some((0..n).filter(|i| !done.contains_key(i)).collect()),
+    })
+}
+
+/// Runs these cases one after the other without the GIL; (case index, its line of
+/// cases.partial.csv, newline included) each, in the order given.
+#[pyfunction]
+#[pyo3(signature = (spec_text, base_dir, indices))]
+pub fn sweep_case_lines(py: Python<'_>, spec_text: &str, base_dir: PathBuf, indices: Vec<usize>) -> PyResult<Vec<(usize, String)>> {
+    let l = loaded(spec_text, "<sweep>", &base_dir)?;
+    py.detach(|| sweep::case_lines(&l, &indices)).map_err(err)
+}
+
+/// Ends a sweep whose cases.partial.csv in `out` holds every case: the CLI's results.csv,
+/// results.parquet, figure and timing.json (`cases_run` in `seconds` on `threads`); returns
+/// the summary line.
+#[pyfunction]
+#[pyo3(signature = (spec_text, base_dir, out, cases_run, seconds, threads))]
+pub fn sweep_finish(py: Python<'_>, spec_text: &str, base_dir: PathBuf, out: PathBuf, cases_run: usize, seconds: f64, threads: usize) -> PyResult<String> {
+    let l = loaded(spec_text, "<sweep>", &base_dir)?;
+    py.detach(|| {
+        let rows = sweep::partial_rows(&l, &out)?;
+        sweep::complete(&l, &out, rows, None, sweep::Timing { cases_run, seconds, threads })
+    })
+    .map(|o| o.summary)
+    .map_err(err)
 }
