@@ -177,15 +177,38 @@ def _sweep_schema(columns: List[str], n_axes: int):
     return pa.schema(fields)
 
 
-def sweep(path_or_spec, out: Union[None, str, "os.PathLike[str]"] = None, resume: bool = False):
+def sweep(path_or_spec, client=None, chunk: Optional[int] = None, out: Union[None, str, "os.PathLike[str]"] = None, resume: bool = False, progress: bool = True):
     """Every case of a sweep (a sweep file's path, or its TOML text) in parallel; returns the
     pyarrow Table of ``results.parquet``. With ``out`` the CLI's files are written there
-    (``resume=True`` completes an interrupted sweep); without, nothing is written."""
+    (``resume=True`` completes an interrupted sweep); without, nothing is written.
+
+    With ``client`` (a ``dask.distributed.Client``) the cases run on its workers, ``chunk``
+    case indices per task (default: ``ftc._dask.default_chunk``), rows appended to
+    ``out/cases.partial.csv`` as tasks finish (a temporary folder without ``out``), with a
+    progress bar (``progress``); the files equal ``ftc sweep``'s byte for byte, and
+    ``ftc sweep FILE --out OUT --resume`` and ``resume=True`` complete each other's sweeps.
+    Workers need the ``ftc`` package and, for a ``base_file``, the same path to it."""
+    if isinstance(client, (str, os.PathLike)):
+        raise TypeError("sweep: the second argument is the Dask client; give the output folder as out=")
     try:
         import pyarrow as pa
         import pyarrow.parquet as pq
     except ImportError as e:
         raise ImportError("ftc.sweep returns a pyarrow Table: pip install pyarrow") from e
+    if client is not None:
+        import tempfile
+
+        from . import _dask
+
+        text, base, _ = _sweep_text(path_or_spec)
+        if out is None:
+            if resume:
+                raise ValueError("sweep: resume=True needs out= (the folder of the interrupted sweep)")
+            with tempfile.TemporaryDirectory() as tmp:
+                _dask.sweep(text, base, Path(tmp), client, chunk, False, progress)
+                return pq.read_table(Path(tmp) / "results.parquet")
+        _dask.sweep(text, base, Path(out), client, chunk, resume, progress)
+        return pq.read_table(Path(out) / "results.parquet")
     text, base, file = _sweep_text(path_or_spec)
     if out is not None:
         if file is None:  # the CLI's sweep reads a file; a base_file is then relative to out
