@@ -79,12 +79,12 @@ fn bad_axes_and_files_are_reported() {
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("unknown field `colour`"), "{}", String::from_utf8_lossy(&o.stderr));
 
-    // A path that names no field is a per-case error in the table, not a crash.
+    // A path that names no number of the base scenario fails the sweep before any case runs.
     std::fs::write(&bad, "name = \"b\"\nbase_file = \"short.toml\"\nmode = \"grid\"\n[[axes]]\npath = \"controllers.gfxtsmc.kk\"\nvalues = [1.0]\n").unwrap();
     let o = ftc(&["sweep", bad.to_str().unwrap(), "--out", d.join("o2").to_str().unwrap()], "2");
-    ok(&o);
-    let csv = std::fs::read_to_string(d.join("o2/results.csv")).unwrap();
-    assert!(csv.contains("no key 'kk'"), "{csv}");
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("axis 'controllers.gfxtsmc.kk': no key 'kk'"), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(!d.join("o2/cases.partial.csv").exists());
 
     let o = ftc(&["sweep", bad.to_str().unwrap(), "--out", d.join("o3").to_str().unwrap(), "--shard", "3/2"], "2");
     assert_eq!(o.status.code(), Some(2));
