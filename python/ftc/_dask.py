@@ -22,12 +22,14 @@ from typing import Callable, List, Optional, Sequence
 
 from . import _native
 
-# Measured here (python/benchmarks/dask_sweep.py --overhead): a no-op task's round trip on a
-# 2-worker LocalCluster costs about 2 ms; a 40 s case of fault-1000 about 0.15 s on one core.
-TASK_OVERHEAD_S = 0.002
-# Chunks stay small enough that every worker thread gets several, so a slow or lost worker
-# costs little and progress stays smooth.
-TASKS_PER_THREAD = 4
+# Measured here (python/benchmarks/dask_sweep.py --overhead, 2-core machine): a no-op task
+# costs a 2-worker LocalCluster 3.4 ms of worker time (11 ms one-at-a-time round trip, hidden
+# by the scheduler sending the next task ahead); a 40 s fault-1000 case takes 0.1-0.18 s.
+TASK_OVERHEAD_S = 0.004
+# Chunks stay small enough that every worker thread gets many: the last chunks leave threads
+# idle for about half a chunk's run time, so a slow or lost worker costs little, and progress
+# stays smooth.
+TASKS_PER_THREAD = 16
 
 
 def default_chunk(n_cases: int, threads: int, case_seconds: float = 0.1) -> int:
