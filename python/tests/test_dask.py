@@ -130,3 +130,22 @@ def test_an_unreachable_scheduler(tmp_path):
     with pytest.raises(ConnectionError, match="cannot reach its scheduler"):
         ftc.sweep(SPEC, client=c, out=tmp_path / "o", progress=False)
     assert not (tmp_path / "o").exists()
+
+
+def test_a_task_releases_the_gil():
+    """A worker thread running cases leaves the interpreter free (heartbeats, other tasks):
+    this thread spins about as fast beside it as beside a sleep (a GIL-holding call would
+    slow it about a hundredfold)."""
+    import threading
+    import time
+
+    def spin_rate(target, *args):
+        t = threading.Thread(target=target, args=args)
+        spins, start = 0, time.perf_counter()
+        t.start()
+        while t.is_alive():
+            spins += 1
+        return spins / (time.perf_counter() - start)
+
+    text = SPEC.read_text().replace("values = [2.0]", "values = [6.0]")
+    assert spin_rate(_dask.run_chunk, text, str(SPEC.parent), list(range(6, 18))) > 0.1 * spin_rate(time.sleep, 0.1)
