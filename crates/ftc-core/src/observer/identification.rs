@@ -28,10 +28,11 @@
 //! joint's alarm first rises (fault-free samples would pull theta to 0). Each alarmed sample
 //! adds the log ratio of the two residuals, `ln(rss_additive / rss_loss)`, to the joint's
 //! evidence; the kind is a loss while the evidence is positive and theta lies in [0, 1). The
-//! loss estimate is updated only from windows that the loss model explains better (a window in
-//! which the torque barely moves cannot tell beta from a constant, and its beta is noise). Uncertainty: the standard error of beta, `sqrt(s^2 / sum tau_n^2)`,
-//! carried to theta by the delta method; residuals of a sampled sliding-mode observer are
-//! correlated in time, so this understates the real uncertainty.
+//! loss estimate is the current window's. A later alarm of the same joint (|Omega_hat| dipping
+//! under the threshold while a loss acts on a torque crossing zero) does not restart the fit.
+//! Uncertainty: the standard error of beta, `sqrt(s^2 / sum z^2)`, carried to theta by the
+//! delta method; residuals of a sampled sliding-mode observer are correlated in time, so this
+//! understates the real uncertainty.
 
 use nalgebra::{SMatrix, SVector};
 use serde::{Deserialize, Serialize};
