@@ -7,7 +7,7 @@
 use std::time::Instant;
 
 use ftc_core::plant::JointState;
-use ftc_core::robot::{RigidBodyArm, RobotModel};
+use ftc_core::robot::{MismatchedModel, RigidBodyArm, RobotModel};
 use ftc_core::scenario::{RunSpec, Scenario, TrajectorySpec};
 use nalgebra::SVector;
 use serde::Serialize;
@@ -72,7 +72,7 @@ fn percentile(sorted: &[f64], p: f64) -> f64 {
     sorted[((sorted.len() as f64 - 1.0) * p).round() as usize]
 }
 
-fn measure<R: RobotModel<N> + Clone, const N: usize>(robot: &R, steps: usize) -> Vec<Latency> {
+fn measure<R: RobotModel<N> + MismatchedModel + Clone, const N: usize>(robot: &R, steps: usize) -> Vec<Latency> {
     let s = scenario_for(N);
     let mut out = Vec::new();
     for c in CONFIGS {

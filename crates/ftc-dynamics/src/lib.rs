@@ -55,6 +55,7 @@ mod loaded;
 mod mjcf;
 mod mjcf_inertia;
 mod mjcf_read;
+mod mismatch;
 mod model;
 mod rnea;
 pub mod spatial;

@@ -31,3 +31,24 @@ impl<const N: usize> Friction<N> {
         })
     }
 }
+
+/// Joint friction the controllers' model does not know, MuJoCo's `damping` and `frictionloss`:
+/// `F_i = damping_i q'_i + frictionloss_i tanh(q'_i / coulomb_velocity)`.
+///
+/// tanh rather than sign: a discontinuous right-hand side breaks RK4's order at every velocity
+/// reversal and chatters at rest; below `coulomb_velocity` the dry friction acts as a steep
+/// viscous one, as MuJoCo's soft frictionloss constraint also does (with its own regularisation,
+/// so the two plants differ there).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct JointFriction<const N: usize> {
+    pub damping: SVector<f64, N>,
+    pub frictionloss: SVector<f64, N>,
+    pub coulomb_velocity: f64,
+}
+
+impl<const N: usize> JointFriction<N> {
+    #[inline]
+    pub fn torque(&self, qd: &SVector<f64, N>) -> SVector<f64, N> {
+        SVector::from_fn(|i, _| self.damping[i] * qd[i] + self.frictionloss[i] * (qd[i] / self.coulomb_velocity).tanh())
+    }
+}

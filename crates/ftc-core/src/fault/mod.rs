@@ -7,7 +7,7 @@ pub mod friction;
 use nalgebra::SVector;
 use serde::{Deserialize, Serialize};
 
-pub use friction::{Friction, FrictionTerm};
+pub use friction::{Friction, FrictionTerm, JointFriction};
 pub use profile::TimeProfile;
 pub use signal::{TrigSeries, TrigTerm};
 
@@ -86,6 +86,8 @@ pub struct Uncertainty<const N: usize> {
     pub friction: Option<Friction<N>>,
     /// tau_d(t) per joint, torque units, inside `M^-1`.
     pub disturbance: Option<[TrigSeries; N]>,
+    /// Damping and dry friction of a mismatched plant (the scenario's `[plant]`).
+    pub joint_friction: Option<JointFriction<N>>,
 }
 
 impl<const N: usize> Uncertainty<N> {
@@ -117,9 +119,19 @@ impl<const N: usize> Uncertainty<N> {
         u
     }
 
-    /// F(q, q') of (61), zero if the scenario has no friction.
+    /// F(q, q') of (61) plus the plant's joint friction, zero if the scenario has neither.
     #[inline]
     pub fn friction_torque(&self, q: &SVector<f64, N>, qd: &SVector<f64, N>) -> SVector<f64, N> {
+        let f = self.model_friction_torque(q, qd);
+        match &self.joint_friction {
+            Some(j) => f + j.torque(qd),
+            None => f,
+        }
+    }
+
+    /// F(q, q') of (61) alone (what a plant with its own joint friction, MuJoCo, is given).
+    #[inline]
+    pub fn model_friction_torque(&self, q: &SVector<f64, N>, qd: &SVector<f64, N>) -> SVector<f64, N> {
         match &self.friction {
             Some(f) => f.torque(q, qd),
             None => SVector::zeros(),

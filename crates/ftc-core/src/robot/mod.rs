@@ -40,6 +40,14 @@ impl<const N: usize> DynamicsTerms<N> {
     }
 }
 
+/// A model that can also describe the same arm physically changed: the true plant of a
+/// scenario whose `[plant]` differs from the controllers' model.
+pub trait MismatchedModel: Sized {
+    /// This arm with `1 + armature_error` times each motor's reflected inertia, carrying a
+    /// point mass of `payload` kg at the tool point. Errs if the model cannot hold the change.
+    fn mismatched(&self, armature_error: f64, payload: f64) -> Result<Self, String>;
+}
+
 /// A serial manipulator with `N` actuated joints.
 pub trait RobotModel<const N: usize>: Send + Sync {
     /// M and C q' + G at (q, q').

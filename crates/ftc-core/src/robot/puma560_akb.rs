@@ -241,3 +241,22 @@ mod tests {
         }
     }
 }
+
+impl super::MismatchedModel for Puma560Akb {
+    /// Motor inertia scales exactly (Im1..Im3 enter only M's diagonal); a payload has no place
+    /// in AKB's closed-form constants.
+    fn mismatched(&self, armature_error: f64, payload: f64) -> Result<Self, String> {
+        if payload != 0.0 {
+            return Err(format!(
+                "plant.payload = {payload}: the closed-form puma560-akb cannot carry a payload (its constants are AKB's fit); use robot.builtin = \"puma560-akb-links\" with the wrist locked, the same arm from AKB's link table"
+            ));
+        }
+        if armature_error != 0.0 && !self.motor_inertia {
+            return Err(format!("plant.armature_error = {armature_error}: this puma560-akb has no motor inertia to scale"));
+        }
+        let mut k = self.constants.clone();
+        let f = 1.0 + armature_error;
+        (k.Im1, k.Im2, k.Im3) = (k.Im1 * f, k.Im2 * f, k.Im3 * f);
+        Ok(Self::with_constants(k, self.motor_inertia))
+    }
+}

@@ -4,7 +4,7 @@
 use ftc_dynamics::{FixedModel, Model, ModelError};
 use nalgebra::{SVector, Vector3};
 
-use super::{DynamicsTerms, RobotModel};
+use super::{DynamicsTerms, MismatchedModel, RobotModel};
 
 /// A fixed-size rigid-body model; the tracked point is the origin of the last link's frame.
 #[derive(Clone, Debug)]
@@ -35,6 +35,12 @@ impl<const N: usize> RobotModel<N> for RigidBodyArm<N> {
     fn tool_position(&self, q: &SVector<f64, N>) -> Vector3<f64> {
         let t = self.model.end_effector_pose(q);
         Vector3::new(t[(0, 3)], t[(1, 3)], t[(2, 3)])
+    }
+}
+
+impl<const N: usize> MismatchedModel for RigidBodyArm<N> {
+    fn mismatched(&self, armature_error: f64, payload: f64) -> Result<Self, String> {
+        Ok(Self { model: self.model.with_armature_error(armature_error).with_payload(payload) })
     }
 }
 

@@ -4,11 +4,11 @@ use nalgebra::SVector;
 
 use super::*;
 use crate::control::{ComputedTorque, Controller, NonsingularFastTerminalSmc, NonsingularFixedTimeSmc};
-use crate::fault::{Friction, Uncertainty};
+use crate::fault::{Friction, JointFriction, Uncertainty};
 use crate::observer::{FaultDetector, FaultIdentifier, FixedTimeSlidingModeObserver, FixedTimeSuperTwistingObserver, Observer};
 use crate::online::{FaultTolerantController, ObserverSlot, OnlineParts, Role};
-use crate::plant::{FaultyPlant, JointState};
-use crate::robot::{Puma560Akb, RobotModel};
+use crate::plant::{ActuationDelay, FaultyPlant, JointState, Plant};
+use crate::robot::{MismatchedModel, Puma560Akb, RobotModel};
 use crate::sim::{simulate, MeasurementNoise, SimResult};
 use crate::trajectory::{AnyTrajectory, HarmonicTrajectory, QuinticTrajectory, SineSumTrajectory, Trajectory};
 
@@ -23,11 +23,21 @@ pub struct PreparedRun<R, const N: usize> {
     pub noise: Option<MeasurementNoise<N>>,
     /// True onset per joint, to score the detector.
     pub fault_times: [Option<f64>; N],
+    /// Samples between a command and the plant receiving it (`plant.actuation_delay`).
+    pub actuation_delay: usize,
 }
 
 impl<R: RobotModel<N>, const N: usize> PreparedRun<R, N> {
     pub fn simulate(&mut self) -> SimResult<N> {
-        simulate(&self.plant, &mut self.online, &self.timing, &self.limits, self.x0, self.noise.as_ref(), self.fault_times)
+        let mut plant = ActuationDelay::new(&mut self.plant, self.actuation_delay);
+        simulate(&mut plant, &mut self.online, &self.timing, &self.limits, self.x0, self.noise.as_ref(), self.fault_times)
+    }
+
+    /// The same run with another plant in place of ftc's (an independent simulator carrying
+    /// the scenario's faults and mismatch itself); the actuation delay is still applied here.
+    pub fn simulate_on<P: Plant<N>>(&mut self, plant: P) -> SimResult<N> {
+        let mut plant = ActuationDelay::new(plant, self.actuation_delay);
+        simulate(&mut plant, &mut self.online, &self.timing, &self.limits, self.x0, self.noise.as_ref(), self.fault_times)
     }
 }
 
@@ -109,9 +119,15 @@ impl Scenario {
     }
 
     /// Validates the scenario and the combination, then builds every block of the run on
-    /// `robot` (used both as the plant's true model and as the controllers' nominal model).
-    pub fn build_with<R: RobotModel<M> + Clone, const M: usize>(&self, run: &RunSpec, robot: R) -> Result<PreparedRun<R, M>, ScenarioError> {
+    /// `robot`: the controllers' nominal model, and the plant's true model once changed by the
+    /// scenario's `[plant]` (motor inertia, payload, joint friction, actuation delay).
+    pub fn build_with<R: RobotModel<M> + MismatchedModel + Clone, const M: usize>(&self, run: &RunSpec, robot: R) -> Result<PreparedRun<R, M>, ScenarioError> {
         let online = self.online_controller(run, robot.clone())?;
+        let mismatch = self.plant.clone().unwrap_or_default();
+        let plant_robot = if mismatch.armature_error != 0.0 || mismatch.payload != 0.0 { robot.mismatched(mismatch.armature_error, mismatch.payload).map_err(ScenarioError::Combination)? } else { robot };
+        let per_joint = |v: &[f64]| if v.is_empty() { SVector::zeros() } else { vector::<M>(v) };
+        let joint_friction = (!mismatch.damping.is_empty() || !mismatch.frictionloss.is_empty())
+            .then(|| JointFriction { damping: per_joint(&mismatch.damping), frictionloss: per_joint(&mismatch.frictionloss), coulomb_velocity: mismatch.coulomb_velocity });
         let fault_times = self.fault_times();
         let fault_times: [Option<f64>; M] = std::array::from_fn(|i| fault_times[i]);
         let mut faults = self.faults.clone();
@@ -120,11 +136,11 @@ impl Scenario {
         }
         let friction = self.friction.as_ref().map(|fr| Friction { joints: std::array::from_fn(|i| FrictionTerm { position_joint: fr[i].position_joint - 1, ..fr[i] }) });
         let disturbance = self.disturbance.as_ref().map(|d| std::array::from_fn(|i| d[i].clone()));
-        let plant = FaultyPlant::new(robot, Uncertainty { faults, friction, disturbance });
+        let plant = FaultyPlant::new(plant_robot, Uncertainty { faults, friction, disturbance, joint_friction });
         let r0 = self.trajectory::<M>().at(0.0);
         let x0 = JointState { q: r0.q + vector::<M>(&self.initial.position_offset), qd: vector(&self.initial.velocity) };
         let noise = self.noise.as_ref().map(|n| MeasurementNoise::new(n.seed, vector(&n.position_std), vector(&n.velocity_std)));
-        Ok(PreparedRun { plant, online, x0, timing: self.timing, limits: self.limits, noise, fault_times })
+        Ok(PreparedRun { plant, online, x0, timing: self.timing, limits: self.limits, noise, fault_times, actuation_delay: mismatch.actuation_delay })
     }
 }
 

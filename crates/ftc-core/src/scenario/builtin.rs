@@ -55,6 +55,7 @@ impl Scenario {
             friction: None,
             disturbance: None,
             noise: None,
+            plant: None,
             observers: ObserverConfig::default(),
             controllers: ControllerConfig { ctc: CtcParams::default(), nftsmc: NftsmcParams::default(), gfxtsmc: GfxtsmcParams::default() },
             detection: DetectionConfig { threshold: vec![threshold; N], dwell: 0.02, identification_window: default_identification_window() },

@@ -17,6 +17,7 @@ use crate::sim::{Limits, Timing};
 use crate::trajectory::{HarmonicJoint, SineSumJoint};
 
 pub use build::PreparedRun;
+pub use validate::MAX_ACTUATION_DELAY;
 pub use file::{FileError, ScenarioDiagnostic};
 pub use validate::FieldError;
 
@@ -155,6 +156,44 @@ pub struct OnlineConfig {
     pub bad_measurement: SafeOutput,
 }
 
+/// How the true plant differs from the controllers' model (beyond faults and (61)-(62)): the
+/// mismatch a real arm, or an independent simulator such as MuJoCo, brings. Zero everywhere
+/// is the matched model.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PlantMismatch {
+    /// Viscous damping per joint, N m s/rad (MuJoCo `damping`); empty: none.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub damping: Vec<f64>,
+    /// Coulomb (dry) friction per joint, N m (MuJoCo `frictionloss`); empty: none.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub frictionloss: Vec<f64>,
+    /// Velocity below which ftc's plant smooths the dry friction (`tanh(q'/v)`), rad/s.
+    #[serde(default = "default_coulomb_velocity")]
+    pub coulomb_velocity: f64,
+    /// Relative error of every motor's reflected inertia (armature): the plant has `1 + e` times.
+    #[serde(default)]
+    pub armature_error: f64,
+    /// Point mass carried at the tool (the wrist centre), kg.
+    #[serde(default)]
+    pub payload: f64,
+    /// Samples between a command and the plant receiving it.
+    #[serde(default)]
+    pub actuation_delay: usize,
+}
+
+fn default_coulomb_velocity() -> f64 {
+    0.01
+}
+
+impl PlantMismatch {
+    /// The matched model: nothing differs.
+    pub fn is_matched(&self) -> bool {
+        let zero = |v: &[f64]| v.iter().all(|x| *x == 0.0);
+        zero(&self.damping) && zero(&self.frictionloss) && self.armature_error == 0.0 && self.payload == 0.0 && self.actuation_delay == 0
+    }
+}
+
 /// Which files a run writes besides metrics.json (always written).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -198,6 +237,9 @@ pub struct Scenario {
     pub disturbance: Option<Vec<TrigSeries>>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub noise: Option<SensorNoise>,
+    /// The plant's differences from the controllers' model; none: matched.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub plant: Option<PlantMismatch>,
     pub observers: ObserverConfig,
     pub controllers: ControllerConfig,
     pub detection: DetectionConfig,

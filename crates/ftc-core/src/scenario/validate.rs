@@ -59,6 +59,23 @@ impl Checker {
     }
 }
 
+/// Longest actuation delay accepted, samples (a second at 1 kHz).
+pub const MAX_ACTUATION_DELAY: usize = 1000;
+
+fn validate_plant(p: &PlantMismatch, c: &mut Checker) {
+    for (field, v) in [("plant.damping", &p.damping), ("plant.frictionloss", &p.frictionloss)] {
+        if !v.is_empty() && c.joints(field, v.len()) {
+            for (i, x) in v.iter().enumerate() {
+                c.non_negative(&format!("{field}[{i}]"), *x);
+            }
+        }
+    }
+    c.positive("plant.coulomb_velocity", p.coulomb_velocity);
+    c.above("plant.armature_error", p.armature_error, -1.0, "the plant's motor inertia (1 + e) Jm G^2 must stay positive");
+    c.non_negative("plant.payload", p.payload);
+    c.check(p.actuation_delay <= MAX_ACTUATION_DELAY, "plant.actuation_delay", p.actuation_delay, &format!("must be at most {MAX_ACTUATION_DELAY} samples"));
+}
+
 impl Scenario {
     /// Every value checked against its range and the theorem conditions on exponents.
     pub fn validate(&self) -> Result<(), ScenarioError> {
@@ -111,6 +128,9 @@ impl Scenario {
                     }
                 }
             }
+        }
+        if let Some(p) = &self.plant {
+            validate_plant(p, &mut c);
         }
         self.validate_observers(&mut c);
         self.validate_controllers(&mut c);

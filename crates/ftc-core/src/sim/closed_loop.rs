@@ -8,7 +8,7 @@ use serde::{Deserialize, Serialize};
 use super::recording::{ColumnSpec, Recording};
 use crate::observer::{DetectionScore, DetectionSummary, IdentifiedKind};
 use crate::online::{FaultTolerantController, ObserverSlot, Status, StepError};
-use crate::plant::{FaultyPlant, JointState};
+use crate::plant::{JointState, Plant};
 use crate::robot::RobotModel;
 
 /// Rates and duration of a run.
@@ -185,8 +185,8 @@ fn stop_reason<M: RobotModel<N>, const N: usize>(t: f64, h: f64, online: &FaultT
 /// its observers over [t_k, t_k + h]; the plant integrates RK4 over the same interval with
 /// tau_k held. Stops at the first non-finite or out-of-bound signal, keeping every sample
 /// before it. `fault_times` (true onsets per joint) only score the detector's alarms.
-pub fn simulate<R: RobotModel<N>, M: RobotModel<N>, const N: usize>(
-    plant: &FaultyPlant<R, N>,
+pub fn simulate<P: Plant<N>, M: RobotModel<N>, const N: usize>(
+    plant: &mut P,
     online: &mut FaultTolerantController<M, N>,
     timing: &Timing,
     limits: &Limits,
@@ -199,9 +199,9 @@ pub fn simulate<R: RobotModel<N>, M: RobotModel<N>, const N: usize>(
     let intervals = timing.intervals();
     let mut rec = Recording::with_capacity(cols, intervals + 1);
     let h = timing.sample_period;
-    let dt = h / timing.plant_substeps as f64;
     let mut scores: Vec<DetectionScore<N>> = online.observers().iter().map(|_| DetectionScore::new(fault_times)).collect();
     online.reset_with(&x0.qd);
+    plant.reset();
     let mut x = x0;
     let mut stop = None;
 
@@ -228,7 +228,7 @@ pub fn simulate<R: RobotModel<N>, M: RobotModel<N>, const N: usize>(
         let (tau, r) = (out.tau, out.reference);
         // The plant's first RK4 stage is q''(t_k): the true Omega comes from it for free.
         let (x_next, qdd) = if k < intervals {
-            plant.integrate_sample(t, &x, &tau, dt, timing.plant_substeps)
+            plant.advance(t, &x, &tau, h, timing.plant_substeps)
         } else {
             (x, plant.acceleration(t, &x, &tau))
         };
@@ -258,8 +258,8 @@ pub fn simulate<R: RobotModel<N>, M: RobotModel<N>, const N: usize>(
                 }
             }
         }
-        let p = plant.robot.tool_position(&x.q);
-        let pd = plant.robot.tool_position(&r.q);
+        let p = plant.tool_position(&x.q);
+        let pd = plant.tool_position(&r.q);
         row[lay.cart_base..lay.cart_base + 3].copy_from_slice(p.as_slice());
         row[lay.cart_base + 3..lay.width].copy_from_slice(pd.as_slice());
 

@@ -1,16 +1,10 @@
-//! The plant of Fig. 1: robot dynamics with faults, friction and disturbance, (1).
+//! ftc's own plant: robot dynamics with faults, friction and disturbance, (1).
 
-use nalgebra::SVector;
+use nalgebra::{SVector, Vector3};
 
+use super::{JointState, Plant};
 use crate::fault::{FaultKind, TimeInputs, Uncertainty};
 use crate::robot::RobotModel;
-
-/// Joint positions and velocities.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct JointState<const N: usize> {
-    pub q: SVector<f64, N>,
-    pub qd: SVector<f64, N>,
-}
 
 /// True system `q'' = M^-1 (s(t) o tau - C q' - G - F - tau_d) + a_f(t, tau)` (1), where the
 /// loss-of-effectiveness scale s and the additive acceleration a_f come from the faults.
@@ -88,5 +82,20 @@ impl<R: RobotModel<N>, const N: usize> FaultyPlant<R, N> {
             u0 = u1;
         }
         (x, first)
+    }
+}
+
+impl<R: RobotModel<N>, const N: usize> Plant<N> for FaultyPlant<R, N> {
+    #[inline]
+    fn advance(&mut self, t: f64, x: &JointState<N>, tau: &SVector<f64, N>, h: f64, substeps: usize) -> (JointState<N>, SVector<f64, N>) {
+        self.integrate_sample(t, x, tau, h / substeps as f64, substeps)
+    }
+
+    fn acceleration(&self, t: f64, x: &JointState<N>, tau: &SVector<f64, N>) -> SVector<f64, N> {
+        FaultyPlant::acceleration(self, t, x, tau)
+    }
+
+    fn tool_position(&self, q: &SVector<f64, N>) -> Vector3<f64> {
+        self.robot.tool_position(q)
     }
 }
