@@ -31,6 +31,7 @@ __all__ = [
     "OnlineController",
     "Result",
     "run",
+    "cosim",
     "paper",
     "bounds",
     "sweep",
@@ -130,6 +131,15 @@ def _result_or_raise(pair) -> Result:
             err.add_note(note)
         raise err
     return r
+
+
+def cosim(scenario: ScenarioLike, controller: Optional[str] = None, observer: Optional[str] = None, monitors: Optional[Sequence[str]] = None, out: Union[None, str, "os.PathLike[str]"] = None, figures: bool = True) -> Result:
+    """Run one scenario with MuJoCo as the plant in place of ftc's (see ``ftc._cosim``): the
+    same online block, faults applied on MuJoCo's side, the same metrics and files as ``run``.
+    ``python -m ftc.cosim --study --out DIR`` runs the mismatch study."""
+    from ._cosim import cosim as _run
+
+    return _run(scenario, controller=controller, observer=observer, monitors=monitors, out=out, figures=figures)
 
 
 def run(scenario: ScenarioLike, controller: Union[None, str, ControllerFn] = None, observer: Optional[str] = None, monitors: Optional[Sequence[str]] = None) -> Result:

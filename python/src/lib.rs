@@ -4,6 +4,7 @@
 
 mod arrays;
 mod controller;
+mod cosim;
 mod online;
 mod robot;
 mod runs;
@@ -64,6 +65,9 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<controller::Reference>()?;
     m.add_class::<controller::Nominal>()?;
     m.add_function(wrap_pyfunction!(run, m)?)?;
+    m.add_function(wrap_pyfunction!(cosim::cosimulate, m)?)?;
+    m.add_function(wrap_pyfunction!(cosim::plant_mjcf, m)?)?;
+    m.add_function(wrap_pyfunction!(cosim::plant_terms, m)?)?;
     m.add_function(wrap_pyfunction!(paper, m)?)?;
     m.add_function(wrap_pyfunction!(bounds_json, m)?)?;
     m.add_function(wrap_pyfunction!(names, m)?)?;

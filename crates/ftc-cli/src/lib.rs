@@ -9,6 +9,7 @@ pub mod dynamics;
 pub mod figures;
 pub mod latency;
 pub mod output;
+pub mod plant_model;
 pub mod report;
 pub mod reproduce;
 pub mod robot_args;

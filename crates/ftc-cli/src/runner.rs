@@ -6,7 +6,7 @@ use std::time::Instant;
 use ftc_core::metrics::{self, RunMetrics};
 use ftc_core::robot::RobotModel;
 use ftc_core::scenario::{PreparedRun, RunSpec, Scenario, ScenarioError};
-use ftc_core::sim::Recording;
+use ftc_core::sim::{Recording, SimResult};
 use rayon::prelude::*;
 
 use crate::robots;
@@ -24,7 +24,11 @@ pub struct RunOutput {
 pub fn finish<R: RobotModel<N>, const N: usize>(spec: RunSpec, scenario: Scenario, mut p: PreparedRun<R, N>) -> RunOutput {
     let start = Instant::now();
     let result = p.simulate();
-    let wall_seconds = start.elapsed().as_secs_f64();
+    output_of(spec, scenario, result, start.elapsed().as_secs_f64())
+}
+
+/// Metrics and the recording of a simulated run, whichever plant it ran on.
+pub fn output_of<const N: usize>(spec: RunSpec, scenario: Scenario, result: SimResult<N>, wall_seconds: f64) -> RunOutput {
     let metrics = metrics::compute(&spec, &scenario, &result);
     let observers = result.detection.iter().map(|(n, _)| n.to_string()).collect();
     RunOutput { spec, scenario, recording: result.recording, metrics, observers, wall_seconds }

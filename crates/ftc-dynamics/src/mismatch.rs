@@ -1,7 +1,7 @@
-//! The same arm, physically changed: heavier motors, a payload at the tool, joint friction.
+//! The same arm, physically changed: heavier motors, a payload at the tool.
 //! A plant built from these differs from the controllers' model the way a real arm does.
 
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::Matrix3;
 
 use crate::model::{Body, FixedModel, Model};
 use crate::spatial::{Inertia, Iso};
@@ -31,23 +31,6 @@ impl Model {
     pub fn with_payload(mut self, mass: f64) -> Model {
         add_tool_mass(&mut self.bodies, &self.ee, mass);
         self
-    }
-
-    /// Viscous damping and dry friction per joint, kept as joint data (MJCF export), never in
-    /// the rigid-body algorithms. Slices shorter than the joint count leave the rest unchanged.
-    pub fn with_joint_friction(mut self, damping: &[f64], frictionloss: &[f64]) -> Model {
-        for (j, d) in self.joints.iter_mut().zip(damping) {
-            j.damping = *d;
-        }
-        for (j, f) in self.joints.iter_mut().zip(frictionloss) {
-            j.frictionloss = *f;
-        }
-        self
-    }
-
-    /// Position of the end-effector origin in the last body frame (where a payload sits).
-    pub fn tool_in_last_body(&self) -> Vector3<f64> {
-        self.ee.trans
     }
 }
 
@@ -130,14 +113,5 @@ mod tests {
             arm.iter().all(|a| *a > 0.0),
             "the test needs motor inertia: {arm:?}"
         );
-    }
-
-    #[test]
-    fn joint_friction_is_joint_data() {
-        let m = arm().with_joint_friction(&[2.0, 2.0, 2.0], &[5.0, 5.0, 5.0]);
-        assert!(m
-            .joints()
-            .iter()
-            .all(|j| j.damping == 2.0 && j.frictionloss == 5.0));
     }
 }

@@ -34,9 +34,10 @@ impl<R: RobotModel<N>, const N: usize> PreparedRun<R, N> {
     }
 
     /// The same run with another plant in place of ftc's (an independent simulator carrying
-    /// the scenario's faults and mismatch itself); the actuation delay is still applied here.
-    pub fn simulate_on<P: Plant<N>>(&mut self, plant: P) -> SimResult<N> {
-        let mut plant = ActuationDelay::new(plant, self.actuation_delay);
+    /// the scenario's faults and mismatch itself), made from ftc's plant for what it may borrow
+    /// (the faults' time inputs, the kinematics); the actuation delay is still applied here.
+    pub fn simulate_on<'a, P: Plant<N>>(&'a mut self, make: impl FnOnce(&'a FaultyPlant<R, N>) -> P) -> SimResult<N> {
+        let mut plant = ActuationDelay::new(make(&self.plant), self.actuation_delay);
         simulate(&mut plant, &mut self.online, &self.timing, &self.limits, self.x0, self.noise.as_ref(), self.fault_times)
     }
 }

@@ -1,0 +1,213 @@
+//! `ftc.cosim`: a scenario's run with an external plant (MuJoCo, driven from Python) in place of
+//! ftc's own. The online block, the actuation delay, the recording, the metrics and the files
+//! are the ones `ftc run` uses; only the `Plant` differs.
+
+use std::cell::RefCell;
+use std::path::PathBuf;
+use std::time::Instant;
+
+use ftc_cli::plant_model;
+use ftc_cli::reproduce;
+use ftc_cli::robots::{self, RunVisitor};
+use ftc_cli::runner::{self, RunOutput};
+use ftc_core::plant::{FaultyPlant, JointState, Plant};
+use ftc_core::robot::RobotModel;
+use ftc_core::scenario::{PreparedRun, RunSpec, Scenario as CoreScenario};
+use nalgebra::{SVector, Vector3};
+use numpy::ndarray::Array2;
+use numpy::{IntoPyArray, PyArray1};
+use pyo3::exceptions::{PyOSError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+use crate::runs::{result_dict, scenario_arg};
+use crate::scenario::core_error;
+
+/// A Python plant object stepped once per sample. ftc's plant of the same scenario supplies
+/// what is a function of time only: the faults' and tau_d's inputs at each sub-step's midpoint
+/// (a held input is second-order accurate there), and the tool kinematics for the recording.
+struct ExternalPlant<'a, 'py, R, const N: usize> {
+    obj: Bound<'py, PyAny>,
+    ftc: &'a FaultyPlant<R, N>,
+    /// The first Python exception and the sample time it was raised at.
+    error: &'a RefCell<Option<(f64, PyErr)>>,
+}
+
+/// Per row (sub-step) the inputs of (1): loss-of-effectiveness scale, additive acceleration
+/// (literal `-c tau` faults folded in with the held tau), tau_d.
+fn inputs<R: RobotModel<N>, const N: usize>(ftc: &FaultyPlant<R, N>, times: &[f64], tau: &SVector<f64, N>) -> [Array2<f64>; 3] {
+    let mut out = [Array2::zeros((times.len(), N)), Array2::zeros((times.len(), N)), Array2::zeros((times.len(), N))];
+    for (m, t) in times.iter().enumerate() {
+        let u = ftc.uncertainty().time_inputs(*t);
+        let accel = u.acceleration - u.literal_gain.component_mul(tau);
+        for i in 0..N {
+            out[0][(m, i)] = u.torque_scale[i];
+            out[1][(m, i)] = accel[i];
+            out[2][(m, i)] = u.disturbance[i];
+        }
+    }
+    out
+}
+
+impl<'py, R: RobotModel<N>, const N: usize> ExternalPlant<'_, 'py, R, N> {
+    fn vec(&self, v: &SVector<f64, N>) -> Bound<'py, PyArray1<f64>> {
+        v.as_slice().to_vec().into_pyarray(self.obj.py())
+    }
+
+    fn fail(&self, t: f64, e: PyErr) {
+        let mut slot = self.error.borrow_mut();
+        if slot.is_none() {
+            *slot = Some((t, e));
+        }
+    }
+
+    fn vector(&self, t: f64, o: &Bound<'py, PyAny>, what: &str) -> Option<SVector<f64, N>> {
+        match o.extract::<Vec<f64>>() {
+            Ok(v) if v.len() == N => Some(SVector::from_column_slice(&v)),
+            Ok(v) => {
+                self.fail(t, PyValueError::new_err(format!("plant {what}: {} values, expected {N}", v.len())));
+                None
+            }
+            Err(e) => {
+                self.fail(t, e);
+                None
+            }
+        }
+    }
+
+    fn call(&self, t: f64, method: &str, args: impl pyo3::call::PyCallArgs<'py>) -> Option<Bound<'py, PyAny>> {
+        self.obj.call_method1(method, args).map_err(|e| self.fail(t, e)).ok()
+    }
+}
+
+impl<R: RobotModel<N>, const N: usize> Plant<N> for ExternalPlant<'_, '_, R, N> {
+    fn reset(&mut self) {
+        if let Some(r) = self.call(0.0, "reset", ()) {
+            drop(r);
+        }
+    }
+
+    fn advance(&mut self, t: f64, x: &JointState<N>, tau: &SVector<f64, N>, h: f64, substeps: usize) -> (JointState<N>, SVector<f64, N>) {
+        let nan = (JointState { q: SVector::repeat(f64::NAN), qd: SVector::repeat(f64::NAN) }, SVector::repeat(f64::NAN));
+        let dt = h / substeps as f64;
+        let mids: Vec<f64> = (0..substeps).map(|m| t + (m as f64 + 0.5) * dt).collect();
+        let py = self.obj.py();
+        let [scale, accel, dist] = inputs(self.ftc, &mids, tau);
+        let [scale0, accel0, dist0] = inputs(self.ftc, &[t], tau);
+        let args = (self.vec(&x.q), self.vec(&x.qd), self.vec(tau), scale.into_pyarray(py), accel.into_pyarray(py), dist.into_pyarray(py), scale0.into_pyarray(py), accel0.into_pyarray(py), dist0.into_pyarray(py));
+        let Some(r) = self.call(t, "advance", args) else { return nan };
+        let parts: Vec<Bound<'_, PyAny>> = match r.extract() {
+            Ok(p) => p,
+            Err(e) => {
+                self.fail(t, e);
+                return nan;
+            }
+        };
+        if parts.len() != 3 {
+            self.fail(t, PyValueError::new_err(format!("plant advance: returned {} items, expected (q, qd, qdd)", parts.len())));
+            return nan;
+        }
+        match (self.vector(t, &parts[0], "q"), self.vector(t, &parts[1], "qd"), self.vector(t, &parts[2], "qdd")) {
+            (Some(q), Some(qd), Some(qdd)) => (JointState { q, qd }, qdd),
+            _ => nan,
+        }
+    }
+
+    fn acceleration(&self, t: f64, x: &JointState<N>, tau: &SVector<f64, N>) -> SVector<f64, N> {
+        let py = self.obj.py();
+        let [scale, accel, dist] = inputs(self.ftc, &[t], tau);
+        let args = (self.vec(&x.q), self.vec(&x.qd), self.vec(tau), scale.into_pyarray(py), accel.into_pyarray(py), dist.into_pyarray(py));
+        self.call(t, "acceleration", args).and_then(|r| self.vector(t, &r, "qdd")).unwrap_or(SVector::repeat(f64::NAN))
+    }
+
+    fn tool_position(&self, q: &SVector<f64, N>) -> Vector3<f64> {
+        self.ftc.robot.tool_position(q)
+    }
+}
+
+struct Cosimulate<'py> {
+    plant: Bound<'py, PyAny>,
+    spec: RunSpec,
+    scenario: CoreScenario,
+}
+
+impl<'py> RunVisitor for Cosimulate<'py> {
+    type Output = (RunOutput, Option<(f64, PyErr)>);
+    fn visit<R: RobotModel<N>, const N: usize>(self, run: &mut PreparedRun<R, N>) -> Self::Output {
+        let start = Instant::now();
+        let error = RefCell::new(None);
+        let obj = self.plant;
+        let result = run.simulate_on(|ftc| ExternalPlant { obj, ftc, error: &error });
+        let out = runner::output_of(self.spec, self.scenario, result, start.elapsed().as_secs_f64());
+        (out, error.into_inner())
+    }
+}
+
+/// The MJCF of the scenario's true plant: its arm changed by `[plant]`, at its sub-step, RK4.
+#[pyfunction]
+pub fn plant_mjcf(py: Python<'_>, scenario: &Bound<'_, PyAny>) -> PyResult<String> {
+    let s = scenario_arg(py, scenario)?;
+    s.inner.validate().map_err(|e| core_error(py, e))?;
+    plant_model::plant_mjcf(&s.inner, &s.base_dir).map_err(PyValueError::new_err)
+}
+
+/// Runs the scenario with `plant` (an object with reset(), advance(...) and acceleration(...),
+/// see `ftc._cosim.MujocoPlant`) and returns `(result dict, plant error or None, its time)`;
+/// with `out`, writes metrics.json, timing.json, runs/*.csv and figures as `ftc run --out`.
+#[pyfunction]
+#[pyo3(signature = (scenario, plant, controller=None, observer=None, monitors=None, out=None, figures=true))]
+#[allow(clippy::too_many_arguments)]
+pub fn cosimulate<'py>(py: Python<'py>, scenario: &Bound<'py, PyAny>, plant: &Bound<'py, PyAny>, controller: Option<String>, observer: Option<String>, monitors: Option<Vec<String>>, out: Option<PathBuf>, figures: bool) -> PyResult<Bound<'py, pyo3::types::PyTuple>> {
+    let start = Instant::now();
+    let s = scenario_arg(py, scenario)?;
+    plant_model::check_external(&s.inner).map_err(PyValueError::new_err)?;
+    let mut spec = runner::run_spec(&s.inner, controller, observer, monitors.unwrap_or_default());
+    spec.id = format!("{}-mujoco", spec.id);
+    let robot = robots::of_scenario(&s.inner, &s.base_dir).map_err(PyValueError::new_err)?;
+    let mut ready = robots::prepare(&spec, &s.inner, &robot).map_err(|e| core_error(py, e))?;
+    let (run, error) = ready.visit(Cosimulate { plant: plant.clone(), spec, scenario: s.inner.clone() });
+    let run = match out {
+        Some(dir) => {
+            let written = reproduce::write_outputs(vec![run], &dir, figures, start).map_err(|e| PyOSError::new_err(e.to_string()))?;
+            written.runs.into_iter().next().ok_or_else(|| PyOSError::new_err("no run written"))?
+        }
+        None => run,
+    };
+    let d: Bound<'py, PyDict> = result_dict(py, &run)?;
+    let (t, e) = match error {
+        Some((t, e)) => (Some(t), Some(e.into_value(py).into_any())),
+        None => (None, None),
+    };
+    pyo3::types::PyTuple::new(py, [d.into_any().unbind(), e.into_pyobject(py)?.unbind(), t.into_pyobject(py)?.unbind()])
+}
+
+struct PlantTerms {
+    q: Vec<f64>,
+    qd: Vec<f64>,
+}
+
+impl RunVisitor for PlantTerms {
+    type Output = Result<(Vec<Vec<f64>>, Vec<f64>), String>;
+    fn visit<R: RobotModel<N>, const N: usize>(self, run: &mut PreparedRun<R, N>) -> Self::Output {
+        if self.q.len() != N || self.qd.len() != N {
+            return Err(format!("q, qd: {} and {} values, expected {N} each", self.q.len(), self.qd.len()));
+        }
+        let d = run.plant.robot.dynamics(&SVector::from_column_slice(&self.q), &SVector::from_column_slice(&self.qd));
+        Ok(((0..N).map(|i| (0..N).map(|j| d.m[(i, j)]).collect()).collect(), d.bias.as_slice().to_vec()))
+    }
+}
+
+/// M and C q' + G of the scenario's true plant (its `[plant]` applied) at (q, q'), as ftc's
+/// own plant computes them: `{"M": [[..]], "bias": [..]}`.
+#[pyfunction]
+pub fn plant_terms<'py>(py: Python<'py>, scenario: &Bound<'py, PyAny>, q: Vec<f64>, qd: Vec<f64>) -> PyResult<Bound<'py, PyDict>> {
+    let s = scenario_arg(py, scenario)?;
+    let spec = RunSpec::of(&s.inner);
+    let robot = robots::of_scenario(&s.inner, &s.base_dir).map_err(PyValueError::new_err)?;
+    let mut ready = robots::prepare(&spec, &s.inner, &robot).map_err(|e| core_error(py, e))?;
+    let (m, bias) = ready.visit(PlantTerms { q, qd }).map_err(PyValueError::new_err)?;
+    let d = PyDict::new(py);
+    d.set_item("M", m)?;
+    d.set_item("bias", bias)?;
+    Ok(d)
+}
