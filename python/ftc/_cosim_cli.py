@@ -37,18 +37,15 @@ def study_base() -> "ftc.Scenario":
     return s
 
 
-def _toml_value(v) -> str:
-    return json.dumps(v)  # numbers and lists of numbers: JSON and TOML agree
-
-
 def case_scenario(case: str) -> "ftc.Scenario":
-    """The study's base with the case's ``[plant]`` table."""
+    """The study's base with the case's ``[plant]`` keys."""
     for name, _, keys in CASES:
         if name == case:
             s = study_base()
             s["name"] = f"paper-fault-links-{case}"
-            plant = "".join(f"{k.split('.', 1)[1]} = {_toml_value(v)}\n" for k, v in keys.items())
-            return ftc.Scenario.from_toml(s.to_toml() + ("\n[plant]\n" + plant if plant else ""))
+            for k, v in keys.items():
+                s[k] = v
+            return s
     raise ValueError(f"case: '{case}'; must be one of {', '.join(c[0] for c in CASES)}")
 
 

@@ -4,7 +4,7 @@
 
 use std::path::{Path, PathBuf};
 
-use ftc_core::scenario::{FileError, Scenario as CoreScenario, ScenarioError as CoreError};
+use ftc_core::scenario::{FileError, PlantMismatch, Scenario as CoreScenario, ScenarioError as CoreError};
 use pyo3::exceptions::{PyKeyError, PyTypeError};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString};
@@ -224,6 +224,12 @@ impl Scenario {
     /// `validate()` and by `ftc.run`.
     fn __setitem__(&mut self, py: Python<'_>, key: &str, value: &Bound<'_, PyAny>) -> PyResult<()> {
         let mut tree = self.tree()?;
+        // An absent [plant] is the matched model: setting one of its keys starts from that.
+        if key.starts_with("plant.") {
+            if let Some(t) = tree.as_table_mut().filter(|t| !t.contains_key("plant")) {
+                t.insert("plant".into(), toml::Value::try_from(PlantMismatch::default()).map_err(|e| PyTypeError::new_err(e.to_string()))?);
+            }
+        }
         let slot = value_at(&mut tree, key).map_err(PyKeyError::new_err)?;
         let new = from_py(value, Some(slot), key).map_err(|m| one(py, key, value.repr().ok().map(|r| r.to_string()), m))?;
         *slot = new;

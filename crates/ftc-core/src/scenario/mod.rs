@@ -159,14 +159,14 @@ pub struct OnlineConfig {
 /// How the true plant differs from the controllers' model (beyond faults and (61)-(62)): the
 /// mismatch a real arm, or an independent simulator such as MuJoCo, brings. Zero everywhere
 /// is the matched model.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PlantMismatch {
     /// Viscous damping per joint, N m s/rad (MuJoCo `damping`); empty: none.
-    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    #[serde(default)]
     pub damping: Vec<f64>,
     /// Coulomb (dry) friction per joint, N m (MuJoCo `frictionloss`); empty: none.
-    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    #[serde(default)]
     pub frictionloss: Vec<f64>,
     /// Velocity below which ftc's plant smooths the dry friction (`tanh(q'/v)`), rad/s.
     #[serde(default = "default_coulomb_velocity")]
@@ -184,6 +184,12 @@ pub struct PlantMismatch {
 
 fn default_coulomb_velocity() -> f64 {
     0.01
+}
+
+impl Default for PlantMismatch {
+    fn default() -> Self {
+        Self { damping: vec![], frictionloss: vec![], coulomb_velocity: default_coulomb_velocity(), armature_error: 0.0, payload: 0.0, actuation_delay: 0 }
+    }
 }
 
 impl PlantMismatch {
