@@ -6,6 +6,7 @@ use std::collections::BTreeMap;
 use serde::{Deserialize, Serialize};
 
 use crate::observer::IdentifiedKind;
+use crate::robot::range_excess;
 use crate::scenario::{RunSpec, Scenario};
 use crate::sim::{SimResult, StopReason};
 
@@ -27,6 +28,16 @@ pub struct IdentificationMetrics {
     pub loss_std: Vec<Option<f64>>,
     /// Time from which the loss estimate stays within 10 % of its final value, s.
     pub settled: Vec<Option<f64>>,
+}
+
+/// Samples of one joint's true q outside the model's joint range (qlim), whole run.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct LimitViolations {
+    /// `[lower, upper]` rad; null if the model gives none (then nothing is counted).
+    pub qlim: Option<[f64; 2]>,
+    pub samples: usize,
+    /// Largest distance outside qlim, rad (0 if none).
+    pub worst_excess: f64,
 }
 
 /// One run's entry of `metrics.json` (schema 1).
@@ -58,6 +69,8 @@ pub struct RunMetrics {
     pub torque_chatter_windows: Vec<Vec<Option<f64>>>,
     pub detection: BTreeMap<String, DetectionMetrics>,
     pub identification: BTreeMap<String, IdentificationMetrics>,
+    /// Per joint, on the true state.
+    pub limit_violations: Vec<LimitViolations>,
 }
 
 /// Row ranges of each window: [start, end), the last window closed at its end.
@@ -96,6 +109,11 @@ fn identification(t: &[f64], kind: &[f64], loss: &[f64], loss_std: &[f64]) -> (O
         first -= 1;
     }
     (Some(IdentifiedKind::Loss), Some(fin), Some(loss_std[last]), Some(t[first]))
+}
+
+fn limit_violations(q: &[f64], qlim: Option<[f64; 2]>) -> LimitViolations {
+    let excess: Vec<f64> = qlim.map_or_else(Vec::new, |lim| q.iter().map(|&v| range_excess(v, lim)).filter(|&x| x > 0.0).collect());
+    LimitViolations { qlim, samples: excess.len(), worst_excess: excess.iter().copied().fold(0.0, f64::max) }
 }
 
 fn col<const N: usize>(result: &SimResult<N>, name: &str) -> Vec<f64> {
@@ -138,6 +156,7 @@ pub fn compute<const N: usize>(run: &RunSpec, scenario: &Scenario, result: &SimR
         detection.insert(name.to_string(), DetectionMetrics { time: summary.detection_time.to_vec(), false_alarms: summary.false_alarms.to_vec() });
     }
 
+    let limit_violations = joints("q").iter().zip(result.joint_limits).map(|(q, lim)| limit_violations(q, lim)).collect();
     let tau = joints("tau");
     let torque_rms = tau.iter().map(|x| rms(x.iter().copied())).collect();
     let torque_max = tau.iter().map(|x| max_abs(x.iter().copied())).collect();
@@ -164,6 +183,7 @@ pub fn compute<const N: usize>(run: &RunSpec, scenario: &Scenario, result: &SimR
         torque_chatter_windows,
         detection,
         identification: identified,
+        limit_violations,
     }
 }
 
@@ -191,6 +211,15 @@ mod tests {
         assert_eq!(identification(&t, &kind, &loss, &std), (Some(IdentifiedKind::Loss), Some(0.5), Some(0.01), Some(3.0)));
         assert_eq!(identification(&t, &[0.0, 1.0, 1.0, 0.0, 0.0, 0.0], &loss, &std), (Some(IdentifiedKind::Additive), None, None, None));
         assert_eq!(identification(&t, &[0.0; 6], &loss, &std), (None, None, None, None));
+    }
+
+    #[test]
+    fn limit_violations_count_samples_outside_and_the_worst_excess() {
+        let q = [0.0, 1.2, 0.5, -0.75, -0.5, 1.0, 1.05];
+        let v = limit_violations(&q, Some([-0.5, 1.0]));
+        assert_eq!((v.samples, v.worst_excess), (3, 0.25));
+        let none = limit_violations(&q, None);
+        assert_eq!((none.qlim, none.samples, none.worst_excess), (None, 0, 0.0));
     }
 
     #[test]

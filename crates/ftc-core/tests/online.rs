@@ -26,8 +26,9 @@ fn paper_metrics_are_bit_identical_to_those_before_the_online_block() {
         let s = Scenario::builtin(&run.scenario).unwrap();
         let result = s.build(run).unwrap().simulate();
         let mut now = serde_json::to_value(metrics::compute(run, &s, &result)).unwrap();
-        let added = now.as_object_mut().unwrap().remove("identification");
-        assert!(added.is_some(), "{}: identification is new in the metrics", run.id);
+        for added in ["identification", "limit_violations"] {
+            assert!(now.as_object_mut().unwrap().remove(added).is_some(), "{}: {added} is new in the metrics", run.id);
+        }
         assert_eq!(&now, old, "{}: metrics moved", run.id);
     }
 }

@@ -37,11 +37,13 @@ pub struct AdaptiveGain<const N: usize> {
     pub k: SVector<f64, N>,
     pub rho: SVector<f64, N>,
     pub w_eq: SVector<f64, N>,
+    /// Joints under conditional integration: rho' = 0 and k' <= 0 (`online::AntiWindup`).
+    pub held: [bool; N],
 }
 
 impl<const N: usize> AdaptiveGain<N> {
     pub fn new(params: AdaptiveGainParams) -> Self {
-        Self { params, k: SVector::repeat(params.k0), rho: SVector::zeros(), w_eq: SVector::zeros() }
+        Self { params, k: SVector::repeat(params.k0), rho: SVector::zeros(), w_eq: SVector::zeros(), held: [false; N] }
     }
 
     pub fn reset(&mut self) {
@@ -56,8 +58,12 @@ impl<const N: usize> AdaptiveGain<N> {
         let p = &self.params;
         let (k, rho, w) = (self.k[i], self.rho[i], self.w_eq[i]);
         let delta = k - p.nu1 * w.abs() - p.nu0;
-        let dk = -(p.rho0 + rho) * sign(delta);
-        let drho = if delta.abs() > p.delta0 { p.beta * delta.abs() } else { 0.0 };
+        let mut dk = -(p.rho0 + rho) * sign(delta);
+        let mut drho = if delta.abs() > p.delta0 { p.beta * delta.abs() } else { 0.0 };
+        if self.held[i] {
+            dk = dk.min(0.0);
+            drho = 0.0;
+        }
         let dw = (injection - w) / p.tau_w;
         self.k[i] = (k + dt * dk).max(p.k_min);
         self.rho[i] = rho + dt * drho;
@@ -91,5 +97,19 @@ mod tests {
             g.euler_step(0, 4.0, dt);
         }
         assert_eq!(g.rho[0], rho);
+    }
+
+    /// Conditional integration: a held joint's gain does not grow, and falls again when
+    /// released with a small injection.
+    #[test]
+    fn a_held_joint_neither_grows_k_nor_rho() {
+        let mut g = AdaptiveGain::<2>::new(AdaptiveGainParams::default());
+        g.held = [true, false];
+        for _ in 0..10_000 {
+            g.euler_step(0, 40.0, 1e-4);
+            g.euler_step(1, 40.0, 1e-4);
+        }
+        assert_eq!((g.k[0], g.rho[0]), (3.0, 0.0));
+        assert!(g.k[1] > 10.0 && g.rho[1] > 1.0, "the free joint adapts: k = {}, rho = {}", g.k[1], g.rho[1]);
     }
 }

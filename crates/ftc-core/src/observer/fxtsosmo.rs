@@ -79,6 +79,10 @@ impl<const N: usize> Observer<N> for FixedTimeSuperTwistingObserver<N> {
         self.gain.k
     }
 
+    fn hold_gain_growth(&mut self, joints: &[bool; N]) {
+        self.gain.held = *joints;
+    }
+
     fn advance(&mut self, h: f64, qd: &SVector<f64, N>, a_nom: &SVector<f64, N>) {
         let dt = h / self.p.substeps as f64;
         let lam = self.p.kappa1 + self.p.mu1;

@@ -36,6 +36,10 @@ pub trait Observer<const N: usize>: Send {
     /// The adaptive sliding gain k(t) of (26).
     fn gain(&self) -> SVector<f64, N>;
 
+    /// Joints whose adaptive gain (26) may not grow over the next `advance` (anti-windup while
+    /// their torque is on a limit, see `online::AntiWindup`); cleared by passing all false.
+    fn hold_gain_growth(&mut self, joints: &[bool; N]);
+
     /// Advances the observer over one sample of length h, inputs held (SPEC section 3).
     fn advance(&mut self, h: f64, qd: &SVector<f64, N>, nominal_acceleration: &SVector<f64, N>);
 

@@ -5,16 +5,19 @@
 //! simulator is only one of its users (`sim::simulate` drives the plant with it). It holds no
 //! plant and no faults. A step does, in the order of SPEC section 3: check the measurement;
 //! reference at t; nominal M and C q' + G at the measurement; the controller's torque from the
-//! driving observer's current compensation; clip to the torque limits; the diagnosis at t
-//! (estimates, gains, alarms, identification); then every observer advances over [t, t + h]
-//! with the measured q' and this torque held, ready for the next step at t + h.
+//! driving observer's current compensation; clip to the torque and rate limits; the diagnosis at
+//! t (estimates, gains, alarms, identification); then every observer advances over [t, t + h]
+//! with the measured q' and this torque held (the applied one unless `observer_torque` says
+//! otherwise), ready for the next step at t + h.
 //! Fixed N, no allocation, no lock, no print, no panic; never a non-finite torque.
 
+mod limits;
 mod status;
 
 use nalgebra::SVector;
 use serde::{Deserialize, Serialize};
 
+pub use limits::{AntiWindup, InputLimits, ObserverTorque};
 pub use status::{SafeOutput, Status, StepError};
 
 use crate::control::{Controller, Reference};
@@ -77,9 +80,15 @@ impl<const N: usize> ObserverSlot<N> {
 /// Everything else a step computed, for a loop that records or integrates.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct StepOutput<const N: usize> {
+    /// The applied torque (after the limits).
     pub tau: SVector<f64, N>,
+    /// The control law's torque before the limits.
+    pub commanded: SVector<f64, N>,
+    /// Joints whose torque a limit cut at this step.
+    pub saturated: [bool; N],
     pub reference: Reference<N>,
-    /// `M^-1 (tau - C q' - G)` at the measurement: what the observers were fed.
+    /// `M^-1 (tau - C q' - G)` at the measurement for the applied tau (what the observers were
+    /// fed unless `observer_torque = commanded`).
     pub nominal_acceleration: SVector<f64, N>,
 }
 
@@ -90,7 +99,9 @@ pub struct FaultTolerantController<M, const N: usize> {
     controller: Box<dyn Controller<N>>,
     slots: Vec<ObserverSlot<N>>,
     driver: Option<usize>,
-    torque_limit: Option<SVector<f64, N>>,
+    input_limits: InputLimits<N>,
+    observer_torque: ObserverTorque,
+    anti_windup: AntiWindup,
     limits: Limits,
     sample_period: f64,
     safe_output: SafeOutput,
@@ -107,7 +118,9 @@ pub struct OnlineParts<M, const N: usize> {
     pub trajectory: AnyTrajectory<N>,
     pub controller: Box<dyn Controller<N>>,
     pub observers: Vec<ObserverSlot<N>>,
-    pub torque_limit: Option<SVector<f64, N>>,
+    pub input_limits: InputLimits<N>,
+    pub observer_torque: ObserverTorque,
+    pub anti_windup: AntiWindup,
     pub limits: Limits,
     pub sample_period: f64,
     pub safe_output: SafeOutput,
@@ -123,14 +136,16 @@ impl<M: RobotModel<N>, const N: usize> FaultTolerantController<M, N> {
             controller: p.controller,
             slots: p.observers,
             driver,
-            torque_limit: p.torque_limit,
+            input_limits: p.input_limits,
+            observer_torque: p.observer_torque,
+            anti_windup: p.anti_windup,
             limits: p.limits,
             sample_period: p.sample_period,
             safe_output: p.safe_output,
             fresh: true,
             diverged: None,
             last_tau: SVector::zeros(),
-            output: StepOutput { tau: SVector::zeros(), reference, nominal_acceleration: SVector::zeros() },
+            output: StepOutput { tau: SVector::zeros(), commanded: SVector::zeros(), saturated: [false; N], reference, nominal_acceleration: SVector::zeros() },
         }
     }
 
@@ -241,28 +256,35 @@ impl<M: RobotModel<N>, const N: usize> FaultTolerantController<M, N> {
             Some(j) => self.slots[j].observer.compensation(&x.qd),
             None => SVector::zeros(),
         };
-        let mut tau = self.controller.torque(x, r, &d, &comp);
-        if let Some(i) = tau.iter().position(|v| !v.is_finite()) {
-            return Err(self.fail(Status::NonFiniteTorque, i, tau[i]));
+        let commanded = self.controller.torque(x, r, &d, &comp);
+        if let Some(i) = commanded.iter().position(|v| !v.is_finite()) {
+            return Err(self.fail(Status::NonFiniteTorque, i, commanded[i]));
         }
-        if let Some(lim) = &self.torque_limit {
-            tau = tau.zip_map(lim, |v, l| v.clamp(-l, l));
-        }
+        let h = self.sample_period;
+        let (tau, saturated) = self.input_limits.apply(&commanded, &self.last_tau, h);
         let Some(a_nom) = d.nominal_acceleration(&tau) else {
             return Err(self.fail(Status::SingularMassMatrix, 0, f64::NAN));
+        };
+        let (tau_fed, a_fed) = match self.observer_torque {
+            ObserverTorque::Applied => (tau, a_nom),
+            ObserverTorque::Commanded => (commanded, d.nominal_acceleration(&commanded).unwrap_or(a_nom)),
+        };
+        let hold = match self.anti_windup {
+            AntiWindup::Conditional => saturated,
+            AntiWindup::None => [false; N],
         };
         for s in &mut self.slots {
             let estimate = s.observer.estimate();
             let alarm = s.detector.update(t, &estimate);
             let raised = *s.detector.raised();
-            s.identifier.update(&d.m, &estimate, &tau, &alarm, &raised);
+            s.identifier.update(&d.m, &estimate, &tau_fed, &alarm, &raised);
             s.diagnosis = ObserverDiagnosis { estimate, gain: s.observer.gain(), alarm, raised, identification: *s.identifier.joints() };
         }
-        self.output = StepOutput { tau, reference: *r, nominal_acceleration: a_nom };
+        self.output = StepOutput { tau, commanded, saturated, reference: *r, nominal_acceleration: a_nom };
         self.last_tau = tau;
-        let h = self.sample_period;
         for (j, s) in self.slots.iter_mut().enumerate() {
-            s.observer.advance(h, &x.qd, &a_nom);
+            s.observer.hold_gain_growth(&hold);
+            s.observer.advance(h, &x.qd, &a_fed);
             if !s.observer.is_finite() {
                 self.diverged = Some(j);
                 return Err(StepError { status: Status::ObserverDiverged, index: j, value: f64::NAN, tau });

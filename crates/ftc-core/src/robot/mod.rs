@@ -5,7 +5,7 @@ pub mod rigid_body;
 
 use nalgebra::{SMatrix, SVector, Vector3};
 
-pub use puma560_akb::{AkbConstants, Puma560Akb};
+pub use puma560_akb::{AkbConstants, Puma560Akb, PUMA560_QLIM_AKB};
 pub use rigid_body::RigidBodyArm;
 
 /// Mass matrix and bias torque at one state, computed together because they share work
@@ -40,6 +40,12 @@ impl<const N: usize> DynamicsTerms<N> {
     }
 }
 
+/// How far q lies outside the range `[lower, upper]` (0 inside it), in q's unit.
+#[inline]
+pub fn range_excess(q: f64, [lower, upper]: [f64; 2]) -> f64 {
+    (lower - q).max(q - upper).max(0.0)
+}
+
 /// A serial manipulator with `N` actuated joints.
 pub trait RobotModel<const N: usize>: Send + Sync {
     /// M and C q' + G at (q, q').
@@ -51,6 +57,12 @@ pub trait RobotModel<const N: usize>: Send + Sync {
     /// C(q, q') q', for inspection (the loop uses the bias as a whole).
     fn coriolis(&self, q: &SVector<f64, N>, qd: &SVector<f64, N>) -> SVector<f64, N> {
         self.dynamics(q, qd).bias - self.gravity(q)
+    }
+
+    /// Joint ranges `[lower, upper]` (qlim) in the model's joint coordinate; None where the
+    /// model gives none.
+    fn joint_limits(&self) -> [Option<[f64; 2]>; N] {
+        [None; N]
     }
 
     /// Position of the tracked point (the wrist centre for the PUMA 560), base frame, m.

@@ -39,6 +39,15 @@ const A2: f64 = 0.4318;
 const A3: f64 = -0.0203;
 const D4: f64 = 0.4331;
 
+const DEG: f64 = std::f64::consts::PI / 180.0;
+
+/// The PUMA 560's standard joint ranges in AKB angles. Source: the Robotics Toolbox `Puma560`
+/// qlim (deg: J1 +-160, J2 -45..225, J3 -225..45; `shared/reference/README.md`, the engine's
+/// `puma560` built-in), moved by `q_akb = q_rtb + (0, pi, pi)` (SPEC section 1); joint 2's
+/// range is then taken 2 pi lower, [-225, 45] deg, the copy that holds AKB's home pose q = 0
+/// (a 270 deg range has one copy of each pose, and an encoder zeroed there reads near 0).
+pub const PUMA560_QLIM_AKB: [[f64; 2]; 3] = [[-160.0 * DEG, 160.0 * DEG], [-225.0 * DEG, 45.0 * DEG], [-45.0 * DEG, 225.0 * DEG]];
+
 /// The 3-joint AKB PUMA 560: inertia with motor inertia, Coriolis/centrifugal vector, gravity.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Puma560Akb {
@@ -211,6 +220,10 @@ impl RobotModel<3> for Puma560Akb {
 
     /// Origin of MDH frame 4 (= frames 5, 6 with the wrist at 0), composed by hand from the
     /// chain of [`Puma560Akb::wrist_pose`]; the test checks the two agree.
+    fn joint_limits(&self) -> [Option<[f64; 2]>; 3] {
+        PUMA560_QLIM_AKB.map(Some)
+    }
+
     fn tool_position(&self, q: &SVector<f64, 3>) -> Vector3<f64> {
         let (s1, c1) = q[0].sin_cos();
         let (s2, c2) = q[1].sin_cos();

@@ -10,11 +10,13 @@ use super::{DynamicsTerms, RobotModel};
 #[derive(Clone, Debug)]
 pub struct RigidBodyArm<const N: usize> {
     model: FixedModel<N>,
+    qlim: [Option<[f64; 2]>; N],
 }
 
 impl<const N: usize> RigidBodyArm<N> {
     pub fn new(model: &Model) -> Result<Self, ModelError> {
-        Ok(Self { model: model.to_fixed::<N>()? })
+        let fixed = model.to_fixed::<N>()?;
+        Ok(Self { model: fixed, qlim: std::array::from_fn(|i| model.joints()[i].qlim) })
     }
 
     pub fn model(&self) -> &FixedModel<N> {
@@ -30,6 +32,10 @@ impl<const N: usize> RobotModel<N> for RigidBodyArm<N> {
 
     fn gravity(&self, q: &SVector<f64, N>) -> SVector<f64, N> {
         self.model.gravity(q)
+    }
+
+    fn joint_limits(&self) -> [Option<[f64; 2]>; N] {
+        self.qlim
     }
 
     fn tool_position(&self, q: &SVector<f64, N>) -> Vector3<f64> {

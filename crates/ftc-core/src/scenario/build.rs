@@ -6,7 +6,7 @@ use super::*;
 use crate::control::{ComputedTorque, Controller, NonsingularFastTerminalSmc, NonsingularFixedTimeSmc};
 use crate::fault::{Friction, Uncertainty};
 use crate::observer::{FaultDetector, FaultIdentifier, FixedTimeSlidingModeObserver, FixedTimeSuperTwistingObserver, Observer};
-use crate::online::{FaultTolerantController, ObserverSlot, OnlineParts, Role};
+use crate::online::{FaultTolerantController, InputLimits, ObserverSlot, OnlineParts, Role};
 use crate::plant::{FaultyPlant, JointState};
 use crate::robot::{Puma560Akb, RobotModel};
 use crate::sim::{simulate, MeasurementNoise, SimResult};
@@ -57,7 +57,7 @@ impl Scenario {
         }
     }
 
-    fn trajectory<const M: usize>(&self) -> AnyTrajectory<M> {
+    pub(super) fn trajectory<const M: usize>(&self) -> AnyTrajectory<M> {
         match &self.trajectory {
             TrajectorySpec::Harmonic { omega, joints } => AnyTrajectory::Harmonic(HarmonicTrajectory { omega: *omega, joints: std::array::from_fn(|i| joints[i]) }),
             TrajectorySpec::Sines { joints } => AnyTrajectory::SineSum(SineSumTrajectory { joints: std::array::from_fn(|i| joints[i].clone()) }),
@@ -101,7 +101,9 @@ impl Scenario {
             trajectory: self.trajectory::<M>(),
             controller,
             observers,
-            torque_limit: self.torque_limit.as_ref().map(|l| vector(l)),
+            input_limits: InputLimits { torque: self.torque_limit.as_ref().map(|l| vector(l)), rate: self.torque_rate_limit.as_ref().map(|l| vector(l)) },
+            observer_torque: self.online.observer_torque,
+            anti_windup: self.online.anti_windup,
             limits: self.limits,
             sample_period: h,
             safe_output: self.online.bad_measurement,
@@ -112,6 +114,7 @@ impl Scenario {
     /// `robot` (used both as the plant's true model and as the controllers' nominal model).
     pub fn build_with<R: RobotModel<M> + Clone, const M: usize>(&self, run: &RunSpec, robot: R) -> Result<PreparedRun<R, M>, ScenarioError> {
         let online = self.online_controller(run, robot.clone())?;
+        self.check_reference_limits::<M>(&robot.joint_limits())?;
         let fault_times = self.fault_times();
         let fault_times: [Option<f64>; M] = std::array::from_fn(|i| fault_times[i]);
         let mut faults = self.faults.clone();

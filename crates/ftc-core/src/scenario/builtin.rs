@@ -38,6 +38,7 @@ impl Scenario {
             description: description.into(),
             windows: vec![[0.0, 10.0], [10.0, 20.0], [20.0, 40.0]],
             torque_limit: None,
+            torque_rate_limit: None,
             robot: RobotSpec { builtin: Some("puma560-akb".into()), dh: None, urdf: None, mjcf: None, tip_link: None, lock: vec![] },
             run: RunChoice { controller: "gfxtsmc".into(), observer: Some("fxtsosmo".into()), monitors: vec!["fxtsmo".into()] },
             trajectory: TrajectorySpec::Harmonic {
@@ -59,6 +60,10 @@ impl Scenario {
             controllers: ControllerConfig { ctc: CtcParams::default(), nftsmc: NftsmcParams::default(), gfxtsmc: GfxtsmcParams::default() },
             detection: DetectionConfig { threshold: vec![threshold; N], dwell: 0.02, identification_window: default_identification_window() },
             online: OnlineConfig::default(),
+            // (60) leaves the PUMA 560's joint ranges on joints 2 and 3 (q2_d up to 1 rad
+            // against 0.785, q3_d down to -2 rad against -0.785, AKB angles); the paper does not
+            // consider output constraints (its section 6), so its scenarios run and report them.
+            joint_limits: JointLimitsConfig { reference: ReferenceCheck::Allow },
             outputs: Outputs::default(),
         }
     }

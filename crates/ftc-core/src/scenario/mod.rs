@@ -5,6 +5,7 @@
 mod build;
 mod builtin;
 mod file;
+mod joint_limits;
 mod validate;
 
 use serde::{Deserialize, Serialize};
@@ -12,7 +13,7 @@ use serde::{Deserialize, Serialize};
 use crate::control::{CtcParams, GfxtsmcParams, NftsmcParams};
 use crate::fault::{Fault, FrictionTerm, TrigSeries};
 use crate::observer::{FxtsmoParams, FxtsosmoParams};
-use crate::online::SafeOutput;
+use crate::online::{AntiWindup, ObserverTorque, SafeOutput};
 use crate::sim::{Limits, Timing};
 use crate::trajectory::{HarmonicJoint, SineSumJoint};
 
@@ -153,6 +154,34 @@ pub struct OnlineConfig {
     /// non-finite law output): `hold` the last good torque or `zero` it.
     #[serde(default)]
     pub bad_measurement: SafeOutput,
+    /// Torque the observers and the identification see: `applied` (after `torque_limit` and
+    /// `torque_rate_limit`) or `commanded` (the law's output, the naive variant).
+    #[serde(default)]
+    pub observer_torque: ObserverTorque,
+    /// The adaptive gain (26) on a joint whose torque is on a limit: `conditional` (its growth
+    /// frozen) or `none` ((26) unchanged).
+    #[serde(default)]
+    pub anti_windup: AntiWindup,
+}
+
+/// What happens when the reference leaves the robot model's joint ranges (qlim).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ReferenceCheck {
+    /// The run is refused before its first sample, naming joint, value and range.
+    #[default]
+    Error,
+    /// The run goes ahead; metrics count the samples outside qlim (`limit_violations`).
+    Allow,
+}
+
+/// Output constraints: the joint ranges of the robot model.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct JointLimitsConfig {
+    /// q_d(t) at the run's sample times against the model's qlim.
+    #[serde(default)]
+    pub reference: ReferenceCheck,
 }
 
 /// Which files a run writes besides metrics.json (always written).
@@ -182,6 +211,9 @@ pub struct Scenario {
     /// Per joint |tau| limit applied before the plant, N m; none if absent.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub torque_limit: Option<Vec<f64>>,
+    /// Per joint |tau_k - tau_(k-1)| <= rate h, N m/s; none if absent.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub torque_rate_limit: Option<Vec<f64>>,
     pub robot: RobotSpec,
     pub run: RunChoice,
     pub trajectory: TrajectorySpec,
@@ -203,6 +235,8 @@ pub struct Scenario {
     pub detection: DetectionConfig,
     #[serde(default)]
     pub online: OnlineConfig,
+    #[serde(default)]
+    pub joint_limits: JointLimitsConfig,
     #[serde(default)]
     pub outputs: Outputs,
 }

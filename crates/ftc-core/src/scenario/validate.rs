@@ -96,10 +96,12 @@ impl Scenario {
         }
         c.positive("limits.max_abs_position", self.limits.max_abs_position);
         c.positive("limits.max_abs_velocity", self.limits.max_abs_velocity);
-        if let Some(lim) = &self.torque_limit {
-            if c.joints("torque_limit", lim.len()) {
-                for (i, v) in lim.iter().enumerate() {
-                    c.positive(&format!("torque_limit[{i}]"), *v);
+        for (field, lim) in [("torque_limit", &self.torque_limit), ("torque_rate_limit", &self.torque_rate_limit)] {
+            if let Some(lim) = lim {
+                if c.joints(field, lim.len()) {
+                    for (i, v) in lim.iter().enumerate() {
+                        c.positive(&format!("{field}[{i}]"), *v);
+                    }
                 }
             }
         }
@@ -289,5 +291,19 @@ mod tests {
         assert!(msg.contains("timing.sample_period = -1"), "{msg}");
         assert!(msg.contains("faults[0].joint = 7: must be a joint number 1..=3"), "{msg}");
         assert!(msg.contains("observers.fxtsosmo.g2 = 1.5: must be > 2 (Theorem 2)"), "{msg}");
+    }
+
+    #[test]
+    fn bad_torque_and_rate_limits_are_all_reported() {
+        let mut s = Scenario::paper_fault();
+        s.torque_limit = Some(vec![100.0, 0.0, 50.0]);
+        s.torque_rate_limit = Some(vec![1e3, -5.0]);
+        let msg = s.validate().unwrap_err().to_string();
+        assert!(msg.contains("torque_limit[1] = 0: must be a finite number > 0"), "{msg}");
+        assert!(msg.contains("torque_rate_limit = 2 entries: must have 3 entries, one per joint"), "{msg}");
+        s.torque_rate_limit = Some(vec![1e3, -5.0, f64::INFINITY]);
+        let msg = s.validate().unwrap_err().to_string();
+        assert!(msg.contains("torque_limit[1] = 0") && msg.contains("torque_rate_limit[1] = -5: must be a finite number > 0"), "{msg}");
+        assert!(msg.contains("torque_rate_limit[2] = inf"), "{msg}");
     }
 }

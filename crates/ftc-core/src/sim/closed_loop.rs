@@ -94,6 +94,8 @@ pub struct SimResult<const N: usize> {
     pub stop: Option<StopReason>,
     /// Per observer, in slot order: its name and detection summary.
     pub detection: Vec<(&'static str, DetectionSummary<N>)>,
+    /// The plant model's joint ranges (qlim), for the metrics' `limit_violations`.
+    pub joint_limits: [Option<[f64; 2]>; N],
 }
 
 struct Layout {
@@ -275,5 +277,5 @@ pub fn simulate<R: RobotModel<N>, M: RobotModel<N>, const N: usize>(
         x = x_next;
     }
     let detection = online.observers().iter().zip(&scores).map(|(s, sc)| (s.name(), sc.summary().clone())).collect();
-    SimResult { recording: rec, stop, detection }
+    SimResult { recording: rec, stop, detection, joint_limits: plant.robot.joint_limits() }
 }
