@@ -32,7 +32,11 @@ pub enum AntiWindup {
     /// mismatch that lasts through a saturation (the cut itself under `commanded`, the
     /// large tracking transient it causes) would ratchet the gain up for the rest of the run,
     /// and an oversized k is chatter in xi and false alarms after the joint leaves the limit.
-    /// xi still integrates with the frozen k, so the estimate keeps moving.
+    /// xi still integrates with the frozen k, so the estimate keeps moving. Freezing rho alone
+    /// is not enough: k then still climbs at rate rho0 + rho (fed the commanded torque, 25 %
+    /// limits, fault-free: k reached 1.6e5 and the run diverged). The cost, with the applied
+    /// torque, is slower adaptation to a fault that acts while saturated (README, "Input and
+    /// output constraints").
     #[default]
     Conditional,
     /// (26) unchanged, saturated or not.
