@@ -41,10 +41,15 @@ unsafe impl GlobalAlloc for Counting {
 #[global_allocator]
 static GLOBAL: Counting = Counting;
 
-fn allocations_for(id: &str, duration: f64) -> usize {
+fn allocations_for(id: &str, duration: f64, limited: bool) -> usize {
     let spec = RunSpec::paper_runs().into_iter().find(|r| r.id == id).unwrap();
     let mut s = Scenario::builtin(&spec.scenario).unwrap();
     s.timing.duration = duration;
+    if limited {
+        // Both limits bite from the first sample, so the saturated path runs throughout.
+        s.torque_limit = Some(vec![30.0; 3]);
+        s.torque_rate_limit = Some(vec![500.0; 3]);
+    }
     let mut p = s.build(&spec).unwrap();
     let before = allocs();
     let r = p.simulate();
@@ -56,9 +61,9 @@ fn allocations_for(id: &str, duration: f64) -> usize {
 #[test]
 fn the_sample_loop_does_not_allocate() {
     COUNTING.with(|c| c.set(true));
-    for id in ["fault-gfxtsmc", "lumped-gfxtsmc", "fault-nftsmc", "fault-ctc"] {
-        let short = allocations_for(id, 0.5);
-        let long = allocations_for(id, 5.0);
+    for (id, limited) in [("fault-gfxtsmc", false), ("lumped-gfxtsmc", false), ("fault-nftsmc", false), ("fault-ctc", false), ("fault-gfxtsmc", true)] {
+        let short = allocations_for(id, 0.5, limited);
+        let long = allocations_for(id, 5.0, limited);
         assert_eq!(short, long, "{id}: {short} allocations for 500 samples, {long} for 5000");
         assert!(short > 0, "the counter must see the set-up allocations");
     }
