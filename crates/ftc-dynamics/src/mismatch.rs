@@ -50,7 +50,7 @@ impl<const N: usize> FixedModel<N> {
 
 #[cfg(test)]
 mod tests {
-    use nalgebra::SVector;
+    use nalgebra::{SVector, Vector3};
 
     use super::*;
 

@@ -10,11 +10,13 @@ use super::{DynamicsTerms, MismatchedModel, RobotModel};
 #[derive(Clone, Debug)]
 pub struct RigidBodyArm<const N: usize> {
     model: FixedModel<N>,
+    qlim: [Option<[f64; 2]>; N],
 }
 
 impl<const N: usize> RigidBodyArm<N> {
     pub fn new(model: &Model) -> Result<Self, ModelError> {
-        Ok(Self { model: model.to_fixed::<N>()? })
+        let fixed = model.to_fixed::<N>()?;
+        Ok(Self { model: fixed, qlim: std::array::from_fn(|i| model.joints()[i].qlim) })
     }
 
     pub fn model(&self) -> &FixedModel<N> {
@@ -32,6 +34,10 @@ impl<const N: usize> RobotModel<N> for RigidBodyArm<N> {
         self.model.gravity(q)
     }
 
+    fn joint_limits(&self) -> [Option<[f64; 2]>; N] {
+        self.qlim
+    }
+
     fn tool_position(&self, q: &SVector<f64, N>) -> Vector3<f64> {
         let t = self.model.end_effector_pose(q);
         Vector3::new(t[(0, 3)], t[(1, 3)], t[(2, 3)])
@@ -40,7 +46,7 @@ impl<const N: usize> RobotModel<N> for RigidBodyArm<N> {
 
 impl<const N: usize> MismatchedModel for RigidBodyArm<N> {
     fn mismatched(&self, armature_error: f64, payload: f64) -> Result<Self, String> {
-        Ok(Self { model: self.model.with_armature_error(armature_error).with_payload(payload) })
+        Ok(Self { model: self.model.with_armature_error(armature_error).with_payload(payload), qlim: self.qlim })
     }
 }
 

@@ -6,7 +6,7 @@ use super::*;
 use crate::control::{ComputedTorque, Controller, NonsingularFastTerminalSmc, NonsingularFixedTimeSmc};
 use crate::fault::{Friction, JointFriction, Uncertainty};
 use crate::observer::{FaultDetector, FaultIdentifier, FixedTimeSlidingModeObserver, FixedTimeSuperTwistingObserver, Observer};
-use crate::online::{FaultTolerantController, ObserverSlot, OnlineParts, Role};
+use crate::online::{FaultTolerantController, InputLimits, ObserverSlot, OnlineParts, Role};
 use crate::plant::{ActuationDelay, FaultyPlant, JointState, Plant};
 use crate::robot::{MismatchedModel, Puma560Akb, RobotModel};
 use crate::sim::{simulate, MeasurementNoise, SimResult};
@@ -68,7 +68,7 @@ impl Scenario {
         }
     }
 
-    fn trajectory<const M: usize>(&self) -> AnyTrajectory<M> {
+    pub(super) fn trajectory<const M: usize>(&self) -> AnyTrajectory<M> {
         match &self.trajectory {
             TrajectorySpec::Harmonic { omega, joints } => AnyTrajectory::Harmonic(HarmonicTrajectory { omega: *omega, joints: std::array::from_fn(|i| joints[i]) }),
             TrajectorySpec::Sines { joints } => AnyTrajectory::SineSum(SineSumTrajectory { joints: std::array::from_fn(|i| joints[i].clone()) }),
@@ -112,7 +112,9 @@ impl Scenario {
             trajectory: self.trajectory::<M>(),
             controller,
             observers,
-            torque_limit: self.torque_limit.as_ref().map(|l| vector(l)),
+            input_limits: InputLimits { torque: self.torque_limit.as_ref().map(|l| vector(l)), rate: self.torque_rate_limit.as_ref().map(|l| vector(l)) },
+            observer_torque: self.online.observer_torque,
+            anti_windup: self.online.anti_windup,
             limits: self.limits,
             sample_period: h,
             safe_output: self.online.bad_measurement,
@@ -124,6 +126,7 @@ impl Scenario {
     /// scenario's `[plant]` (motor inertia, payload, joint friction, actuation delay).
     pub fn build_with<R: RobotModel<M> + MismatchedModel + Clone, const M: usize>(&self, run: &RunSpec, robot: R) -> Result<PreparedRun<R, M>, ScenarioError> {
         let online = self.online_controller(run, robot.clone())?;
+        self.check_reference_limits::<M>(&robot.joint_limits())?;
         let mismatch = self.plant.clone().unwrap_or_default();
         let plant_robot = if mismatch.armature_error != 0.0 || mismatch.payload != 0.0 { robot.mismatched(mismatch.armature_error, mismatch.payload).map_err(ScenarioError::Combination)? } else { robot };
         let per_joint = |v: &[f64]| if v.is_empty() { SVector::zeros() } else { vector::<M>(v) };
