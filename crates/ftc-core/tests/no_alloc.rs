@@ -84,3 +84,28 @@ fn an_online_step_does_not_allocate() {
     assert_eq!(allocs() - before, 0, "allocations in 5000 online steps");
     assert!(p.online.observers()[0].diagnosis().alarm[0], "joint 1's alarm is raised by 14 s");
 }
+
+/// A sweep's loops: metrics only, from t = 0 and continued from a shared start (the copy of
+/// the start reserves the identification buffers for the whole run).
+#[test]
+fn the_metrics_only_loops_do_not_allocate() {
+    COUNTING.with(|c| c.set(true));
+    let spec = RunSpec::paper_runs().into_iter().find(|r| r.id == "fault-gfxtsmc").unwrap();
+    let count = |duration: f64, shared: bool| {
+        let mut s = Scenario::paper_fault();
+        s.timing.duration = duration;
+        let prefix = shared.then(|| s.build(&spec).unwrap().into_prefix(&s, 200).unwrap());
+        let mut p = s.build(&spec).unwrap();
+        let before = allocs();
+        let m = match &prefix {
+            Some(start) => p.metrics_from(start.fork().unwrap(), &spec, &s),
+            None => p.simulate_metrics(&spec, &s),
+        };
+        assert!(m.completed);
+        allocs() - before
+    };
+    for shared in [false, true] {
+        let (short, long) = (count(0.5, shared), count(5.0, shared));
+        assert_eq!(short, long, "shared start {shared}: {short} allocations for 500 samples, {long} for 5000");
+    }
+}

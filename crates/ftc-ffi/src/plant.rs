@@ -1,5 +1,5 @@
 //! `FtcPlant`: a scenario's true plant (its robot with the faults, friction and disturbance,
-//! from its initial state x0) advanced one sample at a time exactly as `sim::simulate` does,
+//! from its initial state x0) advanced one sample at a time exactly as `sim::advance` does,
 //! so a C loop around `FtcController` reproduces an ftc run.
 
 use std::ffi::{c_char, c_int};

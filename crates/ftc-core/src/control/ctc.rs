@@ -26,6 +26,10 @@ pub struct ComputedTorque {
 }
 
 impl<const N: usize> Controller<N> for ComputedTorque {
+    fn fork(&self) -> Option<Box<dyn Controller<N>>> {
+        Some(Box::new(self.clone()))
+    }
+
     fn name(&self) -> &'static str {
         "ctc"
     }

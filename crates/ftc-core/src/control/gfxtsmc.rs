@@ -118,6 +118,10 @@ impl NonsingularFixedTimeSmc {
 }
 
 impl<const N: usize> Controller<N> for NonsingularFixedTimeSmc {
+    fn fork(&self) -> Option<Box<dyn Controller<N>>> {
+        Some(Box::new(self.clone()))
+    }
+
     fn name(&self) -> &'static str {
         "gfxtsmc"
     }

@@ -30,4 +30,10 @@ pub trait Controller<const N: usize>: Send {
     fn uses_compensation(&self) -> bool;
 
     fn torque(&mut self, x: &JointState<N>, r: &Reference<N>, nominal: &DynamicsTerms<N>, compensation: &SVector<f64, N>) -> SVector<f64, N>;
+
+    /// A copy in the same state, to continue a shared run prefix; None for a law that
+    /// cannot be copied (one written in Python), whose runs then go from the start.
+    fn fork(&self) -> Option<Box<dyn Controller<N>>> {
+        None
+    }
 }

@@ -61,6 +61,10 @@ impl NonsingularFastTerminalSmc {
 }
 
 impl<const N: usize> Controller<N> for NonsingularFastTerminalSmc {
+    fn fork(&self) -> Option<Box<dyn Controller<N>>> {
+        Some(Box::new(self.clone()))
+    }
+
     fn name(&self) -> &'static str {
         "nftsmc"
     }

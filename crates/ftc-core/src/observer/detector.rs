@@ -74,6 +74,11 @@ impl<const N: usize> DetectionScore<N> {
         Self { fault_time, summary: DetectionSummary { detection_time: [None; N], false_alarms: [0; N] } }
     }
 
+    /// Scores later alarms against these fault times (see `sim::Checkpoint::rescore`).
+    pub fn set_fault_time(&mut self, fault_time: [Option<f64>; N]) {
+        self.fault_time = fault_time;
+    }
+
     /// The alarms raised at sample time t.
     pub fn record(&mut self, t: f64, raised: &[bool; N]) {
         for i in (0..N).filter(|&i| raised[i]) {

@@ -55,6 +55,10 @@ impl<const N: usize> FixedTimeSlidingModeObserver<N> {
 }
 
 impl<const N: usize> Observer<N> for FixedTimeSlidingModeObserver<N> {
+    fn fork(&self) -> Option<Box<dyn Observer<N>>> {
+        Some(Box::new(self.clone()))
+    }
+
     fn name(&self) -> &'static str {
         "fxtsmo"
     }

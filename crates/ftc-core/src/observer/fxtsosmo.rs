@@ -54,6 +54,10 @@ impl<const N: usize> FixedTimeSuperTwistingObserver<N> {
 }
 
 impl<const N: usize> Observer<N> for FixedTimeSuperTwistingObserver<N> {
+    fn fork(&self) -> Option<Box<dyn Observer<N>>> {
+        Some(Box::new(self.clone()))
+    }
+
     fn name(&self) -> &'static str {
         "fxtsosmo"
     }

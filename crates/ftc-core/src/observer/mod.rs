@@ -41,4 +41,9 @@ pub trait Observer<const N: usize>: Send {
 
     /// False once any internal state is non-finite.
     fn is_finite(&self) -> bool;
+
+    /// A copy in the same state (see `Controller::fork`).
+    fn fork(&self) -> Option<Box<dyn Observer<N>>> {
+        None
+    }
 }

@@ -2,7 +2,7 @@
 //! identification, controller and torque limits behind one `step(t, q, q')` per control period.
 //!
 //! This is what a robot's control thread, a co-simulation or ftc's own closed loop calls; the
-//! simulator is only one of its users (`sim::simulate` drives the plant with it). It holds no
+//! simulator is only one of its users (`sim::advance` drives the plant with it). It holds no
 //! plant and no faults. A step does, in the order of SPEC section 3: check the measurement;
 //! reference at t; nominal M and C q' + G at the measurement; the controller's torque from the
 //! driving observer's current compensation; clip to the torque limits; the diagnosis at t
@@ -72,6 +72,10 @@ impl<const N: usize> ObserverSlot<N> {
     pub fn diagnosis(&self) -> &ObserverDiagnosis<N> {
         &self.diagnosis
     }
+
+    fn fork(&self) -> Option<Self> {
+        Some(Self { observer: self.observer.fork()?, detector: self.detector.clone(), identifier: self.identifier.clone(), role: self.role, diagnosis: self.diagnosis })
+    }
 }
 
 /// Everything else a step computed, for a loop that records or integrates.
@@ -132,6 +136,29 @@ impl<M: RobotModel<N>, const N: usize> FaultTolerantController<M, N> {
             last_tau: SVector::zeros(),
             output: StepOutput { tau: SVector::zeros(), reference, nominal_acceleration: SVector::zeros() },
         }
+    }
+
+    /// A copy in the same state, observers and controller included; None if a block cannot
+    /// be copied (see `Controller::fork`).
+    pub fn fork(&self) -> Option<Self>
+    where
+        M: Clone,
+    {
+        Some(Self {
+            nominal: self.nominal.clone(),
+            trajectory: self.trajectory.clone(),
+            controller: self.controller.fork()?,
+            slots: self.slots.iter().map(ObserverSlot::fork).collect::<Option<_>>()?,
+            driver: self.driver,
+            torque_limit: self.torque_limit,
+            limits: self.limits,
+            sample_period: self.sample_period,
+            safe_output: self.safe_output,
+            fresh: self.fresh,
+            diverged: self.diverged,
+            last_tau: self.last_tau,
+            output: self.output,
+        })
     }
 
     pub fn dof(&self) -> usize {

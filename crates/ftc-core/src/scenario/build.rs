@@ -9,7 +9,8 @@ use crate::observer::{FaultDetector, FaultIdentifier, FixedTimeSlidingModeObserv
 use crate::online::{FaultTolerantController, ObserverSlot, OnlineParts, Role};
 use crate::plant::{FaultyPlant, JointState};
 use crate::robot::{Puma560Akb, RobotModel};
-use crate::sim::{simulate, MeasurementNoise, SimResult};
+use crate::metrics::{MetricsAccumulator, RunMetrics};
+use crate::sim::{advance, Checkpoint, MeasurementNoise, Outcome, Recorder, RecordingSink, SimResult};
 use crate::trajectory::{AnyTrajectory, HarmonicTrajectory, QuinticTrajectory, SineSumTrajectory, Trajectory};
 
 /// The blocks of one run, ready for [`PreparedRun::simulate`]: the plant and the online block
@@ -26,8 +27,26 @@ pub struct PreparedRun<R, const N: usize> {
 }
 
 impl<R: RobotModel<N>, const N: usize> PreparedRun<R, N> {
+    /// The run from x0 with every sample in a recording.
     pub fn simulate(&mut self) -> SimResult<N> {
-        simulate(&self.plant, &mut self.online, &self.timing, &self.limits, self.x0, self.noise.as_ref(), self.fault_times)
+        let mut sink = RecordingSink::new(self.online.observers(), self.timing.intervals() + 1);
+        let Outcome { stop, detection } = self.simulate_into(&mut sink);
+        SimResult { recording: sink.recording, stop, detection }
+    }
+
+    /// The run from x0 with its samples handed to `recorder` (see [`advance`]).
+    pub fn simulate_into<S: Recorder<N>>(&mut self, recorder: &mut S) -> Outcome<N> {
+        let mut at = Checkpoint::start(&mut self.online, self.x0, self.noise.as_ref(), self.fault_times);
+        let stop = advance(&self.plant, &mut self.online, &self.timing, &self.limits, self.noise.as_ref(), &mut at, self.timing.intervals() + 1, recorder);
+        at.outcome(&self.online, stop)
+    }
+
+    /// The run's metrics without its recording (all a sweep keeps); equal to
+    /// `metrics::compute` of [`PreparedRun::simulate`]. `scenario` is the one built from.
+    pub fn simulate_metrics(&mut self, run: &RunSpec, scenario: &Scenario) -> RunMetrics {
+        let mut acc = MetricsAccumulator::new(&scenario.windows, self.online.observers().len(), self.timing.intervals() + 1);
+        let outcome = self.simulate_into(&mut acc);
+        acc.finish(run, scenario, &outcome)
     }
 }
 

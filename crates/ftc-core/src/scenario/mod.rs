@@ -5,6 +5,7 @@
 mod build;
 mod builtin;
 mod file;
+mod prefix;
 mod validate;
 
 use serde::{Deserialize, Serialize};
@@ -18,6 +19,7 @@ use crate::trajectory::{HarmonicJoint, SineSumJoint};
 
 pub use build::PreparedRun;
 pub use file::{FileError, ScenarioDiagnostic};
+pub use prefix::Prefix;
 pub use validate::FieldError;
 
 /// Joints of the paper's arm.

@@ -5,9 +5,10 @@ use rand::SeedableRng;
 use rand_distr::{Distribution, StandardNormal};
 use serde::{Deserialize, Serialize};
 
-use super::recording::{ColumnSpec, Recording};
-use crate::observer::{DetectionScore, DetectionSummary, IdentifiedKind};
-use crate::online::{FaultTolerantController, ObserverSlot, Status, StepError};
+use super::recording::Recording;
+use super::sink::{Recorder, Sample};
+use crate::observer::{DetectionScore, DetectionSummary};
+use crate::online::{FaultTolerantController, Status, StepError};
 use crate::plant::{FaultyPlant, JointState};
 use crate::robot::RobotModel;
 
@@ -96,53 +97,11 @@ pub struct SimResult<const N: usize> {
     pub detection: Vec<(&'static str, DetectionSummary<N>)>,
 }
 
-struct Layout {
-    width: usize,
-    obs_base: usize,
-    cart_base: usize,
-}
-
-const JOINT_GROUPS: [(&str, &str); 6] =
-    [("q", "rad"), ("q_d", "rad"), ("e", "rad"), ("qd", "rad/s"), ("tau", "N m"), ("omega", "rad/s^2")];
-
-/// Per observer: omega_hat, k, alarm, then the identification (kind code, loss, its std).
-const OBSERVER_GROUPS: usize = 6;
-
-fn columns<const N: usize>(observers: &[ObserverSlot<N>]) -> (Vec<ColumnSpec>, Layout) {
-    let mut cols = vec![ColumnSpec { name: "t".into(), unit: "s" }];
-    let joint = |cols: &mut Vec<ColumnSpec>, prefix: &str, unit: &'static str| {
-        for i in 1..=N {
-            cols.push(ColumnSpec { name: format!("{prefix}{i}"), unit });
-        }
-    };
-    for (p, u) in JOINT_GROUPS {
-        joint(&mut cols, p, u);
-    }
-    let obs_base = cols.len();
-    for slot in observers {
-        let n = slot.name();
-        joint(&mut cols, &format!("{n}.omega_hat"), "rad/s^2");
-        joint(&mut cols, &format!("{n}.k"), slot_gain_unit(n));
-        joint(&mut cols, &format!("{n}.alarm"), "1");
-        joint(&mut cols, &format!("{n}.kind"), "code");
-        joint(&mut cols, &format!("{n}.loss"), "1");
-        joint(&mut cols, &format!("{n}.loss_std"), "1");
-    }
-    let cart_base = cols.len();
-    for c in ["x", "y", "z", "x_d", "y_d", "z_d"] {
-        cols.push(ColumnSpec { name: c.into(), unit: "m" });
-    }
-    let width = cols.len();
-    (cols, Layout { width, obs_base, cart_base })
-}
-
-/// k multiplies sign(e_o) in v' for the FxTSMO (acceleration) and in xi' for the FxTSOSMO.
-fn slot_gain_unit(name: &str) -> &'static str {
-    if name == "fxtsosmo" {
-        "rad/s^3"
-    } else {
-        "rad/s^2"
-    }
+/// How a run ended, whatever its recorder kept.
+pub struct Outcome<const N: usize> {
+    pub stop: Option<StopReason>,
+    /// Per observer, in slot order: its name and detection summary.
+    pub detection: Vec<(&'static str, DetectionSummary<N>)>,
 }
 
 fn check_state<const N: usize>(t: f64, x: &JointState<N>, lim: &Limits) -> Option<StopReason> {
@@ -179,40 +138,88 @@ fn stop_reason<M: RobotModel<N>, const N: usize>(t: f64, h: f64, online: &FaultT
     StopReason { time: t, signal, value: e.value, message }
 }
 
-/// Runs the closed loop from x0 and records every control sample.
+/// The loop's own state between two samples: with the online block (and the recorder), all
+/// that continuing a run needs. Cloned, it continues a run under another plant that has acted
+/// alike so far (a sweep's cases before their first differing fault).
+#[derive(Debug)]
+pub struct Checkpoint<const N: usize> {
+    /// The next sample to run.
+    next: usize,
+    x: JointState<N>,
+    rng: rand::rngs::ChaCha8Rng,
+    scores: Vec<DetectionScore<N>>,
+}
+
+impl<const N: usize> Clone for Checkpoint<N> {
+    /// ChaCha8Rng is not Clone: the copy is seeked to the same word of the same stream.
+    fn clone(&self) -> Self {
+        let mut rng = rand::rngs::ChaCha8Rng::from_seed(self.rng.get_seed());
+        rng.set_stream(self.rng.get_stream());
+        rng.set_word_pos(self.rng.get_word_pos());
+        Self { next: self.next, x: self.x, rng, scores: self.scores.clone() }
+    }
+}
+
+impl<const N: usize> Checkpoint<N> {
+    /// Before sample 0: the online block reset, its observers started from x0's velocity.
+    /// `fault_times` (true onsets per joint) only score the detector's alarms.
+    pub fn start<M: RobotModel<N>>(online: &mut FaultTolerantController<M, N>, x0: JointState<N>, noise: Option<&MeasurementNoise<N>>, fault_times: [Option<f64>; N]) -> Self {
+        online.reset_with(&x0.qd);
+        let rng = rand::rngs::ChaCha8Rng::seed_from_u64(noise.map_or(0, |n| n.seed));
+        Self { next: 0, x: x0, rng, scores: online.observers().iter().map(|_| DetectionScore::new(fault_times)).collect() }
+    }
+
+    pub fn next_sample(&self) -> usize {
+        self.next
+    }
+
+    /// Scores the alarms from here on against other true onsets. Alarms already scored keep
+    /// their verdict, which is right when every onset that differs lies after them.
+    pub fn rescore(&mut self, fault_times: [Option<f64>; N]) {
+        for s in &mut self.scores {
+            s.set_fault_time(fault_times);
+        }
+    }
+
+    pub fn outcome<M: RobotModel<N>>(&self, online: &FaultTolerantController<M, N>, stop: Option<StopReason>) -> Outcome<N> {
+        let detection = online.observers().iter().zip(&self.scores).map(|(s, sc)| (s.name(), sc.summary().clone())).collect();
+        Outcome { stop, detection }
+    }
+}
+
+/// Runs the closed loop over the samples from `at` up to (not including) `until`, or to the
+/// end of the run, handing each to `recorder`; `at` is left before the first sample not run.
 ///
 /// Each sample t_k: the online block measures, computes tau_k and its diagnosis, and advances
 /// its observers over [t_k, t_k + h]; the plant integrates RK4 over the same interval with
 /// tau_k held. Stops at the first non-finite or out-of-bound signal, keeping every sample
-/// before it. `fault_times` (true onsets per joint) only score the detector's alarms.
-pub fn simulate<R: RobotModel<N>, M: RobotModel<N>, const N: usize>(
+/// before it, and returns why.
+#[allow(clippy::too_many_arguments)]
+pub fn advance<R: RobotModel<N>, M: RobotModel<N>, S: Recorder<N>, const N: usize>(
     plant: &FaultyPlant<R, N>,
     online: &mut FaultTolerantController<M, N>,
     timing: &Timing,
     limits: &Limits,
-    x0: JointState<N>,
     noise: Option<&MeasurementNoise<N>>,
-    fault_times: [Option<f64>; N],
-) -> SimResult<N> {
-    let mut rng = rand::rngs::ChaCha8Rng::seed_from_u64(noise.map_or(0, |n| n.seed));
-    let (cols, lay) = columns(online.observers());
+    at: &mut Checkpoint<N>,
+    until: usize,
+    recorder: &mut S,
+) -> Option<StopReason> {
     let intervals = timing.intervals();
-    let mut rec = Recording::with_capacity(cols, intervals + 1);
     let h = timing.sample_period;
     let dt = h / timing.plant_substeps as f64;
-    let mut scores: Vec<DetectionScore<N>> = online.observers().iter().map(|_| DetectionScore::new(fault_times)).collect();
-    online.reset_with(&x0.qd);
-    let mut x = x0;
+    // Locals, not fields behind `at`, so the state stays in registers across the loop.
+    let (mut x, mut next) = (at.x, at.next);
     let mut stop = None;
 
-    for k in 0..=intervals {
+    for k in next..until.min(intervals + 1) {
         let t = k as f64 * h;
         if let Some(s) = check_state(t, &x, limits) {
             stop = Some(s);
             break;
         }
         let meas = match noise {
-            Some(n) => n.measure(&mut rng, &x),
+            Some(n) => n.measure(&mut at.rng, &x),
             None => x,
         };
         let step = online.step(t, &meas);
@@ -238,31 +245,13 @@ pub fn simulate<R: RobotModel<N>, M: RobotModel<N>, const N: usize>(
             Some(_) => qdd - online.nominal().dynamics(&x.q, &x.qd).nominal_acceleration(&tau).unwrap_or(out.nominal_acceleration),
         };
 
-        let row = rec.push_row();
-        row[0] = t;
-        for i in 0..N {
-            let vals = [x.q[i], r.q[i], x.q[i] - r.q[i], x.qd[i], tau[i], omega[i]];
-            for (g, v) in vals.iter().enumerate() {
-                row[1 + g * N + i] = *v;
-            }
+        for (score, slot) in at.scores.iter_mut().zip(online.observers()) {
+            score.record(t, &slot.diagnosis().raised);
         }
-        for (j, slot) in online.observers().iter().enumerate() {
-            let d = slot.diagnosis();
-            scores[j].record(t, &d.raised);
-            let base = lay.obs_base + j * OBSERVER_GROUPS * N;
-            for i in 0..N {
-                let id = &d.identification[i];
-                let vals = [d.estimate[i], d.gain[i], if d.alarm[i] { 1.0 } else { 0.0 }, IdentifiedKind::code(id.kind), id.loss, id.loss_std];
-                for (g, v) in vals.iter().enumerate() {
-                    row[base + g * N + i] = *v;
-                }
-            }
-        }
-        let p = plant.robot.tool_position(&x.q);
-        let pd = plant.robot.tool_position(&r.q);
-        row[lay.cart_base..lay.cart_base + 3].copy_from_slice(p.as_slice());
-        row[lay.cart_base + 3..lay.width].copy_from_slice(pd.as_slice());
+        let (tool, tool_reference) = (plant.robot.tool_position(&x.q), plant.robot.tool_position(&r.q));
+        recorder.record(&Sample { t, x: &x, reference: &r.q, tau: &tau, omega: &omega, tool: &tool, tool_reference: &tool_reference, observers: online.observers() });
 
+        next = k + 1;
         if k == intervals {
             break;
         }
@@ -274,6 +263,6 @@ pub fn simulate<R: RobotModel<N>, M: RobotModel<N>, const N: usize>(
         }
         x = x_next;
     }
-    let detection = online.observers().iter().zip(&scores).map(|(s, sc)| (s.name(), sc.summary().clone())).collect();
-    SimResult { recording: rec, stop, detection }
+    (at.x, at.next) = (x, next);
+    stop
 }

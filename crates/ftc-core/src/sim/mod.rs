@@ -2,6 +2,8 @@
 
 pub mod closed_loop;
 pub mod recording;
+pub mod sink;
 
-pub use closed_loop::{simulate, Limits, MeasurementNoise, SimResult, StopReason, Timing};
+pub use closed_loop::{advance, Checkpoint, Limits, MeasurementNoise, Outcome, SimResult, StopReason, Timing};
 pub use recording::{ColumnSpec, Recording};
+pub use sink::{Recorder, RecordingSink, Sample};

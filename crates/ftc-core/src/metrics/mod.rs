@@ -5,9 +5,13 @@ use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 
-use crate::observer::IdentifiedKind;
+use crate::observer::{DetectionSummary, IdentifiedKind};
 use crate::scenario::{RunSpec, Scenario};
 use crate::sim::{SimResult, StopReason};
+
+mod stream;
+pub use stream::MetricsAccumulator;
+use stream::SumSq;
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct DetectionMetrics {
@@ -75,12 +79,25 @@ fn window_rows(t: &[f64], windows: &[[f64; 2]]) -> Vec<Option<(usize, usize)>> {
 }
 
 fn rms(v: impl Iterator<Item = f64>) -> f64 {
-    let (s, n) = v.fold((0.0, 0usize), |(s, n), x| (s + x * x, n + 1));
-    if n == 0 { 0.0 } else { (s / n as f64).sqrt() }
+    v.fold(SumSq::default(), |mut s, x| {
+        s.add(x);
+        s
+    })
+    .rms()
+}
+
+#[inline(always)]
+fn grow_max(m: f64, x: f64) -> f64 {
+    m.max(x.abs())
 }
 
 fn max_abs(v: impl Iterator<Item = f64>) -> f64 {
-    v.fold(0.0, |m, x| m.max(x.abs()))
+    v.fold(0.0, grow_max)
+}
+
+/// |p - p_d| of the wrist centre; one expression for both metric paths, so they round alike.
+fn distance(p: [f64; 3], pd: [f64; 3]) -> f64 {
+    ((0..3).map(|a| (p[a] - pd[a]).powi(2)).sum::<f64>()).sqrt()
 }
 
 /// Final kind and loss of one joint, and since when the loss stays within 10 % of it.
@@ -102,6 +119,58 @@ fn col<const N: usize>(result: &SimResult<N>, name: &str) -> Vec<f64> {
     result.recording.column(name).unwrap_or_default()
 }
 
+/// The numbers of a run before they are named: per observer in slot order.
+struct Computed {
+    t_end: f64,
+    tracking_rms: Vec<Vec<Option<f64>>>,
+    tracking_max: Vec<Vec<Option<f64>>>,
+    cartesian_rms: Vec<Option<f64>>,
+    estimation_rms: Vec<Vec<Vec<Option<f64>>>>,
+    torque_rms: Vec<f64>,
+    torque_max: Vec<f64>,
+    torque_chatter: Vec<f64>,
+    torque_chatter_windows: Vec<Vec<Option<f64>>>,
+    identification: Vec<IdentificationMetrics>,
+}
+
+fn assemble<const N: usize>(run: &RunSpec, scenario: &Scenario, stop: &Option<StopReason>, detected: &[(&'static str, DetectionSummary<N>)], c: Computed) -> RunMetrics {
+    let mut estimation_rms = BTreeMap::new();
+    let mut detection = BTreeMap::new();
+    let mut identification = BTreeMap::new();
+    for (((name, summary), est), id) in detected.iter().zip(c.estimation_rms).zip(c.identification) {
+        estimation_rms.insert(name.to_string(), est);
+        identification.insert(name.to_string(), id);
+        detection.insert(name.to_string(), DetectionMetrics { time: summary.detection_time.to_vec(), false_alarms: summary.false_alarms.to_vec() });
+    }
+    RunMetrics {
+        id: run.id.clone(),
+        scenario: run.scenario.clone(),
+        controller: run.controller.clone(),
+        observer: run.observer.clone(),
+        monitors: run.monitors.clone(),
+        completed: stop.is_none(),
+        t_end: c.t_end,
+        stop: stop.clone(),
+        windows: scenario.windows.clone(),
+        tracking_rms: c.tracking_rms,
+        tracking_max: c.tracking_max,
+        cartesian_rms: c.cartesian_rms,
+        estimation_rms,
+        torque_rms: c.torque_rms,
+        torque_max: c.torque_max,
+        torque_chatter: c.torque_chatter,
+        torque_chatter_windows: c.torque_chatter_windows,
+        detection,
+        identification,
+    }
+}
+
+fn identification_metrics(per: &[(Option<IdentifiedKind>, Option<f64>, Option<f64>, Option<f64>)]) -> IdentificationMetrics {
+    IdentificationMetrics { kind: per.iter().map(|p| p.0).collect(), loss: per.iter().map(|p| p.1).collect(), loss_std: per.iter().map(|p| p.2).collect(), settled: per.iter().map(|p| p.3).collect() }
+}
+
+/// The metrics from a full recording, column by column: the reference that
+/// [`MetricsAccumulator`] reproduces sample by sample.
 pub fn compute<const N: usize>(run: &RunSpec, scenario: &Scenario, result: &SimResult<N>) -> RunMetrics {
     let t = col(result, "t");
     let wins = window_rows(&t, &scenario.windows);
@@ -113,20 +182,16 @@ pub fn compute<const N: usize>(run: &RunSpec, scenario: &Scenario, result: &SimR
     let tracking_max = e.iter().map(|x| per_window(x, &|s| max_abs(s.iter().copied()))).collect();
 
     let cart: Vec<Vec<f64>> = ["x", "y", "z", "x_d", "y_d", "z_d"].iter().map(|c| col(result, c)).collect();
-    let dist: Vec<f64> = (0..t.len()).map(|k| ((0..3).map(|a| (cart[a][k] - cart[a + 3][k]).powi(2)).sum::<f64>()).sqrt()).collect();
+    let dist: Vec<f64> = (0..t.len()).map(|k| distance([cart[0][k], cart[1][k], cart[2][k]], [cart[3][k], cart[4][k], cart[5][k]])).collect();
     let cartesian_rms = per_window(&dist, &|s| rms(s.iter().copied()));
 
     let omega = joints("omega");
-    let mut estimation_rms = BTreeMap::new();
-    let mut detection = BTreeMap::new();
-    let mut identified = BTreeMap::new();
-    for (name, summary) in &result.detection {
+    let mut estimation_rms = Vec::new();
+    let mut identified = Vec::new();
+    for (name, _) in &result.detection {
         let (kind, loss, loss_std) = (joints(&format!("{name}.kind")), joints(&format!("{name}.loss")), joints(&format!("{name}.loss_std")));
         let per: Vec<_> = (0..N).map(|i| identification(&t, &kind[i], &loss[i], &loss_std[i])).collect();
-        identified.insert(
-            name.to_string(),
-            IdentificationMetrics { kind: per.iter().map(|p| p.0).collect(), loss: per.iter().map(|p| p.1).collect(), loss_std: per.iter().map(|p| p.2).collect(), settled: per.iter().map(|p| p.3).collect() },
-        );
+        identified.push(identification_metrics(&per));
         let est = joints(&format!("{name}.omega_hat"));
         let err: Vec<Vec<Option<f64>>> = (0..N)
             .map(|i| {
@@ -134,8 +199,7 @@ pub fn compute<const N: usize>(run: &RunSpec, scenario: &Scenario, result: &SimR
                 per_window(&d, &|s| rms(s.iter().copied()))
             })
             .collect();
-        estimation_rms.insert(name.to_string(), err);
-        detection.insert(name.to_string(), DetectionMetrics { time: summary.detection_time.to_vec(), false_alarms: summary.false_alarms.to_vec() });
+        estimation_rms.push(err);
     }
 
     let tau = joints("tau");
@@ -144,16 +208,8 @@ pub fn compute<const N: usize>(run: &RunSpec, scenario: &Scenario, result: &SimR
     let torque_chatter = tau.iter().map(|x| rms(x.windows(2).map(|w| w[1] - w[0]))).collect();
     let torque_chatter_windows = tau.iter().map(|x| per_window(x, &|s| rms(s.windows(2).map(|w| w[1] - w[0])))).collect();
 
-    RunMetrics {
-        id: run.id.clone(),
-        scenario: run.scenario.clone(),
-        controller: run.controller.clone(),
-        observer: run.observer.clone(),
-        monitors: run.monitors.clone(),
-        completed: result.stop.is_none(),
+    let c = Computed {
         t_end: t.last().copied().unwrap_or(0.0),
-        stop: result.stop.clone(),
-        windows: scenario.windows.clone(),
         tracking_rms,
         tracking_max,
         cartesian_rms,
@@ -162,9 +218,9 @@ pub fn compute<const N: usize>(run: &RunSpec, scenario: &Scenario, result: &SimR
         torque_max,
         torque_chatter,
         torque_chatter_windows,
-        detection,
         identification: identified,
-    }
+    };
+    assemble(run, scenario, &result.stop, &result.detection, c)
 }
 
 #[cfg(test)]

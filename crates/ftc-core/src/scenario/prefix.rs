@@ -1,0 +1,74 @@
+//! Runs that act alike for a while share it: a sweep over fault parameters repeats the same
+//! fault-free start in every case (`fault-1000`: the first 10 s of 40), so that start is run
+//! once and every case continues from a copy of it. The copy is exact, so the metrics are
+//! bit-identical to a run from t = 0 (tests/metrics_stream.rs).
+
+use super::*;
+use crate::metrics::{MetricsAccumulator, RunMetrics};
+use crate::online::FaultTolerantController;
+use crate::robot::RobotModel;
+use crate::sim::{advance, Checkpoint, Outcome};
+
+impl Scenario {
+    /// Time before which a run of `self` and one of `other` (same run choice) compute the
+    /// same samples: they may differ only in faults, and a fault acts from its onset on
+    /// (gamma = 0 before it). Infinite if the two are the same run; None if anything but
+    /// faults differs.
+    pub fn shared_until(&self, other: &Scenario) -> Option<f64> {
+        let strip = |s: &Scenario| Scenario { name: String::new(), description: String::new(), faults: Vec::new(), ..s.clone() };
+        if self.faults.len() != other.faults.len() || strip(self) != strip(other) {
+            return None;
+        }
+        let differing = self.faults.iter().zip(&other.faults).filter(|(a, b)| a != b);
+        Some(differing.map(|(a, b)| a.profile.onset.min(b.profile.onset)).fold(f64::INFINITY, f64::min))
+    }
+}
+
+impl Timing {
+    /// Samples that can be shared by runs alike before `t`: every plant stage time of each
+    /// (up to t_k + h) lies a whole sample before t, a margin over the rounding of t_k + j dt/2.
+    pub fn samples_before(&self, t: f64) -> usize {
+        let whole = (t / self.sample_period).floor();
+        if whole.is_finite() { (whole as usize).saturating_sub(1).min(self.intervals()) } else { self.intervals() }
+    }
+}
+
+/// The first samples of a run, as metrics so far and the state to continue from.
+pub struct Prefix<R, const N: usize> {
+    online: FaultTolerantController<R, N>,
+    at: Checkpoint<N>,
+    metrics: MetricsAccumulator<N>,
+}
+
+impl<R: RobotModel<N> + Clone, const N: usize> Prefix<R, N> {
+    /// A copy to continue one run from; None if a block cannot be copied.
+    pub fn fork(&self) -> Option<Self> {
+        Some(Self { online: self.online.fork()?, at: self.at.clone(), metrics: self.metrics.clone() })
+    }
+
+    pub fn samples(&self) -> usize {
+        self.at.next_sample()
+    }
+}
+
+impl<R: RobotModel<N> + Clone, const N: usize> PreparedRun<R, N> {
+    /// Runs the first `samples` samples into metrics for `scenario`'s windows; None if the run
+    /// stops within them (then there is nothing to continue).
+    pub fn into_prefix(mut self, scenario: &Scenario, samples: usize) -> Option<Prefix<R, N>> {
+        let mut metrics = MetricsAccumulator::new(&scenario.windows, self.online.observers().len(), self.timing.intervals() + 1);
+        let mut at = Checkpoint::start(&mut self.online, self.x0, self.noise.as_ref(), self.fault_times);
+        let stop = advance(&self.plant, &mut self.online, &self.timing, &self.limits, self.noise.as_ref(), &mut at, samples, &mut metrics);
+        stop.is_none().then_some(Prefix { online: self.online, at, metrics })
+    }
+
+    /// This run's metrics, continued from `prefix` (a fork of a prefix of a run that computes
+    /// the same samples so far: see [`Scenario::shared_until`] and [`Timing::samples_before`]).
+    pub fn metrics_from(mut self, prefix: Prefix<R, N>, run: &RunSpec, scenario: &Scenario) -> RunMetrics {
+        let Prefix { online, mut at, mut metrics } = prefix;
+        self.online = online;
+        at.rescore(self.fault_times);
+        let stop = advance(&self.plant, &mut self.online, &self.timing, &self.limits, self.noise.as_ref(), &mut at, self.timing.intervals() + 1, &mut metrics);
+        let outcome: Outcome<N> = at.outcome(&self.online, stop);
+        metrics.finish(run, scenario, &outcome)
+    }
+}

@@ -1,0 +1,109 @@
+//! The metrics a sweep folds sample by sample (`MetricsAccumulator`), also when its cases
+//! continue from a shared start (`Prefix`), are exactly those of `metrics::compute` over the
+//! full recording: compared through `{:?}`, which prints every f64 in its shortest round-trip
+//! form, so one differing bit (or a None against a Some) fails.
+
+use ftc_core::metrics::{self, RunMetrics};
+use ftc_core::scenario::{RunSpec, Scenario, SensorNoise};
+use ftc_core::sweep::{apply, SweepSpec};
+
+fn both(run: &RunSpec, s: &Scenario) -> (RunMetrics, RunMetrics) {
+    let full = metrics::compute(run, s, &s.build(run).unwrap().simulate());
+    let streamed = s.build(run).unwrap().simulate_metrics(run, s);
+    (full, streamed)
+}
+
+fn assert_same(run: &RunSpec, s: &Scenario) -> RunMetrics {
+    let (full, streamed) = both(run, s);
+    assert_eq!(format!("{streamed:?}"), format!("{full:?}"), "{}: streamed metrics differ from the recording's", run.id);
+    full
+}
+
+fn paper(id: &str) -> RunSpec {
+    RunSpec::paper_runs().into_iter().find(|r| r.id == id).unwrap()
+}
+
+/// The first cases of the throughput sweep, as `ftc sweep` builds them: streamed from t = 0,
+/// and continued from the start they share (its first 10 s, before joint 1's onset).
+#[test]
+fn sweep_cases_match_the_recording_path() {
+    let spec: SweepSpec = toml::from_str(include_str!("../../../sweeps/fault-1000.toml")).unwrap();
+    let base = Scenario::builtin(spec.base.as_deref().unwrap()).unwrap();
+    let scenarios: Vec<Scenario> = spec.cases().unwrap()[..3].iter().map(|c| apply(&base, &spec.axes, c).unwrap()).collect();
+    let until = scenarios.iter().map(|s| scenarios[0].shared_until(s).unwrap()).fold(f64::INFINITY, f64::min);
+    assert_eq!(until, 10.0, "the cases differ from joint 1's onset on");
+    let samples = scenarios[0].timing.samples_before(until);
+    assert_eq!(samples, 9_999);
+    let run0 = RunSpec { scenario: scenarios[0].name.clone(), ..RunSpec::of(&base) };
+    let prefix = scenarios[0].build(&run0).unwrap().into_prefix(&scenarios[0], samples).unwrap();
+    for (k, s) in scenarios.iter().enumerate() {
+        let run = RunSpec { scenario: s.name.clone(), ..RunSpec::of(&base) };
+        let m = assert_same(&run, s);
+        assert!(m.identification.values().any(|id| id.settled.iter().any(Option::is_some)), "case {k}: a loss is identified and settles");
+        let continued = s.build(&run).unwrap().metrics_from(prefix.fork().unwrap(), &run, s);
+        assert_eq!(format!("{continued:?}"), format!("{m:?}"), "case {k}: continued from the shared start, metrics differ");
+    }
+}
+
+/// Only faults may differ, and only from their onset on.
+#[test]
+fn runs_share_a_start_only_before_a_differing_fault() {
+    let s = Scenario::paper_fault();
+    assert_eq!(s.shared_until(&s), Some(f64::INFINITY));
+    let mut later = s.clone();
+    later.faults[2].profile.onset = 25.0;
+    assert_eq!(s.shared_until(&later), Some(20.0));
+    let mut gain = s.clone();
+    gain.controllers.gfxtsmc.k1 += 1.0;
+    assert_eq!(s.shared_until(&gain), None);
+    let mut fewer = s.clone();
+    fewer.faults.pop();
+    assert_eq!(s.shared_until(&fewer), None);
+    // Sample k's plant stages reach t_k + h: sharing stops one whole sample before 20 s.
+    assert_eq!(s.timing.samples_before(20.0), 19_999);
+    assert_eq!(s.timing.samples_before(f64::INFINITY), s.timing.intervals());
+}
+
+/// A continued run with measurement noise: the generator's position is part of the start.
+#[test]
+fn a_noisy_run_continues_exactly() {
+    let run = paper("fault-gfxtsmc");
+    let mut s = Scenario::paper_fault();
+    s.noise = Some(SensorNoise { seed: 3, position_std: vec![1e-4; 3], velocity_std: vec![1e-3; 3] });
+    let full = metrics::compute(&run, &s, &s.build(&run).unwrap().simulate());
+    let prefix = s.build(&run).unwrap().into_prefix(&s, 5_000).unwrap();
+    let continued = s.build(&run).unwrap().metrics_from(prefix.fork().unwrap(), &run, &s);
+    assert_eq!(format!("{continued:?}"), format!("{full:?}"));
+}
+
+/// Other controllers (no observer), the lumped scenario, measurement noise, and a run that
+/// diverges (paper-fault-literal, about 20.5 s: its last window is cut short).
+#[test]
+fn other_runs_match_the_recording_path() {
+    for id in ["fault-ctc", "lumped-gfxtsmc", "fault-literal-gfxtsmc"] {
+        let run = paper(id);
+        assert_same(&run, &Scenario::builtin(&run.scenario).unwrap());
+    }
+    let stopped = {
+        let run = paper("fault-literal-gfxtsmc");
+        both(&run, &Scenario::builtin(&run.scenario).unwrap()).0
+    };
+    assert!(!stopped.completed && stopped.t_end < 40.0, "the literal reading stops early");
+
+    let run = paper("fault-gfxtsmc");
+    let mut s = Scenario::paper_fault();
+    s.noise = Some(SensorNoise { seed: 7, position_std: vec![1e-4; 3], velocity_std: vec![1e-3; 3] });
+    assert_same(&run, &s);
+}
+
+/// A run shorter than its windows: the last window is never reached (None in both), the one
+/// before it ends mid-window.
+#[test]
+fn unreached_windows_match_the_recording_path() {
+    let run = paper("fault-gfxtsmc");
+    let mut s = Scenario::paper_fault();
+    s.timing.duration = 15.0;
+    let m = assert_same(&run, &s);
+    assert_eq!(m.cartesian_rms[2], None);
+    assert!(m.cartesian_rms[1].is_some());
+}
