@@ -168,6 +168,23 @@ macro_rules! ready_enum {
                 $(Ready::$v(p) => crate::runner::finish(spec, scenario, p),)*
             }
         }
+
+        /// The metrics of a prepared run, without keeping its recording (a sweep's case),
+        /// continued from `prefix` when it is one of this run's type.
+        pub fn metrics(spec: &RunSpec, scenario: &Scenario, ready: Ready, prefix: Option<&crate::runner::SharedPrefix>) -> ftc_core::metrics::RunMetrics {
+            match ready {
+                Ready::Akb(p) => crate::runner::metrics_with(p, spec, scenario, prefix),
+                $(Ready::$v(p) => crate::runner::metrics_with(p, spec, scenario, prefix),)*
+            }
+        }
+
+        /// The first `samples` samples of a prepared run, to continue other runs from.
+        pub fn prefix(scenario: &Scenario, ready: Ready, samples: usize) -> Option<Box<dyn std::any::Any + Send>> {
+            match ready {
+                Ready::Akb(p) => p.into_prefix(scenario, samples).map(|x| Box::new(x) as Box<dyn std::any::Any + Send>),
+                $(Ready::$v(p) => p.into_prefix(scenario, samples).map(|x| Box::new(x) as Box<dyn std::any::Any + Send>),)*
+            }
+        }
     };
 }
 

@@ -1,11 +1,13 @@
 //! Runs (in parallel across cores), each dispatched once on its robot model and joint count.
 
+use std::any::Any;
 use std::path::PathBuf;
+use std::sync::Mutex;
 use std::time::Instant;
 
 use ftc_core::metrics::{self, RunMetrics};
 use ftc_core::robot::RobotModel;
-use ftc_core::scenario::{PreparedRun, RunSpec, Scenario, ScenarioError};
+use ftc_core::scenario::{PreparedRun, Prefix, RunSpec, Scenario, ScenarioError};
 use ftc_core::sim::Recording;
 use rayon::prelude::*;
 
@@ -53,6 +55,40 @@ pub fn run_all(jobs: Vec<Job>) -> Result<Vec<RunOutput>, String> {
         prepared.push((j.spec, j.scenario, ready));
     }
     Ok(prepared.into_par_iter().map(|(spec, scenario, ready)| robots::simulate(spec, scenario, ready)).collect())
+}
+
+/// One run's metrics only, on this thread: built and simulated as [`run_all`] does, with the
+/// samples folded into the metrics instead of a recording, and continued from `prefix` if
+/// given (which must come from a run that computes the same samples as this one so far).
+pub fn metrics_of(job: Job, prefix: Option<&SharedPrefix>) -> Result<RunMetrics, String> {
+    let robot = robots::of_scenario(&job.scenario, &job.base_dir)?;
+    let ready = robots::prepare(&job.spec, &job.scenario, &robot).map_err(|e| e.to_string())?;
+    Ok(robots::metrics(&job.spec, &job.scenario, ready, prefix))
+}
+
+/// The start that several runs share, run once ([`ftc_core::scenario::Prefix`] of the run's
+/// model type, behind a lock that is taken once per run to copy it, never inside the loop).
+pub struct SharedPrefix(Mutex<Box<dyn Any + Send>>);
+
+impl SharedPrefix {
+    /// The first `samples` samples of `job`; None if it cannot be built or stops within them.
+    pub fn new(job: &Job, samples: usize) -> Option<Self> {
+        let robot = robots::of_scenario(&job.scenario, &job.base_dir).ok()?;
+        let ready = robots::prepare(&job.spec, &job.scenario, &robot).ok()?;
+        robots::prefix(&job.scenario, ready, samples).map(|p| Self(Mutex::new(p)))
+    }
+
+    fn fork<R: RobotModel<N> + Clone + 'static, const N: usize>(&self) -> Option<Prefix<R, N>> {
+        self.0.lock().ok()?.downcast_ref::<Prefix<R, N>>()?.fork()
+    }
+}
+
+/// The metrics of `p`, from the shared prefix when it is of p's type and can be copied.
+pub fn metrics_with<R: RobotModel<N> + Clone + 'static, const N: usize>(mut p: PreparedRun<R, N>, spec: &RunSpec, scenario: &Scenario, prefix: Option<&SharedPrefix>) -> RunMetrics {
+    match prefix.and_then(SharedPrefix::fork::<R, N>) {
+        Some(start) => p.metrics_from(start, spec, scenario),
+        None => p.simulate_metrics(spec, scenario),
+    }
 }
 
 /// The scenario's `[run]` with a caller's choices on top (`ftc run --controller ..`,

@@ -75,21 +75,33 @@ pub fn load_text(text: &str, label: &str, dir: &Path) -> Result<Loaded, String> 
     Ok(Loaded { spec, base_dir, base, run, layout })
 }
 
-/// One case on its own (the unit a distributed executor hands out); never fails: a case that
+/// The start these cases share, run once for all of them: their scenarios differ only in
+/// faults, so every sample before the first onset that differs is the same in each
+/// (`Scenario::shared_until`). None if they share nothing.
+pub fn shared_prefix(l: &Loaded, cases: &[&Case]) -> Option<runner::SharedPrefix> {
+    let scenarios: Vec<Scenario> = cases.iter().filter_map(|c| apply(&l.base, &l.spec.axes, c).ok()).collect();
+    let first = scenarios.first()?;
+    let until = scenarios.iter().try_fold(f64::INFINITY, |m, s| first.shared_until(s).map(|t| m.min(t)))?;
+    let samples = first.timing.samples_before(until);
+    if samples == 0 {
+        return None;
+    }
+    let spec = RunSpec { scenario: first.name.clone(), ..l.run.clone() };
+    runner::SharedPrefix::new(&runner::Job { spec, scenario: first.clone(), base_dir: l.base_dir.clone() }, samples)
+}
+
+/// One case on its own (the unit a distributed executor hands out), continued from `prefix`
+/// if given (from [`shared_prefix`] of cases including this one); never fails: a case that
 /// cannot be built or run is a row with its error.
-pub fn run_case(l: &Loaded, case: &Case) -> Row {
+pub fn run_case(l: &Loaded, prefix: Option<&runner::SharedPrefix>, case: &Case) -> Row {
     let empty = |error: String| Row { index: case.index, values: case.values.clone(), completed: None, t_end: None, metrics: vec![None; l.layout.metrics.len()], error: Some(error) };
     let scenario = match apply(&l.base, &l.spec.axes, case) {
         Ok(s) => s,
         Err(e) => return empty(e),
     };
     let spec = RunSpec { scenario: scenario.name.clone(), ..l.run.clone() };
-    match runner::run_all(vec![runner::Job { spec, scenario, base_dir: l.base_dir.clone() }]) {
-        Ok(mut outs) => {
-            let o = outs.remove(0);
-            let m = &o.metrics;
-            Row { index: case.index, values: case.values.clone(), completed: Some(m.completed), t_end: Some(m.t_end), metrics: l.layout.metric_values(m), error: m.stop.as_ref().map(|s| s.message.clone()) }
-        }
+    match runner::metrics_of(runner::Job { spec, scenario, base_dir: l.base_dir.clone() }, prefix) {
+        Ok(m) => Row { index: case.index, values: case.values.clone(), completed: Some(m.completed), t_end: Some(m.t_end), metrics: l.layout.metric_values(&m), error: m.stop.as_ref().map(|s| s.message.clone()) },
         Err(e) => empty(e),
     }
 }
@@ -101,13 +113,17 @@ fn pick(l: &Loaded, indices: &[usize]) -> Result<Vec<Case>, String> {
 
 /// The cases with these indices, in parallel, in the order given.
 pub fn run_cases(l: &Loaded, indices: &[usize]) -> Result<Vec<Row>, String> {
-    Ok(pick(l, indices)?.par_iter().map(|c| run_case(l, c)).collect())
+    let cases = pick(l, indices)?;
+    let prefix = shared_prefix(l, &cases.iter().collect::<Vec<_>>());
+    Ok(cases.par_iter().map(|c| run_case(l, prefix.as_ref(), c)).collect())
 }
 
 /// The partial-file lines of the cases with these indices, one after the other on this
 /// thread: the task of a distributed executor, whose scheduler already keeps each core busy.
 pub fn case_lines(l: &Loaded, indices: &[usize]) -> Result<Vec<(usize, String)>, String> {
-    Ok(pick(l, indices)?.iter().map(|c| (c.index, case_line(l, c).1)).collect())
+    let cases = pick(l, indices)?;
+    let prefix = shared_prefix(l, &cases.iter().collect::<Vec<_>>());
+    Ok(cases.iter().map(|c| (c.index, case_line(l, prefix.as_ref(), c).1)).collect())
 }
 
 /// Rows of a partial or results file; lines cut short by an interruption are dropped.
@@ -164,10 +180,11 @@ pub fn run(o: Options) -> Result<Outcome, String> {
     bar.set_style(ProgressStyle::with_template("{bar:40} {pos}/{len} cases, {per_sec}, ETA {eta}").unwrap_or_else(|_| ProgressStyle::default_bar()));
     let sink = Mutex::new(OpenOptions::new().append(true).open(&partial).map_err(|e| format!("cannot append to {}: {e}", partial.display()))?);
     let start = Instant::now();
+    let prefix = shared_prefix(&l, &todo);
     let fresh: Vec<Row> = todo
         .par_iter()
         .map(|c| {
-            let (row, line) = case_line(&l, c);
+            let (row, line) = case_line(&l, prefix.as_ref(), c);
             if let Ok(mut f) = sink.lock() {
                 // A failed append only costs a re-run of this case on --resume.
                 let _ = f.write_all(line.as_bytes()).and_then(|_| f.flush());
@@ -236,8 +253,8 @@ pub fn begin(l: &Loaded, out: &Path, resume: bool) -> Result<Begun, String> {
 /// Runs one case; its row as the table will hold it (read back from its partial-file line,
 /// so a fresh row equals a resumed one even where the error text was cleaned of separators)
 /// and that line, newline included.
-pub fn case_line(l: &Loaded, c: &Case) -> (Row, String) {
-    let row = run_case(l, c);
+pub fn case_line(l: &Loaded, prefix: Option<&runner::SharedPrefix>, c: &Case) -> (Row, String) {
+    let row = run_case(l, prefix, c);
     let line = l.layout.format(&row);
     let row = l.layout.parse(&line).unwrap_or(row);
     (row, line + "\n")
