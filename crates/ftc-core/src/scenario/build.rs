@@ -6,10 +6,11 @@ use super::*;
 use crate::control::{ComputedTorque, Controller, NonsingularFastTerminalSmc, NonsingularFixedTimeSmc};
 use crate::fault::{Friction, JointFriction, Uncertainty};
 use crate::observer::{FaultDetector, FaultIdentifier, FixedTimeSlidingModeObserver, FixedTimeSuperTwistingObserver, Observer};
+use crate::metrics::{MetricsAccumulator, RunMetrics};
 use crate::online::{FaultTolerantController, InputLimits, ObserverSlot, OnlineParts, Role};
 use crate::plant::{ActuationDelay, FaultyPlant, JointState, Plant};
 use crate::robot::{MismatchedModel, Puma560Akb, RobotModel};
-use crate::sim::{simulate, MeasurementNoise, SimResult};
+use crate::sim::{simulate, MeasurementNoise, Outcome, Recorder, RecordingSink, SimResult};
 use crate::trajectory::{AnyTrajectory, HarmonicTrajectory, QuinticTrajectory, SineSumTrajectory, Trajectory};
 
 /// The blocks of one run, ready for [`PreparedRun::simulate`]: the plant and the online block
@@ -28,17 +29,35 @@ pub struct PreparedRun<R, const N: usize> {
 }
 
 impl<R: RobotModel<N>, const N: usize> PreparedRun<R, N> {
+    /// The run from x0 with every sample in a recording.
     pub fn simulate(&mut self) -> SimResult<N> {
-        let mut plant = ActuationDelay::new(&mut self.plant, self.actuation_delay);
-        simulate(&mut plant, &mut self.online, &self.timing, &self.limits, self.x0, self.noise.as_ref(), self.fault_times)
+        let mut sink = RecordingSink::new(self.online.observers(), self.timing.intervals() + 1);
+        let outcome = self.simulate_into(&mut sink);
+        SimResult { recording: sink.recording, stop: outcome.stop, detection: outcome.detection, joint_limits: outcome.joint_limits }
     }
 
     /// The same run with another plant in place of ftc's (an independent simulator carrying
     /// the scenario's faults and mismatch itself), made from ftc's plant for what it may borrow
     /// (the faults' time inputs, the kinematics); the actuation delay is still applied here.
     pub fn simulate_on<'a, P: Plant<N>>(&'a mut self, make: impl FnOnce(&'a FaultyPlant<R, N>) -> P) -> SimResult<N> {
+        let mut sink = RecordingSink::new(self.online.observers(), self.timing.intervals() + 1);
         let mut plant = ActuationDelay::new(make(&self.plant), self.actuation_delay);
-        simulate(&mut plant, &mut self.online, &self.timing, &self.limits, self.x0, self.noise.as_ref(), self.fault_times)
+        let o = simulate(&mut plant, &mut self.online, &self.timing, &self.limits, self.x0, self.noise.as_ref(), self.fault_times, &mut sink);
+        SimResult { recording: sink.recording, stop: o.stop, detection: o.detection, joint_limits: o.joint_limits }
+    }
+
+    /// The run from x0 with its samples handed to `recorder` (see [`crate::sim::advance`]).
+    pub fn simulate_into<S: Recorder<N>>(&mut self, recorder: &mut S) -> Outcome<N> {
+        let mut plant = ActuationDelay::new(&mut self.plant, self.actuation_delay);
+        simulate(&mut plant, &mut self.online, &self.timing, &self.limits, self.x0, self.noise.as_ref(), self.fault_times, recorder)
+    }
+
+    /// The run's metrics without its recording (all a sweep keeps); equal to
+    /// `metrics::compute` of [`PreparedRun::simulate`]. `scenario` is the one built from.
+    pub fn simulate_metrics(&mut self, run: &RunSpec, scenario: &Scenario) -> RunMetrics {
+        let mut acc = MetricsAccumulator::new(&scenario.windows, self.online.observers().len(), self.timing.intervals() + 1, self.online.nominal().joint_limits());
+        let outcome = self.simulate_into(&mut acc);
+        acc.finish(run, scenario, &outcome)
     }
 }
 

@@ -6,6 +6,7 @@ mod build;
 mod builtin;
 mod file;
 mod joint_limits;
+mod prefix;
 mod validate;
 
 use serde::{Deserialize, Serialize};
@@ -20,6 +21,7 @@ use crate::trajectory::{HarmonicJoint, SineSumJoint};
 pub use build::PreparedRun;
 pub use validate::MAX_ACTUATION_DELAY;
 pub use file::{FileError, ScenarioDiagnostic};
+pub use prefix::Prefix;
 pub use validate::FieldError;
 
 /// Joints of the paper's arm.
