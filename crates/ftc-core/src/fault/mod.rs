@@ -3,6 +3,7 @@
 pub mod profile;
 pub mod signal;
 pub mod friction;
+pub mod sensor;
 
 use nalgebra::SVector;
 use serde::{Deserialize, Serialize};
@@ -10,6 +11,7 @@ use serde::{Deserialize, Serialize};
 pub use friction::{Friction, FrictionTerm, JointFriction};
 pub use profile::TimeProfile;
 pub use signal::{TrigSeries, TrigTerm};
+pub use sensor::{SensorFault, SensorFaultKind, SensorFaults};
 
 /// What a fault does to its joint, and so where it enters (1) (SPEC section 1).
 #[derive(Clone, Debug, PartialEq)]

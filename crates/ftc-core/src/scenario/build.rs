@@ -4,8 +4,8 @@ use nalgebra::SVector;
 
 use super::*;
 use crate::control::{ComputedTorque, Controller, NonsingularFastTerminalSmc, NonsingularFixedTimeSmc};
-use crate::fault::{Friction, JointFriction, Uncertainty};
-use crate::observer::{FaultDetector, FaultIdentifier, FixedTimeSlidingModeObserver, FixedTimeSuperTwistingObserver, Observer};
+use crate::fault::{Friction, JointFriction, SensorFaults, Uncertainty};
+use crate::observer::{ConsistencyParams, FaultDetector, FaultIdentifier, SensorConsistencyMonitor, FixedTimeSlidingModeObserver, FixedTimeSuperTwistingObserver, Observer};
 use crate::online::{FaultTolerantController, InputLimits, ObserverSlot, OnlineParts, Role};
 use crate::plant::{ActuationDelay, FaultyPlant, JointState, Plant};
 use crate::robot::{MismatchedModel, Puma560Akb, RobotModel};
@@ -21,6 +21,8 @@ pub struct PreparedRun<R, const N: usize> {
     pub timing: Timing,
     pub limits: Limits,
     pub noise: Option<MeasurementNoise<N>>,
+    /// The sensor faults, applied to the measurement after the noise.
+    pub sensor_faults: SensorFaults<N>,
     /// True onset per joint, to score the detector.
     pub fault_times: [Option<f64>; N],
     /// Samples between a command and the plant receiving it (`plant.actuation_delay`).
@@ -30,7 +32,7 @@ pub struct PreparedRun<R, const N: usize> {
 impl<R: RobotModel<N>, const N: usize> PreparedRun<R, N> {
     pub fn simulate(&mut self) -> SimResult<N> {
         let mut plant = ActuationDelay::new(&mut self.plant, self.actuation_delay);
-        simulate(&mut plant, &mut self.online, &self.timing, &self.limits, self.x0, self.noise.as_ref(), self.fault_times)
+        simulate(&mut plant, &mut self.online, &self.timing, &self.limits, self.x0, self.noise.as_ref(), &mut self.sensor_faults, self.fault_times)
     }
 
     /// The same run with another plant in place of ftc's (an independent simulator carrying
@@ -38,7 +40,7 @@ impl<R: RobotModel<N>, const N: usize> PreparedRun<R, N> {
     /// (the faults' time inputs, the kinematics); the actuation delay is still applied here.
     pub fn simulate_on<'a, P: Plant<N>>(&'a mut self, make: impl FnOnce(&'a FaultyPlant<R, N>) -> P) -> SimResult<N> {
         let mut plant = ActuationDelay::new(make(&self.plant), self.actuation_delay);
-        simulate(&mut plant, &mut self.online, &self.timing, &self.limits, self.x0, self.noise.as_ref(), self.fault_times)
+        simulate(&mut plant, &mut self.online, &self.timing, &self.limits, self.x0, self.noise.as_ref(), &mut self.sensor_faults, self.fault_times)
     }
 }
 
@@ -112,6 +114,7 @@ impl Scenario {
             trajectory: self.trajectory::<M>(),
             controller,
             observers,
+            sensor: SensorConsistencyMonitor::new(self.sensor_consistency::<M>(), h),
             input_limits: InputLimits { torque: self.torque_limit.as_ref().map(|l| vector(l)), rate: self.torque_rate_limit.as_ref().map(|l| vector(l)) },
             observer_torque: self.online.observer_torque,
             anti_windup: self.online.anti_windup,
@@ -119,6 +122,14 @@ impl Scenario {
             sample_period: h,
             safe_output: self.online.bad_measurement,
         }))
+    }
+
+    /// The residual's window and per-joint threshold: `sensor_threshold` plus five standard
+    /// deviations of the residual under the scenario's `[noise]`, so noise alone does not alarm.
+    fn sensor_consistency<const M: usize>(&self) -> ConsistencyParams<M> {
+        let (w, h) = (self.detection.sensor_window, self.timing.sample_period);
+        let floor = |i: usize| self.noise.as_ref().map_or(0.0, |n| ConsistencyParams::<M>::noise_floor(w, h, n.position_std[i], n.velocity_std[i]));
+        ConsistencyParams { window: w, threshold: SVector::from_fn(|i, _| self.detection.sensor_threshold + 5.0 * floor(i)) }
     }
 
     /// Validates the scenario and the combination, then builds every block of the run on
@@ -144,7 +155,9 @@ impl Scenario {
         let r0 = self.trajectory::<M>().at(0.0);
         let x0 = JointState { q: r0.q + vector::<M>(&self.initial.position_offset), qd: vector(&self.initial.velocity) };
         let noise = self.noise.as_ref().map(|n| MeasurementNoise::new(n.seed, vector(&n.position_std), vector(&n.velocity_std)));
-        Ok(PreparedRun { plant, online, x0, timing: self.timing, limits: self.limits, noise, fault_times, actuation_delay: mismatch.actuation_delay })
+        let sensor_faults: Vec<_> = self.sensor_faults.iter().map(|f| crate::fault::SensorFault { joint: f.joint - 1, ..*f }).collect();
+        let sensor_faults = SensorFaults::new(&sensor_faults);
+        Ok(PreparedRun { plant, online, x0, timing: self.timing, limits: self.limits, noise, sensor_faults, fault_times, actuation_delay: mismatch.actuation_delay })
     }
 }
 

@@ -53,13 +53,14 @@ impl Scenario {
             timing: Timing::default(),
             limits: Limits::default(),
             faults,
+            sensor_faults: vec![],
             friction: None,
             disturbance: None,
             noise: None,
             plant: None,
             observers: ObserverConfig::default(),
             controllers: ControllerConfig { ctc: CtcParams::default(), nftsmc: NftsmcParams::default(), gfxtsmc: GfxtsmcParams::default() },
-            detection: DetectionConfig { threshold: vec![threshold; N], dwell: 0.02, identification_window: default_identification_window() },
+            detection: DetectionConfig { threshold: vec![threshold; N], dwell: 0.02, identification_window: default_identification_window(), sensor_window: default_sensor_window(), sensor_threshold: default_sensor_threshold() },
             online: OnlineConfig::default(),
             // (60) leaves the PUMA 560's joint ranges on joints 2 and 3 (q2_d up to 1 rad
             // against 0.785, q3_d down to -2 rad against -0.785, AKB angles); the paper does not

@@ -11,7 +11,7 @@ mod validate;
 use serde::{Deserialize, Serialize};
 
 use crate::control::{CtcParams, GfxtsmcParams, NftsmcParams};
-use crate::fault::{Fault, FrictionTerm, TrigSeries};
+use crate::fault::{Fault, FrictionTerm, SensorFault, TrigSeries};
 use crate::observer::{FxtsmoParams, FxtsosmoParams};
 use crate::online::{AntiWindup, ObserverTorque, SafeOutput};
 use crate::sim::{Limits, Timing};
@@ -141,10 +141,36 @@ pub struct DetectionConfig {
     /// Time constant of the fault identification's exponential window, s (beyond the paper).
     #[serde(default = "default_identification_window")]
     pub identification_window: f64,
+    /// W of the sensor-consistency residual (observer::consistency), s.
+    #[serde(default = "default_sensor_window", skip_serializing_if = "is_default_sensor_window")]
+    pub sensor_window: f64,
+    /// Alarm level of that residual, rad (raised by the residual's noise floor under `[noise]`).
+    #[serde(default = "default_sensor_threshold", skip_serializing_if = "is_default_sensor_threshold")]
+    pub sensor_threshold: f64,
 }
 
 fn default_identification_window() -> f64 {
     1.0
+}
+
+/// 100 samples at 1 kHz: long enough that a drift of 1 mrad/s moves q by the threshold, short
+/// enough that the trapezoid error W h^2 |q'''| / 12 stays far below it.
+pub fn default_sensor_window() -> f64 {
+    0.1
+}
+
+/// 0.1 mrad: a few encoder counts of a 16-bit-per-turn joint encoder (2 pi / 2^16 = 0.096 mrad),
+/// about 100 times the residual's fault-free level on the paper's runs (README).
+pub fn default_sensor_threshold() -> f64 {
+    1e-4
+}
+
+fn is_default_sensor_window(v: &f64) -> bool {
+    *v == default_sensor_window()
+}
+
+fn is_default_sensor_threshold(v: &f64) -> bool {
+    *v == default_sensor_threshold()
 }
 
 /// How the online block behaves outside the ideal loop.
@@ -267,6 +293,9 @@ pub struct Scenario {
     pub limits: Limits,
     #[serde(default)]
     pub faults: Vec<Fault>,
+    /// Faults of the position and velocity sensors: they corrupt the measurement, not the plant.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub sensor_faults: Vec<SensorFault>,
     /// F(q, q') of (61), one term per joint; none if absent.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub friction: Option<Vec<FrictionTerm>>,

@@ -3,7 +3,7 @@
 //! at the line.
 
 use super::*;
-use crate::fault::FaultKind;
+use crate::fault::{FaultKind, SensorFaultKind};
 
 /// A field, its value and what is allowed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -61,6 +61,9 @@ impl Checker {
 
 /// Longest actuation delay accepted, samples (a second at 1 kHz).
 pub const MAX_ACTUATION_DELAY: usize = 1000;
+
+/// Longest sensor-consistency window accepted, s (its ring buffer holds W / h samples).
+pub const MAX_SENSOR_WINDOW: f64 = 10.0;
 
 fn validate_plant(p: &PlantMismatch, c: &mut Checker) {
     for (field, v) in [("plant.damping", &p.damping), ("plant.frictionloss", &p.frictionloss)] {
@@ -143,6 +146,7 @@ impl Scenario {
         }
         c.non_negative("detection.dwell", self.detection.dwell);
         c.positive("detection.identification_window", self.detection.identification_window);
+        self.validate_sensor(&mut c);
         c.check(!self.windows.is_empty(), "windows", "[]", "must list at least one [start, end] window");
         for (i, w) in self.windows.iter().enumerate() {
             c.check(w[0].is_finite() && w[1].is_finite() && w[0] < w[1], format!("windows[{i}]"), format!("[{}, {}]", w[0], w[1]), "must be [start, end] with start < end");
@@ -152,6 +156,28 @@ impl Scenario {
         } else {
             Err(ScenarioError::Invalid { scenario: self.name.clone(), errors: c.errors })
         }
+    }
+
+    fn validate_sensor(&self, c: &mut Checker) {
+        for (i, f) in self.sensor_faults.iter().enumerate() {
+            let p = format!("sensor_faults[{i}]");
+            c.joint_number(format!("{p}.joint"), f.joint);
+            c.non_negative(&format!("{p}.onset"), f.onset);
+            match f.kind {
+                SensorFaultKind::Bias { value } => c.finite(&format!("{p}.value"), value),
+                SensorFaultKind::Stuck => {}
+                SensorFaultKind::Drift { rate } => c.finite(&format!("{p}.rate"), rate),
+                SensorFaultKind::Scale { factor } => c.above(&format!("{p}.factor"), factor, -1.0, "the measured q = (1 + factor) q must keep its sign"),
+                SensorFaultKind::Dropout { duration } => c.positive(&format!("{p}.duration"), duration),
+                SensorFaultKind::VelocityNoise { std, duration, .. } => {
+                    c.non_negative(&format!("{p}.std"), std);
+                    c.positive(&format!("{p}.duration"), duration);
+                }
+            }
+        }
+        let (w, h) = (self.detection.sensor_window, self.timing.sample_period);
+        c.check(w.is_finite() && w >= h && w <= MAX_SENSOR_WINDOW, "detection.sensor_window", w, &format!("must lie in [timing.sample_period = {h}, {MAX_SENSOR_WINDOW}] s"));
+        c.positive("detection.sensor_threshold", self.detection.sensor_threshold);
     }
 
     fn validate_trajectory(&self, c: &mut Checker) {

@@ -6,6 +6,7 @@ use rand_distr::{Distribution, StandardNormal};
 use serde::{Deserialize, Serialize};
 
 use super::recording::{ColumnSpec, Recording};
+use crate::fault::SensorFaults;
 use crate::observer::{DetectionScore, DetectionSummary, IdentifiedKind};
 use crate::online::{FaultTolerantController, ObserverSlot, Status, StepError};
 use crate::plant::{JointState, Plant};
@@ -99,9 +100,9 @@ pub struct SimResult<const N: usize> {
 }
 
 struct Layout {
-    width: usize,
     obs_base: usize,
     cart_base: usize,
+    sensor_base: usize,
 }
 
 const JOINT_GROUPS: [(&str, &str); 6] =
@@ -134,8 +135,10 @@ fn columns<const N: usize>(observers: &[ObserverSlot<N>]) -> (Vec<ColumnSpec>, L
     for c in ["x", "y", "z", "x_d", "y_d", "z_d"] {
         cols.push(ColumnSpec { name: c.into(), unit: "m" });
     }
-    let width = cols.len();
-    (cols, Layout { width, obs_base, cart_base })
+    let sensor_base = cols.len();
+    joint(&mut cols, "sensor.residual", "rad");
+    joint(&mut cols, "sensor.alarm", "1");
+    (cols, Layout { obs_base, cart_base, sensor_base })
 }
 
 /// k multiplies sign(e_o) in v' for the FxTSMO (acceleration) and in xi' for the FxTSOSMO.
@@ -194,6 +197,7 @@ pub fn simulate<P: Plant<N>, M: RobotModel<N>, const N: usize>(
     limits: &Limits,
     x0: JointState<N>,
     noise: Option<&MeasurementNoise<N>>,
+    sensor_faults: &mut SensorFaults<N>,
     fault_times: [Option<f64>; N],
 ) -> SimResult<N> {
     let mut rng = rand::rngs::ChaCha8Rng::seed_from_u64(noise.map_or(0, |n| n.seed));
@@ -204,6 +208,7 @@ pub fn simulate<P: Plant<N>, M: RobotModel<N>, const N: usize>(
     let mut scores: Vec<DetectionScore<N>> = online.observers().iter().map(|_| DetectionScore::new(fault_times)).collect();
     online.reset_with(&x0.qd);
     plant.reset();
+    sensor_faults.reset();
     let mut x = x0;
     let mut stop = None;
 
@@ -217,6 +222,7 @@ pub fn simulate<P: Plant<N>, M: RobotModel<N>, const N: usize>(
             Some(n) => n.measure(&mut rng, &x),
             None => x,
         };
+        let meas = sensor_faults.corrupt(t, &meas);
         let step = online.step(t, &meas);
         let diverged = match &step {
             Ok(_) => false,
@@ -263,7 +269,12 @@ pub fn simulate<P: Plant<N>, M: RobotModel<N>, const N: usize>(
         let p = plant.tool_position(&x.q);
         let pd = plant.tool_position(&r.q);
         row[lay.cart_base..lay.cart_base + 3].copy_from_slice(p.as_slice());
-        row[lay.cart_base + 3..lay.width].copy_from_slice(pd.as_slice());
+        row[lay.cart_base + 3..lay.sensor_base].copy_from_slice(pd.as_slice());
+        let sensor = online.sensor_monitor();
+        for i in 0..N {
+            row[lay.sensor_base + i] = sensor.residual()[i];
+            row[lay.sensor_base + N + i] = if sensor.alarm()[i] { 1.0 } else { 0.0 };
+        }
 
         if k == intervals {
             break;
