@@ -5,7 +5,7 @@ use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 
-use crate::observer::IdentifiedKind;
+use crate::observer::{classify, AlarmKind, ConsistencyParams, IdentifiedKind};
 use crate::robot::range_excess;
 use crate::scenario::{RunSpec, Scenario};
 use crate::sim::{SimResult, StopReason};
@@ -16,6 +16,18 @@ pub struct DetectionMetrics {
     pub time: Vec<Option<f64>>,
     /// Alarms raised before the true fault time (or at all, on a joint without fault).
     pub false_alarms: Vec<u32>,
+    /// What the joint's alarm is attributed to (`observer::classify`); null: no alarm.
+    #[serde(default)]
+    pub kind: Vec<Option<AlarmKind>>,
+}
+
+/// The sensor-consistency monitor per joint (observer::consistency).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct SensorDetectionMetrics {
+    /// First sample with |r| above the threshold, s; null: never.
+    pub time: Vec<Option<f64>>,
+    /// Largest |r| over the run, rad.
+    pub residual_max: Vec<f64>,
 }
 
 /// Fault identification per joint, from the recorded `NAME.kind` / `NAME.loss` columns.
@@ -68,6 +80,9 @@ pub struct RunMetrics {
     /// The same per window, [joint][window] (separates a reaching transient from steady state).
     pub torque_chatter_windows: Vec<Vec<Option<f64>>>,
     pub detection: BTreeMap<String, DetectionMetrics>,
+    /// The sensor-fault residual's alarms, which label the observers' alarms in `detection`.
+    #[serde(default)]
+    pub sensor_detection: SensorDetectionMetrics,
     pub identification: BTreeMap<String, IdentificationMetrics>,
     /// Per joint, on the true state.
     pub limit_violations: Vec<LimitViolations>,
@@ -116,6 +131,11 @@ fn limit_violations(q: &[f64], qlim: Option<[f64; 2]>) -> LimitViolations {
     LimitViolations { qlim, samples: excess.len(), worst_excess: excess.iter().copied().fold(0.0, f64::max) }
 }
 
+/// Time of the first sample at which a 0/1 column is 1.
+fn first_alarm(t: &[f64], alarm: &[f64]) -> Option<f64> {
+    alarm.iter().position(|&a| a != 0.0).map(|k| t[k])
+}
+
 fn col<const N: usize>(result: &SimResult<N>, name: &str) -> Vec<f64> {
     result.recording.column(name).unwrap_or_default()
 }
@@ -134,6 +154,10 @@ pub fn compute<const N: usize>(run: &RunSpec, scenario: &Scenario, result: &SimR
     let dist: Vec<f64> = (0..t.len()).map(|k| ((0..3).map(|a| (cart[a][k] - cart[a + 3][k]).powi(2)).sum::<f64>()).sqrt()).collect();
     let cartesian_rms = per_window(&dist, &|s| rms(s.iter().copied()));
 
+    let sensor_alarm: Vec<Option<f64>> = joints("sensor.alarm").iter().map(|a| first_alarm(&t, a)).collect();
+    let sensor_detection = SensorDetectionMetrics { time: sensor_alarm.clone(), residual_max: joints("sensor.residual").iter().map(|r| max_abs(r.iter().copied())).collect() };
+    let h = scenario.timing.sample_period;
+    let grace = ConsistencyParams::<N>::intervals(scenario.detection.sensor_window, h) as f64 * h;
     let omega = joints("omega");
     let mut estimation_rms = BTreeMap::new();
     let mut detection = BTreeMap::new();
@@ -153,7 +177,8 @@ pub fn compute<const N: usize>(run: &RunSpec, scenario: &Scenario, result: &SimR
             })
             .collect();
         estimation_rms.insert(name.to_string(), err);
-        detection.insert(name.to_string(), DetectionMetrics { time: summary.detection_time.to_vec(), false_alarms: summary.false_alarms.to_vec() });
+        let kind = joints(&format!("{name}.alarm")).iter().enumerate().map(|(i, a)| classify(i, first_alarm(&t, a), &sensor_alarm, grace)).collect();
+        detection.insert(name.to_string(), DetectionMetrics { time: summary.detection_time.to_vec(), false_alarms: summary.false_alarms.to_vec(), kind });
     }
 
     let limit_violations = joints("q").iter().zip(result.joint_limits).map(|(q, lim)| limit_violations(q, lim)).collect();
@@ -182,6 +207,7 @@ pub fn compute<const N: usize>(run: &RunSpec, scenario: &Scenario, result: &SimR
         torque_chatter,
         torque_chatter_windows,
         detection,
+        sensor_detection,
         identification: identified,
         limit_violations,
     }

@@ -41,7 +41,7 @@ unsafe impl GlobalAlloc for Counting {
 #[global_allocator]
 static GLOBAL: Counting = Counting;
 
-fn allocations_for(id: &str, duration: f64, limited: bool) -> usize {
+fn allocations_for(id: &str, duration: f64, limited: bool, sensor: bool) -> usize {
     let spec = RunSpec::paper_runs().into_iter().find(|r| r.id == id).unwrap();
     let mut s = Scenario::builtin(&spec.scenario).unwrap();
     s.timing.duration = duration;
@@ -49,6 +49,12 @@ fn allocations_for(id: &str, duration: f64, limited: bool) -> usize {
         // Both limits bite from the first sample, so the saturated path runs throughout.
         s.torque_limit = Some(vec![30.0; 3]);
         s.torque_rate_limit = Some(vec![500.0; 3]);
+    }
+    if sensor {
+        // Every kind active from 0.1 s; the dropout and the noise burst end inside the run.
+        use ftc_core::fault::{SensorFault, SensorFaultKind as K};
+        let kinds = [K::Bias { value: 1e-3 }, K::Stuck, K::Drift { rate: 1e-3 }, K::Scale { factor: 0.01 }, K::Dropout { duration: 0.2 }, K::VelocityNoise { std: 0.01, duration: 0.3, seed: 1 }];
+        s.sensor_faults = kinds.iter().enumerate().map(|(i, &kind)| SensorFault { joint: 1 + i % 3, onset: 0.1, kind }).collect();
     }
     let mut p = s.build(&spec).unwrap();
     let before = allocs();
@@ -61,9 +67,10 @@ fn allocations_for(id: &str, duration: f64, limited: bool) -> usize {
 #[test]
 fn the_sample_loop_does_not_allocate() {
     COUNTING.with(|c| c.set(true));
-    for (id, limited) in [("fault-gfxtsmc", false), ("lumped-gfxtsmc", false), ("fault-nftsmc", false), ("fault-ctc", false), ("fault-gfxtsmc", true)] {
-        let short = allocations_for(id, 0.5, limited);
-        let long = allocations_for(id, 5.0, limited);
+    let cases = [("fault-gfxtsmc", false, false), ("lumped-gfxtsmc", false, false), ("fault-nftsmc", false, false), ("fault-ctc", false, false), ("fault-gfxtsmc", true, false), ("fault-gfxtsmc", false, true)];
+    for (id, limited, sensor) in cases {
+        let short = allocations_for(id, 0.5, limited, sensor);
+        let long = allocations_for(id, 5.0, limited, sensor);
         assert_eq!(short, long, "{id}: {short} allocations for 500 samples, {long} for 5000");
         assert!(short > 0, "the counter must see the set-up allocations");
     }

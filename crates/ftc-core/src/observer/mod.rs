@@ -1,6 +1,7 @@
 //! Fault-diagnosis observers of section 3: they observe q' and estimate the lumped term Omega.
 
 pub mod adaptive_gain;
+pub mod consistency;
 pub mod detector;
 pub mod fxtsmo;
 pub mod fxtsosmo;
@@ -9,6 +10,7 @@ pub mod identification;
 use nalgebra::SVector;
 
 pub use adaptive_gain::{AdaptiveGain, AdaptiveGainParams};
+pub use consistency::{classify, AlarmKind, ConsistencyParams, SensorConsistencyMonitor};
 pub use detector::{DetectionScore, DetectionSummary, FaultDetector};
 pub use fxtsmo::{FixedTimeSlidingModeObserver, FxtsmoParams};
 pub use fxtsosmo::{Compensation, FixedTimeSuperTwistingObserver, FxtsosmoParams};

@@ -6,7 +6,8 @@
 //! plant and no faults. A step does, in the order of SPEC section 3: check the measurement;
 //! reference at t; nominal M and C q' + G at the measurement; the controller's torque from the
 //! driving observer's current compensation; clip to the torque and rate limits; the diagnosis at
-//! t (estimates, gains, alarms, identification); then every observer advances over [t, t + h]
+//! t (estimates, gains, alarms, identification, the sensor-consistency residual and each alarm's
+//! actuator / sensor label); then every observer advances over [t, t + h]
 //! with the measured q' and this torque held (the applied one unless `observer_torque` says
 //! otherwise), ready for the next step at t + h.
 //! Fixed N, no allocation, no lock, no print, no panic; never a non-finite torque.
@@ -21,7 +22,7 @@ pub use limits::{AntiWindup, InputLimits, ObserverTorque};
 pub use status::{SafeOutput, Status, StepError};
 
 use crate::control::{Controller, Reference};
-use crate::observer::{FaultDetector, FaultIdentifier, JointIdentification, Observer};
+use crate::observer::{classify, AlarmKind, FaultDetector, FaultIdentifier, JointIdentification, Observer, SensorConsistencyMonitor};
 use crate::plant::JointState;
 use crate::robot::RobotModel;
 use crate::sim::Limits;
@@ -46,11 +47,13 @@ pub struct ObserverDiagnosis<const N: usize> {
     /// Joints whose alarm rose at this step.
     pub raised: [bool; N],
     pub identification: [JointIdentification; N],
+    /// Each joint's alarm attributed to an actuator or a sensor fault (`observer::classify`).
+    pub kind: [Option<AlarmKind>; N],
 }
 
 impl<const N: usize> Default for ObserverDiagnosis<N> {
     fn default() -> Self {
-        Self { estimate: SVector::zeros(), gain: SVector::zeros(), alarm: [false; N], raised: [false; N], identification: [JointIdentification::default(); N] }
+        Self { estimate: SVector::zeros(), gain: SVector::zeros(), alarm: [false; N], raised: [false; N], identification: [JointIdentification::default(); N], kind: [None; N] }
     }
 }
 
@@ -61,11 +64,13 @@ pub struct ObserverSlot<const N: usize> {
     pub identifier: FaultIdentifier<N>,
     pub role: Role,
     diagnosis: ObserverDiagnosis<N>,
+    /// When each joint's alarm first rose since the reset.
+    first_alarm: [Option<f64>; N],
 }
 
 impl<const N: usize> ObserverSlot<N> {
     pub fn new(observer: Box<dyn Observer<N>>, detector: FaultDetector<N>, identifier: FaultIdentifier<N>, role: Role) -> Self {
-        Self { observer, detector, identifier, role, diagnosis: ObserverDiagnosis::default() }
+        Self { observer, detector, identifier, role, diagnosis: ObserverDiagnosis::default(), first_alarm: [None; N] }
     }
 
     pub fn name(&self) -> &'static str {
@@ -99,6 +104,7 @@ pub struct FaultTolerantController<M, const N: usize> {
     controller: Box<dyn Controller<N>>,
     slots: Vec<ObserverSlot<N>>,
     driver: Option<usize>,
+    sensor: SensorConsistencyMonitor<N>,
     input_limits: InputLimits<N>,
     observer_torque: ObserverTorque,
     anti_windup: AntiWindup,
@@ -118,6 +124,8 @@ pub struct OnlineParts<M, const N: usize> {
     pub trajectory: AnyTrajectory<N>,
     pub controller: Box<dyn Controller<N>>,
     pub observers: Vec<ObserverSlot<N>>,
+    /// The sensor-fault residual of the measurements.
+    pub sensor: SensorConsistencyMonitor<N>,
     pub input_limits: InputLimits<N>,
     pub observer_torque: ObserverTorque,
     pub anti_windup: AntiWindup,
@@ -136,6 +144,7 @@ impl<M: RobotModel<N>, const N: usize> FaultTolerantController<M, N> {
             controller: p.controller,
             slots: p.observers,
             driver,
+            sensor: p.sensor,
             input_limits: p.input_limits,
             observer_torque: p.observer_torque,
             anti_windup: p.anti_windup,
@@ -179,6 +188,11 @@ impl<M: RobotModel<N>, const N: usize> FaultTolerantController<M, N> {
         &self.slots
     }
 
+    /// The sensor-fault diagnosis: residual, latched alarm and its time per joint.
+    pub fn sensor_monitor(&self) -> &SensorConsistencyMonitor<N> {
+        &self.sensor
+    }
+
     pub fn output(&self) -> &StepOutput<N> {
         &self.output
     }
@@ -188,7 +202,9 @@ impl<M: RobotModel<N>, const N: usize> FaultTolerantController<M, N> {
         self.fresh = true;
         self.diverged = None;
         self.last_tau = SVector::zeros();
+        self.sensor.reset();
         for s in &mut self.slots {
+            s.first_alarm = [None; N];
             s.detector.reset();
             s.identifier.reset();
             s.diagnosis = ObserverDiagnosis::default();
@@ -251,6 +267,7 @@ impl<M: RobotModel<N>, const N: usize> FaultTolerantController<M, N> {
             }
             self.fresh = false;
         }
+        self.sensor.update(t, &x.q, &x.qd);
         let d = self.nominal.dynamics(&x.q, &x.qd);
         let comp = match self.driver {
             Some(j) => self.slots[j].observer.compensation(&x.qd),
@@ -278,7 +295,13 @@ impl<M: RobotModel<N>, const N: usize> FaultTolerantController<M, N> {
             let alarm = s.detector.update(t, &estimate);
             let raised = *s.detector.raised();
             s.identifier.update(&d.m, &estimate, &tau_fed, &alarm, &raised);
-            s.diagnosis = ObserverDiagnosis { estimate, gain: s.observer.gain(), alarm, raised, identification: *s.identifier.joints() };
+            for (first, up) in s.first_alarm.iter_mut().zip(raised) {
+                if up && first.is_none() {
+                    *first = Some(t);
+                }
+            }
+            let kind = std::array::from_fn(|i| classify(i, s.first_alarm[i], self.sensor.alarm_time(), self.sensor.window()));
+            s.diagnosis = ObserverDiagnosis { estimate, gain: s.observer.gain(), alarm, raised, identification: *s.identifier.joints(), kind };
         }
         self.output = StepOutput { tau, commanded, saturated, reference: *r, nominal_acceleration: a_nom };
         self.last_tau = tau;

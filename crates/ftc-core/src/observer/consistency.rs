@@ -1,0 +1,192 @@
+//! Sensor-fault diagnosis (issue 12 item 4): the kinematic consistency of the measured
+//! position with the integral of the measured velocity, per joint,
+//!
+//! `r_k = q_m(t_k) - q_m(t_k - W) - sum over the window of h (q'_m(t_j-1) + q'_m(t_j)) / 2`.
+//!
+//! The plant integrates q' to q, so whatever the torque does (any actuator fault, any
+//! uncertainty) r stays at the trapezoid rule's error, about `W h^2 max|q'''| / 12`; a fault
+//! of one sensor channel (position or velocity) breaks the identity and r jumps. The observers'
+//! Omega_hat, driven by q' and the torque, reacts to actuator faults; r does not.
+
+use nalgebra::SVector;
+use serde::{Deserialize, Serialize};
+
+/// What an alarm is attributed to.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum AlarmKind {
+    Actuator,
+    Sensor,
+}
+
+impl AlarmKind {
+    pub fn name(self) -> &'static str {
+        match self {
+            AlarmKind::Actuator => "actuator",
+            AlarmKind::Sensor => "sensor",
+        }
+    }
+
+    /// CSV / C code: 0 none, 1 actuator, 2 sensor.
+    pub fn code(kind: Option<AlarmKind>) -> f64 {
+        match kind {
+            None => 0.0,
+            Some(AlarmKind::Actuator) => 1.0,
+            Some(AlarmKind::Sensor) => 2.0,
+        }
+    }
+}
+
+/// The label of joint i given when its observer alarm first rose (`actuator_alarm`) and when
+/// the consistency monitor first alarmed on each joint (`sensor_alarms`).
+///
+/// Rule: a sensor alarm on joint i makes i `sensor`. An observer alarm on i is `sensor` too if
+/// any joint's sensor alarm came before it or at most `grace` s after it: a corrupted
+/// measurement puts the nominal M(q_m), C and G off on every coupled joint, and makes the
+/// controller move the arm, which the observers see as a lumped fault. Otherwise `actuator`.
+/// So once a sensor has failed, later observer alarms are not trusted to be actuator faults.
+pub fn classify(i: usize, actuator_alarm: Option<f64>, sensor_alarms: &[Option<f64>], grace: f64) -> Option<AlarmKind> {
+    if sensor_alarms.get(i).copied().flatten().is_some() {
+        return Some(AlarmKind::Sensor);
+    }
+    let ta = actuator_alarm?;
+    let explained = sensor_alarms.iter().flatten().any(|&ts| ts <= ta + grace);
+    Some(if explained { AlarmKind::Sensor } else { AlarmKind::Actuator })
+}
+
+/// Settings of the monitor (scenario `[detection] sensor_window`, `sensor_threshold`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ConsistencyParams<const N: usize> {
+    /// W, s (a whole number of samples, at least one).
+    pub window: f64,
+    /// Alarm when |r_i| exceeds this, rad, per joint.
+    pub threshold: SVector<f64, N>,
+}
+
+impl<const N: usize> ConsistencyParams<N> {
+    /// Sample intervals in a window of `window` s at period h (at least one).
+    pub fn intervals(window: f64, h: f64) -> usize {
+        ((window / h).round() as usize).max(1)
+    }
+
+    /// Standard deviation of r under white measurement noise of these standard deviations
+    /// (rad, rad/s) at period h: the two position samples, and the window's trapezoid sum.
+    pub fn noise_floor(window: f64, h: f64, position_std: f64, velocity_std: f64) -> f64 {
+        (2.0 * position_std * position_std + window * h * velocity_std * velocity_std).sqrt()
+    }
+}
+
+/// The residual per joint over a sliding window of measured samples, with a latched alarm.
+/// Preallocated ring buffer; nothing allocates after `new`.
+#[derive(Clone, Debug)]
+pub struct SensorConsistencyMonitor<const N: usize> {
+    h: f64,
+    threshold: SVector<f64, N>,
+    /// Window length W / h + 1 samples.
+    q: Vec<SVector<f64, N>>,
+    qd: Vec<SVector<f64, N>>,
+    /// Next slot to write, and samples stored (at most the ring's length).
+    head: usize,
+    filled: usize,
+    residual: SVector<f64, N>,
+    alarm: [bool; N],
+    alarm_time: [Option<f64>; N],
+}
+
+impl<const N: usize> SensorConsistencyMonitor<N> {
+    pub fn new(p: ConsistencyParams<N>, sample_period: f64) -> Self {
+        let intervals = ConsistencyParams::<N>::intervals(p.window, sample_period);
+        Self {
+            h: sample_period,
+            threshold: p.threshold,
+            q: vec![SVector::zeros(); intervals + 1],
+            qd: vec![SVector::zeros(); intervals + 1],
+            head: 0,
+            filled: 0,
+            residual: SVector::zeros(),
+            alarm: [false; N],
+            alarm_time: [None; N],
+        }
+    }
+
+    pub fn reset(&mut self) {
+        self.head = 0;
+        self.filled = 0;
+        self.residual = SVector::zeros();
+        self.alarm = [false; N];
+        self.alarm_time = [None; N];
+    }
+
+    /// Feeds the measurement at sample time t (samples h apart); returns the residual. Until
+    /// the window is full the residual covers the samples so far.
+    pub fn update(&mut self, t: f64, q: &SVector<f64, N>, qd: &SVector<f64, N>) -> SVector<f64, N> {
+        let len = self.q.len();
+        self.q[self.head] = *q;
+        self.qd[self.head] = *qd;
+        self.head = (self.head + 1) % len;
+        self.filled = (self.filled + 1).min(len);
+        let oldest = (self.head + len - self.filled) % len;
+        let mut integral = SVector::<f64, N>::zeros();
+        for k in 1..self.filled {
+            let (a, b) = ((oldest + k - 1) % len, (oldest + k) % len);
+            integral += (self.qd[a] + self.qd[b]) * (0.5 * self.h);
+        }
+        self.residual = q - self.q[oldest] - integral;
+        for i in 0..N {
+            let r = self.residual[i];
+            if !self.alarm[i] && (r.abs() > self.threshold[i] || !r.is_finite()) {
+                self.alarm[i] = true;
+                self.alarm_time[i] = Some(t);
+            }
+        }
+        self.residual
+    }
+
+    /// r at the last update, rad.
+    pub fn residual(&self) -> &SVector<f64, N> {
+        &self.residual
+    }
+
+    /// Latched: true from the first |r| > threshold until `reset`.
+    pub fn alarm(&self) -> &[bool; N] {
+        &self.alarm
+    }
+
+    /// Sample time of each joint's first alarm.
+    pub fn alarm_time(&self) -> &[Option<f64>; N] {
+        &self.alarm_time
+    }
+
+    /// The grace of [`classify`]: W, the time the residual needs to show a fault fully.
+    pub fn window(&self) -> f64 {
+        (self.q.len() - 1) as f64 * self.h
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Vector1;
+
+    #[test]
+    fn classify_follows_the_rule() {
+        let g = 0.1;
+        assert_eq!(classify(0, None, &[None, None], g), None);
+        assert_eq!(classify(0, Some(10.0), &[None, None], g), Some(AlarmKind::Actuator));
+        assert_eq!(classify(0, None, &[Some(3.0), None], g), Some(AlarmKind::Sensor));
+        assert_eq!(classify(0, Some(10.0), &[None, Some(10.05)], g), Some(AlarmKind::Sensor));
+        assert_eq!(classify(0, Some(10.0), &[None, Some(10.2)], g), Some(AlarmKind::Actuator));
+    }
+
+    #[test]
+    fn a_step_in_position_alarms_and_latches() {
+        let mut m = SensorConsistencyMonitor::<1>::new(ConsistencyParams { window: 0.01, threshold: Vector1::new(1e-4) }, 1e-3);
+        for k in 0..100 {
+            let t = k as f64 * 1e-3;
+            let q = if k >= 50 { 2e-4 } else { 0.0 };
+            m.update(t, &Vector1::new(q), &Vector1::new(0.0));
+        }
+        assert_eq!(m.alarm_time()[0], Some(50.0 * 1e-3));
+        assert!(m.alarm()[0] && m.residual()[0] == 0.0);
+    }
+}
