@@ -26,8 +26,11 @@ fn paper_metrics_are_bit_identical_to_those_before_the_online_block() {
         let s = Scenario::builtin(&run.scenario).unwrap();
         let result = s.build(run).unwrap().simulate();
         let mut now = serde_json::to_value(metrics::compute(run, &s, &result)).unwrap();
-        for added in ["identification", "limit_violations"] {
+        for added in ["identification", "limit_violations", "sensor_detection"] {
             assert!(now.as_object_mut().unwrap().remove(added).is_some(), "{}: {added} is new in the metrics", run.id);
+        }
+        for (_, d) in now["detection"].as_object_mut().unwrap() {
+            assert!(d.as_object_mut().unwrap().remove("kind").is_some(), "{}: detection kind is new", run.id);
         }
         assert_eq!(&now, old, "{}: metrics moved", run.id);
     }
