@@ -151,6 +151,19 @@ int ftc_controller_diagnosis(const struct FtcController *h,
                              double *loss,
                              double *loss_std);
 
+// The sensor-fault diagnosis at the last step, per joint (N elements each; any pointer may be
+// NULL): the consistency residual r = q_m(t) - q_m(t - W) - trapezoid integral of q'_m (rad),
+// its latched alarm (0/1), and the label of observer slot `observer`'s alarm on the joint
+// (0 none, 1 actuator, 2 sensor; a joint whose sensor alarmed is 2). Zeros before the first step.
+//
+// # Safety
+// `h` is NULL or a live handle; every non-NULL output is valid for N writes.
+int ftc_controller_sensor_diagnosis(const struct FtcController *h,
+                                    size_t observer,
+                                    double *residual,
+                                    int *alarm,
+                                    int *label);
+
 // Builds the true plant of a scenario from its TOML text, at time 0 in the initial state
 // x0 (q_d(0) plus the scenario's offset, its initial velocity). Errors as
 // `ftc_controller_new`: NULL, with the full message in `err`.

@@ -1,9 +1,10 @@
 //! Reading what the controller's observers say: their names and, per observer slot, the
-//! fault estimate, adaptive gain, alarm and identification of the last step.
+//! fault estimate, adaptive gain, alarm and identification of the last step, and the sensor-fault
+//! residual with each alarm's actuator / sensor label.
 
 use std::ffi::{c_char, c_int};
 
-use ftc_core::observer::IdentifiedKind;
+use ftc_core::observer::{AlarmKind, IdentifiedKind};
 use ftc_core::online::FaultTolerantController;
 use ftc_core::robot::RobotModel;
 
@@ -112,6 +113,41 @@ pub unsafe extern "C" fn ftc_controller_diagnosis(
         match unsafe { get(h) } {
             // SAFETY: forwarded caller contract on the outputs.
             Ok(c) => dispatch!(&c.online, Online, o => unsafe { diagnosis(o, observer, &out) }),
+            Err(e) => e,
+        }
+    })
+}
+
+/// # Safety
+/// Every non-NULL output is valid for N writes.
+unsafe fn sensor_diagnosis<R: RobotModel<N>, const N: usize>(o: &FaultTolerantController<R, N>, observer: usize, residual: *mut f64, alarm: *mut c_int, label: *mut c_int) -> c_int {
+    let Some(slot) = o.observers().get(observer) else { return FTC_ERR_ARGUMENT };
+    let m = o.sensor_monitor();
+    for i in 0..N {
+        // SAFETY: per the contract, and i < N.
+        unsafe {
+            put(residual, i, m.residual()[i]);
+            put(alarm, i, c_int::from(m.alarm()[i]));
+            put(label, i, AlarmKind::code(slot.diagnosis().kind[i]) as c_int);
+        }
+    }
+    FTC_OK
+}
+
+/// The sensor-fault diagnosis at the last step, per joint (N elements each; any pointer may be
+/// NULL): the consistency residual r = q_m(t) - q_m(t - W) - trapezoid integral of q'_m (rad),
+/// its latched alarm (0/1), and the label of observer slot `observer`'s alarm on the joint
+/// (0 none, 1 actuator, 2 sensor; a joint whose sensor alarmed is 2). Zeros before the first step.
+///
+/// # Safety
+/// `h` is NULL or a live handle; every non-NULL output is valid for N writes.
+#[no_mangle]
+pub unsafe extern "C" fn ftc_controller_sensor_diagnosis(h: *const FtcController, observer: usize, residual: *mut f64, alarm: *mut c_int, label: *mut c_int) -> c_int {
+    guard(FTC_ERR_PANIC, || {
+        // SAFETY: forwarded caller contract.
+        match unsafe { get(h) } {
+            // SAFETY: forwarded caller contract on the outputs.
+            Ok(c) => dispatch!(&c.online, Online, o => unsafe { sensor_diagnosis(o, observer, residual, alarm, label) }),
             Err(e) => e,
         }
     })

@@ -197,6 +197,44 @@ fn the_diagnosis_is_the_simulators() {
     }
 }
 
+/// A stuck joint-2 encoder applied by the caller before each step: the residual, its alarm and
+/// the labels read through the ABI equal the simulator's run of the same `[[sensor_faults]]`.
+#[test]
+fn the_sensor_diagnosis_is_the_simulators() {
+    use ftc_core::fault::{SensorFault, SensorFaultKind, SensorFaults};
+    use ftc_core::plant::JointState;
+    use nalgebra::Vector3;
+    let text = paper_fault().replacen("duration = 40.0", "duration = 3.0", 1) + "\n[[sensor_faults]]\nkind = \"stuck\"\njoint = 2\nonset = 1.0\n";
+    let scenario = Scenario::from_toml(&text, "x").unwrap();
+    let rec = scenario.build(&RunSpec::of(&scenario)).unwrap().simulate().recording;
+    let mut sensors = SensorFaults::<3>::new(&[SensorFault { joint: 1, onset: 1.0, kind: SensorFaultKind::Stuck }]);
+    let c = new_controller(&text).unwrap();
+    let p = new_plant(&text);
+    let (mut q, mut qd, mut tau) = ([0.0; 3], [0.0; 3], [0.0; 3]);
+    let (mut r, mut alarm, mut label) = ([0.0; 3], [0 as c_int; 3], [0 as c_int; 3]);
+    unsafe {
+        assert_eq!(ftc_controller_sensor_diagnosis(null(), 0, null_mut(), null_mut(), null_mut()), FTC_ERR_NULL);
+        assert_eq!(ftc_controller_sensor_diagnosis(c, 2, null_mut(), null_mut(), null_mut()), FTC_ERR_ARGUMENT);
+        let h = ftc_controller_sample_period(c);
+        for k in 0..=ftc_plant_intervals(p) {
+            let t = k as f64 * h;
+            ftc_plant_state(p, q.as_mut_ptr(), qd.as_mut_ptr());
+            let m = sensors.corrupt(t, &JointState { q: Vector3::from(q), qd: Vector3::from(qd) });
+            assert_eq!(ftc_controller_step(c, t, m.q.as_ptr(), m.qd.as_ptr(), tau.as_mut_ptr()), FTC_OK);
+            assert_eq!(ftc_controller_sensor_diagnosis(c, 0, r.as_mut_ptr(), alarm.as_mut_ptr(), label.as_mut_ptr()), FTC_OK);
+            for i in 0..3 {
+                let col = |g: &str| rec.row(k)[rec.column_index(&format!("sensor.{g}{}", i + 1)).unwrap()];
+                assert_eq!((r[i], alarm[i] as f64), (col("residual"), col("alarm")), "joint {} at sample {k}", i + 1);
+            }
+            ftc_plant_step(p, tau.as_ptr(), null_mut(), null_mut());
+        }
+        assert_eq!(alarm, [0, 1, 0], "the stuck joint alarms");
+        assert_eq!(label[1], 2, "and is labelled sensor");
+        ftc_controller_free(c);
+        ftc_plant_free(p);
+    }
+}
+
 /// A rigid-body-engine robot (the 6-joint `puma560`) goes through the same handles: the loop
 /// over the ABI reproduces `ftc run`'s own run of that scenario.
 #[test]
