@@ -92,7 +92,9 @@ class OnlineController:
     def reset(self) -> None:
         """Back to the initial state; observers restart from the next measured velocity."""
     def diagnosis(self) -> List[Dict[str, Any]]:
-        """Per observer (driver first): name, role, omega_hat, gain, alarm, kind ("additive"/"loss"/None), loss, loss_std."""
+        """Per observer (driver first): name, role, omega_hat, gain, alarm, kind ("additive"/"loss"/None), loss, loss_std, alarm_kind ("actuator"/"sensor"/None per joint)."""
+    def sensor_diagnosis(self) -> Dict[str, Any]:
+        """The sensor-consistency residual (dof,) rad, its latched alarm and alarm_time (s or None) per joint."""
 
 class Reference:
     """Desired trajectory at the sample."""

@@ -3,7 +3,7 @@
 
 use ftc_cli::robots::{self, Ready, RunVisitor};
 use ftc_core::control::Reference;
-use ftc_core::observer::IdentifiedKind;
+use ftc_core::observer::{AlarmKind, IdentifiedKind};
 use ftc_core::online::Role;
 use ftc_core::plant::JointState;
 use ftc_core::robot::RobotModel;
@@ -53,8 +53,9 @@ impl RunVisitor for Reset {
     }
 }
 
-/// Per observer: name, role, estimate, gain, alarms, identification kind, loss, loss std.
-type Diag = (String, &'static str, Vec<f64>, Vec<f64>, Vec<bool>, Vec<Option<&'static str>>, Vec<f64>, Vec<f64>);
+/// Per observer: name, role, estimate, gain, alarms, identification kind, loss, loss std, and
+/// each alarm's label ("actuator" / "sensor").
+type Diag = (String, &'static str, Vec<f64>, Vec<f64>, Vec<bool>, Vec<Option<&'static str>>, Vec<f64>, Vec<f64>, Vec<Option<&'static str>>);
 
 struct Diagnose;
 
@@ -68,9 +69,23 @@ impl RunVisitor for Diagnose {
                 let d = s.diagnosis();
                 let kind = d.identification.iter().map(|j| j.kind.map(|k| if k == IdentifiedKind::Loss { "loss" } else { "additive" })).collect();
                 let role = if s.role == Role::Driver { "driver" } else { "monitor" };
-                (s.name().to_string(), role, d.estimate.as_slice().to_vec(), d.gain.as_slice().to_vec(), d.alarm.to_vec(), kind, d.identification.iter().map(|j| j.loss).collect(), d.identification.iter().map(|j| j.loss_std).collect())
+                let label = d.kind.iter().map(|k| k.map(AlarmKind::name)).collect();
+                (s.name().to_string(), role, d.estimate.as_slice().to_vec(), d.gain.as_slice().to_vec(), d.alarm.to_vec(), kind, d.identification.iter().map(|j| j.loss).collect(), d.identification.iter().map(|j| j.loss_std).collect(), label)
             })
             .collect()
+    }
+}
+
+/// The sensor-consistency residual, its latched alarm and the alarm's time, per joint.
+type SensorDiag = (Vec<f64>, Vec<bool>, Vec<Option<f64>>);
+
+struct DiagnoseSensors;
+
+impl RunVisitor for DiagnoseSensors {
+    type Output = SensorDiag;
+    fn visit<R: RobotModel<N>, const N: usize>(self, run: &mut PreparedRun<R, N>) -> SensorDiag {
+        let m = run.online.sensor_monitor();
+        (m.residual().as_slice().to_vec(), m.alarm().to_vec(), m.alarm_time().to_vec())
     }
 }
 
@@ -150,10 +165,11 @@ impl OnlineController {
     }
 
     /// Per observer (driver first): name, role, omega_hat, gain, alarm, and the identification
-    /// kind ("additive" / "loss" / None), loss and loss_std, after the last step.
+    /// kind ("additive" / "loss" / None), loss and loss_std, and `alarm_kind` per joint
+    /// ("actuator" / "sensor" / None, see `sensor_diagnosis`), after the last step.
     fn diagnosis<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
         let out = PyList::empty(py);
-        for (name, role, est, gain, alarm, kind, loss, std) in self.run.visit(Diagnose) {
+        for (name, role, est, gain, alarm, kind, loss, std, label) in self.run.visit(Diagnose) {
             let d = PyDict::new(py);
             d.set_item("name", name)?;
             d.set_item("role", role)?;
@@ -163,9 +179,22 @@ impl OnlineController {
             d.set_item("kind", kind)?;
             d.set_item("loss", arrays::array(py, vec![self.dof], loss)?)?;
             d.set_item("loss_std", arrays::array(py, vec![self.dof], std)?)?;
+            d.set_item("alarm_kind", label)?;
             out.append(d)?;
         }
         Ok(out)
+    }
+
+    /// The sensor-fault residual after the last step: `residual` (rad, the measured q's change
+    /// over the window minus the trapezoid integral of the measured qd), the latched `alarm`
+    /// and `alarm_time` (s or None) per joint.
+    fn sensor_diagnosis<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let (residual, alarm, time) = self.run.visit(DiagnoseSensors);
+        let d = PyDict::new(py);
+        d.set_item("residual", arrays::array(py, vec![self.dof], residual)?)?;
+        d.set_item("alarm", alarm)?;
+        d.set_item("alarm_time", time)?;
+        Ok(d)
     }
 }
 

@@ -69,3 +69,21 @@ def test_wrong_inputs_are_named():
         c.step(float("nan"), [0.0] * 3, [0.0] * 3)
     with pytest.raises(ftc.ScenarioError):
         ftc.OnlineController("paper-fault", controller="ctc", observer="fxtsosmo")
+
+
+def test_a_stuck_encoder_fed_by_the_caller_is_diagnosed_as_a_sensor_fault(fault_run):
+    """The caller's own loop with joint 2's measured q frozen from 5 s: the consistency
+    residual alarms on joint 2 at once and the label is "sensor"; before it nothing alarms."""
+    r = fault_run
+    c = ftc.OnlineController("paper-fault")
+    for k in range(0, 6_001):
+        q, qd = states(r, k)
+        if k >= 5_000:
+            q[1] = r["q2"][5_000]
+        c.step(r.t[k], q, qd)
+        s = c.sensor_diagnosis()
+        if k == 4_999:
+            assert s["alarm"] == [False, False, False] and np.all(np.abs(s["residual"]) < 1e-4)
+    assert s["alarm"] == [False, True, False]
+    assert s["alarm_time"][1] is not None and 5.0 <= s["alarm_time"][1] < 5.1
+    assert all(o["alarm_kind"][1] == "sensor" for o in c.diagnosis())
