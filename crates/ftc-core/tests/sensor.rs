@@ -72,6 +72,23 @@ fn the_papers_actuator_faults_are_labelled_actuator_and_never_alarm_the_sensor_m
     }
 }
 
+/// paper-fault with a joint-2 bias at 15 s: joint 1's additive fault (10 s) stays `actuator`;
+/// the losses of joints 2-3 at 20 s come after the sensor alarm and are labelled `sensor`
+/// (the rule trusts no observer alarm after a sensor fault, README).
+#[test]
+fn an_actuator_alarm_before_a_sensor_fault_keeps_its_label() {
+    let mut s = Scenario::paper_fault();
+    s.timing.duration = 22.0;
+    s.windows = vec![[0.0, 10.0], [10.0, 22.0]];
+    s.sensor_faults = vec![SensorFault { joint: 2, onset: 15.0, kind: SensorFaultKind::Bias { value: 0.01 } }];
+    let (_, m) = run(&s, "gfxtsmc");
+    assert_eq!(m.sensor_detection.time, vec![None, Some(15.0), None]);
+    for (name, d) in &m.detection {
+        assert!(d.time[0].is_some_and(|t| t < 11.0), "{name}: {:?}", d.time);
+        assert_eq!(d.kind, vec![Some(AlarmKind::Actuator), Some(AlarmKind::Sensor), Some(AlarmKind::Sensor)], "{name}");
+    }
+}
+
 /// Recorded q is the plant's true q (replaying the recorded torques on the plant gives it back
 /// bit for bit), and with a bias the true error settles at minus the bias while the controller
 /// drives the measured error to zero.

@@ -40,18 +40,17 @@ impl AlarmKind {
 /// The label of joint i given when its observer alarm first rose (`actuator_alarm`) and when
 /// the consistency monitor first alarmed on each joint (`sensor_alarms`).
 ///
-/// Rule: a sensor alarm on joint i makes i `sensor`. An observer alarm on i is `sensor` too if
-/// any joint's sensor alarm came before it or at most `grace` s after it: a corrupted
-/// measurement puts the nominal M(q_m), C and G off on every coupled joint, and makes the
-/// controller move the arm, which the observers see as a lumped fault. Otherwise `actuator`.
-/// So once a sensor has failed, later observer alarms are not trusted to be actuator faults.
+/// Rule: an observer alarm on i is `sensor` if any joint's sensor alarm came before it or at
+/// most `grace` s after it (a corrupted measurement puts the nominal M(q_m), C and G off on
+/// every coupled joint and makes the controller move the arm, which the observers read as a
+/// lumped fault), otherwise `actuator`. A joint with a sensor alarm and no observer alarm is
+/// `sensor`. So once a sensor has failed, later observer alarms are not trusted to be
+/// actuator faults, and an actuator alarm stays `actuator` when a sensor fails later.
 pub fn classify(i: usize, actuator_alarm: Option<f64>, sensor_alarms: &[Option<f64>], grace: f64) -> Option<AlarmKind> {
-    if sensor_alarms.get(i).copied().flatten().is_some() {
-        return Some(AlarmKind::Sensor);
+    match actuator_alarm {
+        Some(ta) => Some(if sensor_alarms.iter().flatten().any(|&ts| ts <= ta + grace) { AlarmKind::Sensor } else { AlarmKind::Actuator }),
+        None => sensor_alarms.get(i).copied().flatten().map(|_| AlarmKind::Sensor),
     }
-    let ta = actuator_alarm?;
-    let explained = sensor_alarms.iter().flatten().any(|&ts| ts <= ta + grace);
-    Some(if explained { AlarmKind::Sensor } else { AlarmKind::Actuator })
 }
 
 /// Settings of the monitor (scenario `[detection] sensor_window`, `sensor_threshold`).
@@ -176,6 +175,8 @@ mod tests {
         assert_eq!(classify(0, None, &[Some(3.0), None], g), Some(AlarmKind::Sensor));
         assert_eq!(classify(0, Some(10.0), &[None, Some(10.05)], g), Some(AlarmKind::Sensor));
         assert_eq!(classify(0, Some(10.0), &[None, Some(10.2)], g), Some(AlarmKind::Actuator));
+        assert_eq!(classify(0, Some(10.0), &[Some(20.0), None], g), Some(AlarmKind::Actuator), "the first cause stays");
+        assert_eq!(classify(1, Some(10.0), &[Some(9.0), None], g), Some(AlarmKind::Sensor));
     }
 
     #[test]
