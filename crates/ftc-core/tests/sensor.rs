@@ -48,6 +48,7 @@ fn each_sensor_fault_kind_alarms_on_its_joint_and_every_alarm_is_labelled_sensor
         let s = sensor_scenario(Some(kind), 20.0);
         let (r, m) = run(&s, "gfxtsmc");
         assert!(r.stop.is_none(), "{kind:?}: {:?}", r.stop);
+        assert_online_labels_are_the_metrics(&r, &m);
         let t = m.sensor_detection.time[1].unwrap_or_else(|| panic!("{kind:?}: no sensor alarm on joint 2"));
         assert!((15.0..15.1).contains(&t), "{kind:?}: sensor alarm at {t}");
         assert_eq!((m.sensor_detection.time[0], m.sensor_detection.time[2]), (None, None), "{kind:?}: joints 1 and 3 stay consistent");
@@ -61,7 +62,8 @@ fn each_sensor_fault_kind_alarms_on_its_joint_and_every_alarm_is_labelled_sensor
 #[test]
 fn the_papers_actuator_faults_are_labelled_actuator_and_never_alarm_the_sensor_monitor() {
     for controller in ["gfxtsmc", "nftsmc", "ctc"] {
-        let (_, m) = run(&Scenario::paper_fault(), controller);
+        let (r, m) = run(&Scenario::paper_fault(), controller);
+        assert_online_labels_are_the_metrics(&r, &m);
         assert_eq!(m.sensor_detection.time, vec![None; 3], "{controller}");
         for (name, d) in &m.detection {
             for i in 0..3 {
@@ -81,7 +83,8 @@ fn an_actuator_alarm_before_a_sensor_fault_keeps_its_label() {
     s.timing.duration = 22.0;
     s.windows = vec![[0.0, 10.0], [10.0, 22.0]];
     s.sensor_faults = vec![SensorFault { joint: 2, onset: 15.0, kind: SensorFaultKind::Bias { value: 0.01 } }];
-    let (_, m) = run(&s, "gfxtsmc");
+    let (r, m) = run(&s, "gfxtsmc");
+    assert_online_labels_are_the_metrics(&r, &m);
     assert_eq!(m.sensor_detection.time, vec![None, Some(15.0), None]);
     for (name, d) in &m.detection {
         assert!(d.time[0].is_some_and(|t| t < 11.0), "{name}: {:?}", d.time);
@@ -260,6 +263,17 @@ mod residual {
     fn a_velocity_offset_grows_the_residual_by_the_window() {
         let r = residuals(|t| t, |t| if t >= 0.2 { 1.001 } else { 1.0 }, 400);
         assert!(r[199].abs() < 1e-12 && (r[399] + 1e-4).abs() < 1e-9, "{} {}", r[199], r[399]);
+    }
+}
+
+/// The online block's label at the last sample (CSV `NAME.alarm_kind`) is the metrics' label.
+fn assert_online_labels_are_the_metrics(r: &SimResult<3>, m: &RunMetrics) {
+    let last = r.recording.rows() - 1;
+    for (name, d) in &m.detection {
+        for i in 0..3 {
+            let online = r.recording.column(&format!("{name}.alarm_kind{}", i + 1)).unwrap()[last];
+            assert_eq!(online, AlarmKind::code(d.kind[i]), "{name} joint {}", i + 1);
+        }
     }
 }
 

@@ -7,7 +7,7 @@ use serde::{Deserialize, Serialize};
 
 use super::recording::{ColumnSpec, Recording};
 use crate::fault::SensorFaults;
-use crate::observer::{DetectionScore, DetectionSummary, IdentifiedKind};
+use crate::observer::{AlarmKind, DetectionScore, DetectionSummary, IdentifiedKind};
 use crate::online::{FaultTolerantController, ObserverSlot, Status, StepError};
 use crate::plant::{JointState, Plant};
 use crate::robot::RobotModel;
@@ -138,6 +138,9 @@ fn columns<const N: usize>(observers: &[ObserverSlot<N>]) -> (Vec<ColumnSpec>, L
     let sensor_base = cols.len();
     joint(&mut cols, "sensor.residual", "rad");
     joint(&mut cols, "sensor.alarm", "1");
+    for slot in observers {
+        joint(&mut cols, &format!("{}.alarm_kind", slot.name()), "code");
+    }
     (cols, Layout { obs_base, cart_base, sensor_base })
 }
 
@@ -274,6 +277,9 @@ pub fn simulate<P: Plant<N>, M: RobotModel<N>, const N: usize>(
         for i in 0..N {
             row[lay.sensor_base + i] = sensor.residual()[i];
             row[lay.sensor_base + N + i] = if sensor.alarm()[i] { 1.0 } else { 0.0 };
+            for (j, slot) in online.observers().iter().enumerate() {
+                row[lay.sensor_base + (2 + j) * N + i] = AlarmKind::code(slot.diagnosis().kind[i]);
+            }
         }
 
         if k == intervals {
