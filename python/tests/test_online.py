@@ -87,3 +87,10 @@ def test_a_stuck_encoder_fed_by_the_caller_is_diagnosed_as_a_sensor_fault(fault_
     assert s["alarm"] == [False, True, False]
     assert s["alarm_time"][1] is not None and 5.0 <= s["alarm_time"][1] < 5.1
     assert all(o["alarm_kind"][1] == "sensor" for o in c.diagnosis())
+
+
+def test_the_sensor_residual_settings_are_addressable_by_key_path():
+    s = ftc.Scenario.builtin("paper-fault")
+    assert (s["detection.sensor_window"], s["detection.sensor_threshold"]) == (0.1, 1e-4)
+    s["detection.sensor_threshold"] = 2e-4
+    assert s["detection.sensor_threshold"] == 2e-4

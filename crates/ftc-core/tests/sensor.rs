@@ -123,11 +123,13 @@ fn a_biased_run_records_and_scores_the_true_state() {
     assert!(rms > 0.005, "the metrics see the true error, not the measured one: {rms}");
 }
 
-/// The agreed file form reads, and scenario dumps without sensor faults do not change.
+/// The agreed file form reads; a dump without sensor faults has no `[[sensor_faults]]`, and its
+/// `[detection]` names the residual's defaults (so sweeps and Python can address them).
 #[test]
 fn the_file_form_reads_and_dumps_without_sensor_faults_keep_their_bytes() {
     let base = Scenario::paper_fault().to_toml();
-    assert!(!base.contains("sensor"), "no sensor keys in a dump without them");
+    assert!(!base.contains("sensor_faults"), "no sensor faults in a dump without them");
+    assert!(base.contains("sensor_window = 0.1\nsensor_threshold = 0.0001\n"), "{base}");
     let text = format!("{base}\n[[sensor_faults]]\nkind = \"bias\"\njoint = 2\nonset = 15.0\nvalue = 0.01\n\n[[sensor_faults]]\nkind = \"dropout\"\njoint = 1\nonset = 3.0\nduration = 0.5\n");
     let s = Scenario::from_toml(&text, "t.toml").unwrap();
     let want = vec![SensorFault { joint: 2, onset: 15.0, kind: SensorFaultKind::Bias { value: 0.01 } }, SensorFault { joint: 1, onset: 3.0, kind: SensorFaultKind::Dropout { duration: 0.5 } }];

@@ -142,10 +142,10 @@ pub struct DetectionConfig {
     #[serde(default = "default_identification_window")]
     pub identification_window: f64,
     /// W of the sensor-consistency residual (observer::consistency), s.
-    #[serde(default = "default_sensor_window", skip_serializing_if = "is_default_sensor_window")]
+    #[serde(default = "default_sensor_window")]
     pub sensor_window: f64,
     /// Alarm level of that residual, rad (raised by the residual's noise floor under `[noise]`).
-    #[serde(default = "default_sensor_threshold", skip_serializing_if = "is_default_sensor_threshold")]
+    #[serde(default = "default_sensor_threshold")]
     pub sensor_threshold: f64,
 }
 
@@ -165,13 +165,6 @@ pub fn default_sensor_threshold() -> f64 {
     1e-4
 }
 
-fn is_default_sensor_window(v: &f64) -> bool {
-    *v == default_sensor_window()
-}
-
-fn is_default_sensor_threshold(v: &f64) -> bool {
-    *v == default_sensor_threshold()
-}
 
 /// How the online block behaves outside the ideal loop.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
