@@ -226,6 +226,8 @@ mod corruption {
         let mut f = SensorFaults::<1>::new(&[SensorFault { joint: 0, onset: 1.0, kind }]);
         let x = JointState { q: Vector1::new(0.0), qd: Vector1::new(1.0) };
         let first = f.corrupt(1.5, &x);
+        let mut copy = f.clone();
+        assert_eq!(copy.corrupt(1.6, &x), f.corrupt(1.6, &x), "a copy continues the same burst");
         f.reset();
         assert_eq!(f.corrupt(1.5, &x), first);
     }

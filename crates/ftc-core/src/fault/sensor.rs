@@ -99,9 +99,20 @@ struct Active {
     rng: rand::rngs::ChaCha8Rng,
 }
 
+impl Clone for Active {
+    /// ChaCha8Rng is not Clone: the copy is seeked to the same word of the same stream, so a
+    /// copied run (a continuation from a shared start) draws the same burst.
+    fn clone(&self) -> Self {
+        let mut rng = rand::rngs::ChaCha8Rng::from_seed(self.rng.get_seed());
+        rng.set_stream(self.rng.get_stream());
+        rng.set_word_pos(self.rng.get_word_pos());
+        Self { fault: self.fault, held: self.held, rng }
+    }
+}
+
 /// The sensor faults of a run, applied to each measurement in file order. Allocates only in
 /// `new`; `reset` restarts the noise generators from their seeds, so a run is reproducible.
-#[derive(Debug, Default)]
+#[derive(Clone, Debug, Default)]
 pub struct SensorFaults<const N: usize> {
     active: Vec<Active>,
 }
