@@ -124,3 +124,23 @@ fn limited_delayed_runs_match_the_recording_path() {
     assert_same(&run, &s);
     assert!(s.build(&run).unwrap().into_prefix(&s, 5_000).is_none());
 }
+
+/// Sensor faults (a velocity-noise burst with its own generator, a dropout holding values)
+/// with the paper's actuator faults: the streamed labels, sensor alarm times and residual
+/// maxima equal the recording's, also when continued from a start copied inside the burst.
+#[test]
+fn sensor_faults_match_the_recording_path() {
+    use ftc_core::fault::{SensorFault, SensorFaultKind};
+    let run = paper("fault-gfxtsmc");
+    let mut s = Scenario::paper_fault();
+    s.sensor_faults = vec![
+        SensorFault { joint: 2, onset: 4.0, kind: SensorFaultKind::VelocityNoise { std: 0.5, duration: 1.0, seed: 7 } },
+        SensorFault { joint: 3, onset: 4.5, kind: SensorFaultKind::Dropout { duration: 0.2 } },
+    ];
+    let m = assert_same(&run, &s);
+    assert!(m.sensor_detection.time[1].is_some() && m.sensor_detection.time[2].is_some(), "{:?}", m.sensor_detection);
+    assert!(m.detection["fxtsosmo"].kind.iter().any(Option::is_some), "some alarm is labelled: {:?}", m.detection);
+    let prefix = s.build(&run).unwrap().into_prefix(&s, 4_600).unwrap();
+    let continued = s.build(&run).unwrap().metrics_from(prefix.fork().unwrap(), &run, &s);
+    assert_eq!(format!("{continued:?}"), format!("{m:?}"));
+}

@@ -5,7 +5,7 @@ use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 
-use crate::observer::{DetectionSummary, IdentifiedKind};
+use crate::observer::{classify, AlarmKind, ConsistencyParams, DetectionSummary, IdentifiedKind};
 use crate::robot::range_excess;
 use crate::scenario::{RunSpec, Scenario};
 use crate::sim::{SimResult, StopReason};
@@ -20,6 +20,18 @@ pub struct DetectionMetrics {
     pub time: Vec<Option<f64>>,
     /// Alarms raised before the true fault time (or at all, on a joint without fault).
     pub false_alarms: Vec<u32>,
+    /// What the joint's alarm is attributed to (`observer::classify`); null: no alarm.
+    #[serde(default)]
+    pub kind: Vec<Option<AlarmKind>>,
+}
+
+/// The sensor-consistency monitor per joint (observer::consistency).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct SensorDetectionMetrics {
+    /// First sample with |r| above the threshold, s; null: never.
+    pub time: Vec<Option<f64>>,
+    /// Largest |r| over the run, rad.
+    pub residual_max: Vec<f64>,
 }
 
 /// Fault identification per joint, from the recorded `NAME.kind` / `NAME.loss` columns.
@@ -72,6 +84,9 @@ pub struct RunMetrics {
     /// The same per window, [joint][window] (separates a reaching transient from steady state).
     pub torque_chatter_windows: Vec<Vec<Option<f64>>>,
     pub detection: BTreeMap<String, DetectionMetrics>,
+    /// The sensor-fault residual's alarms, which label the observers' alarms in `detection`.
+    #[serde(default)]
+    pub sensor_detection: SensorDetectionMetrics,
     pub identification: BTreeMap<String, IdentificationMetrics>,
     /// Per joint, on the true state.
     pub limit_violations: Vec<LimitViolations>,
@@ -133,6 +148,11 @@ fn limit_violations(q: &[f64], qlim: Option<[f64; 2]>) -> LimitViolations {
     LimitViolations { qlim, samples: excess.len(), worst_excess: excess.iter().copied().fold(0.0, f64::max) }
 }
 
+/// Time of the first sample at which a 0/1 column is 1.
+fn first_alarm(t: &[f64], alarm: &[f64]) -> Option<f64> {
+    alarm.iter().position(|&a| a != 0.0).map(|k| t[k])
+}
+
 fn col<const N: usize>(result: &SimResult<N>, name: &str) -> Vec<f64> {
     result.recording.column(name).unwrap_or_default()
 }
@@ -149,17 +169,26 @@ struct Computed {
     torque_chatter: Vec<f64>,
     torque_chatter_windows: Vec<Vec<Option<f64>>>,
     identification: Vec<IdentificationMetrics>,
+    /// [observer slot][joint], by `observer::classify`.
+    alarm_kind: Vec<Vec<Option<AlarmKind>>>,
+    sensor_detection: SensorDetectionMetrics,
     limit_violations: Vec<LimitViolations>,
+}
+
+/// How long after an observer alarm a sensor alarm still labels it `sensor`: the window W.
+fn sensor_grace(scenario: &Scenario) -> f64 {
+    let h = scenario.timing.sample_period;
+    ConsistencyParams::<1>::intervals(scenario.detection.sensor_window, h) as f64 * h
 }
 
 fn assemble<const N: usize>(run: &RunSpec, scenario: &Scenario, stop: &Option<StopReason>, detected: &[(&'static str, DetectionSummary<N>)], c: Computed) -> RunMetrics {
     let mut estimation_rms = BTreeMap::new();
     let mut detection = BTreeMap::new();
     let mut identification = BTreeMap::new();
-    for (((name, summary), est), id) in detected.iter().zip(c.estimation_rms).zip(c.identification) {
+    for ((((name, summary), est), id), kind) in detected.iter().zip(c.estimation_rms).zip(c.identification).zip(c.alarm_kind) {
         estimation_rms.insert(name.to_string(), est);
         identification.insert(name.to_string(), id);
-        detection.insert(name.to_string(), DetectionMetrics { time: summary.detection_time.to_vec(), false_alarms: summary.false_alarms.to_vec() });
+        detection.insert(name.to_string(), DetectionMetrics { time: summary.detection_time.to_vec(), false_alarms: summary.false_alarms.to_vec(), kind });
     }
     RunMetrics {
         id: run.id.clone(),
@@ -180,6 +209,7 @@ fn assemble<const N: usize>(run: &RunSpec, scenario: &Scenario, stop: &Option<St
         torque_chatter: c.torque_chatter,
         torque_chatter_windows: c.torque_chatter_windows,
         detection,
+        sensor_detection: c.sensor_detection,
         identification,
         limit_violations: c.limit_violations,
     }
@@ -205,7 +235,11 @@ pub fn compute<const N: usize>(run: &RunSpec, scenario: &Scenario, result: &SimR
     let dist: Vec<f64> = (0..t.len()).map(|k| distance([cart[0][k], cart[1][k], cart[2][k]], [cart[3][k], cart[4][k], cart[5][k]])).collect();
     let cartesian_rms = per_window(&dist, &|s| rms(s.iter().copied()));
 
+    let sensor_alarm: Vec<Option<f64>> = joints("sensor.alarm").iter().map(|a| first_alarm(&t, a)).collect();
+    let sensor_detection = SensorDetectionMetrics { time: sensor_alarm.clone(), residual_max: joints("sensor.residual").iter().map(|r| max_abs(r.iter().copied())).collect() };
+    let grace = sensor_grace(scenario);
     let omega = joints("omega");
+    let mut alarm_kind = Vec::new();
     let mut estimation_rms = Vec::new();
     let mut identified = Vec::new();
     for (name, _) in &result.detection {
@@ -220,6 +254,7 @@ pub fn compute<const N: usize>(run: &RunSpec, scenario: &Scenario, result: &SimR
             })
             .collect();
         estimation_rms.push(err);
+        alarm_kind.push(joints(&format!("{name}.alarm")).iter().enumerate().map(|(i, a)| classify(i, first_alarm(&t, a), &sensor_alarm, grace)).collect());
     }
 
     let limit_violations = joints("q").iter().zip(result.joint_limits).map(|(q, lim)| limit_violations(q, lim)).collect();
@@ -239,6 +274,8 @@ pub fn compute<const N: usize>(run: &RunSpec, scenario: &Scenario, result: &SimR
         torque_max,
         torque_chatter,
         torque_chatter_windows,
+        alarm_kind,
+        sensor_detection,
         identification: identified,
         limit_violations,
     };

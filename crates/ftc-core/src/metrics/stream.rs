@@ -124,6 +124,10 @@ pub struct MetricsAccumulator<const N: usize> {
     joint_limits: [Option<[f64; 2]>; N],
     /// Samples outside qlim and the worst excess, per joint.
     violations: [(usize, f64); N],
+    /// [observer slot][joint]: the first sample time of its alarm.
+    first_alarm: Vec<[Option<f64>; N]>,
+    sensor_alarm: [Option<f64>; N],
+    residual_max: [f64; N],
 }
 
 impl<const N: usize> MetricsAccumulator<N> {
@@ -157,6 +161,9 @@ impl<const N: usize> MetricsAccumulator<N> {
             identification: (0..observers).map(|_| std::array::from_fn(|_| KindRun::new(rows))).collect(),
             joint_limits,
             violations: [(0, 0.0); N],
+            first_alarm: vec![[None; N]; observers],
+            sensor_alarm: [None; N],
+            residual_max: [0.0; N],
         }
     }
 
@@ -177,6 +184,8 @@ impl<const N: usize> MetricsAccumulator<N> {
             torque_chatter: self.chatter.iter().map(SumSq::rms).collect(),
             torque_chatter_windows: joints(&|w, i| w.chatter[i].rms()),
             identification,
+            alarm_kind: self.first_alarm.iter().map(|first| (0..N).map(|i| classify(i, first[i], &self.sensor_alarm, sensor_grace(scenario))).collect()).collect(),
+            sensor_detection: SensorDetectionMetrics { time: self.sensor_alarm.to_vec(), residual_max: self.residual_max.to_vec() },
             limit_violations: self.joint_limits.iter().zip(&self.violations).map(|(&qlim, &(samples, worst_excess))| LimitViolations { qlim, samples, worst_excess }).collect(),
         };
         assemble(run, scenario, &outcome.stop, &outcome.detection, c)
@@ -217,6 +226,19 @@ impl<const N: usize> Recorder<N> for MetricsAccumulator<N> {
                 if excess > 0.0 {
                     let v = &mut self.violations[i];
                     *v = (v.0 + 1, v.1.max(excess));
+                }
+            }
+        }
+        for i in 0..N {
+            self.residual_max[i] = grow_max(self.residual_max[i], s.sensor.residual()[i]);
+            if s.sensor.alarm()[i] && self.sensor_alarm[i].is_none() {
+                self.sensor_alarm[i] = Some(s.t);
+            }
+        }
+        for (first, slot) in self.first_alarm.iter_mut().zip(s.observers) {
+            for (f, &a) in first.iter_mut().zip(&slot.diagnosis().alarm) {
+                if a && f.is_none() {
+                    *f = Some(s.t);
                 }
             }
         }

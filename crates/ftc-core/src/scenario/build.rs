@@ -4,9 +4,9 @@ use nalgebra::SVector;
 
 use super::*;
 use crate::control::{ComputedTorque, Controller, NonsingularFastTerminalSmc, NonsingularFixedTimeSmc};
-use crate::fault::{Friction, JointFriction, Uncertainty};
-use crate::observer::{FaultDetector, FaultIdentifier, FixedTimeSlidingModeObserver, FixedTimeSuperTwistingObserver, Observer};
+use crate::fault::{Friction, JointFriction, SensorFaults, Uncertainty};
 use crate::metrics::{MetricsAccumulator, RunMetrics};
+use crate::observer::{ConsistencyParams, FaultDetector, FaultIdentifier, FixedTimeSlidingModeObserver, FixedTimeSuperTwistingObserver, Observer, SensorConsistencyMonitor};
 use crate::online::{FaultTolerantController, InputLimits, ObserverSlot, OnlineParts, Role};
 use crate::plant::{ActuationDelay, FaultyPlant, JointState, Plant};
 use crate::robot::{MismatchedModel, Puma560Akb, RobotModel};
@@ -22,6 +22,8 @@ pub struct PreparedRun<R, const N: usize> {
     pub timing: Timing,
     pub limits: Limits,
     pub noise: Option<MeasurementNoise<N>>,
+    /// The sensor faults, applied to the measurement after the noise.
+    pub sensor_faults: SensorFaults<N>,
     /// True onset per joint, to score the detector.
     pub fault_times: [Option<f64>; N],
     /// Samples between a command and the plant receiving it (`plant.actuation_delay`).
@@ -42,14 +44,14 @@ impl<R: RobotModel<N>, const N: usize> PreparedRun<R, N> {
     pub fn simulate_on<'a, P: Plant<N>>(&'a mut self, make: impl FnOnce(&'a FaultyPlant<R, N>) -> P) -> SimResult<N> {
         let mut sink = RecordingSink::new(self.online.observers(), self.timing.intervals() + 1);
         let mut plant = ActuationDelay::new(make(&self.plant), self.actuation_delay);
-        let o = simulate(&mut plant, &mut self.online, &self.timing, &self.limits, self.x0, self.noise.as_ref(), self.fault_times, &mut sink);
+        let o = simulate(&mut plant, &mut self.online, &self.timing, &self.limits, self.x0, self.noise.as_ref(), &self.sensor_faults, self.fault_times, &mut sink);
         SimResult { recording: sink.recording, stop: o.stop, detection: o.detection, joint_limits: o.joint_limits }
     }
 
     /// The run from x0 with its samples handed to `recorder` (see [`crate::sim::advance`]).
     pub fn simulate_into<S: Recorder<N>>(&mut self, recorder: &mut S) -> Outcome<N> {
         let mut plant = ActuationDelay::new(&mut self.plant, self.actuation_delay);
-        simulate(&mut plant, &mut self.online, &self.timing, &self.limits, self.x0, self.noise.as_ref(), self.fault_times, recorder)
+        simulate(&mut plant, &mut self.online, &self.timing, &self.limits, self.x0, self.noise.as_ref(), &self.sensor_faults, self.fault_times, recorder)
     }
 
     /// The run's metrics without its recording (all a sweep keeps); equal to
@@ -131,6 +133,7 @@ impl Scenario {
             trajectory: self.trajectory::<M>(),
             controller,
             observers,
+            sensor: SensorConsistencyMonitor::new(self.sensor_consistency::<M>(), h),
             input_limits: InputLimits { torque: self.torque_limit.as_ref().map(|l| vector(l)), rate: self.torque_rate_limit.as_ref().map(|l| vector(l)) },
             observer_torque: self.online.observer_torque,
             anti_windup: self.online.anti_windup,
@@ -138,6 +141,14 @@ impl Scenario {
             sample_period: h,
             safe_output: self.online.bad_measurement,
         }))
+    }
+
+    /// The residual's window and per-joint threshold: `sensor_threshold` plus five standard
+    /// deviations of the residual under the scenario's `[noise]`, so noise alone does not alarm.
+    fn sensor_consistency<const M: usize>(&self) -> ConsistencyParams<M> {
+        let (w, h) = (self.detection.sensor_window, self.timing.sample_period);
+        let floor = |i: usize| self.noise.as_ref().map_or(0.0, |n| ConsistencyParams::<M>::noise_floor(w, h, n.position_std[i], n.velocity_std[i]));
+        ConsistencyParams { window: w, threshold: SVector::from_fn(|i, _| self.detection.sensor_threshold + 5.0 * floor(i)) }
     }
 
     /// Validates the scenario and the combination, then builds every block of the run on
@@ -163,7 +174,9 @@ impl Scenario {
         let r0 = self.trajectory::<M>().at(0.0);
         let x0 = JointState { q: r0.q + vector::<M>(&self.initial.position_offset), qd: vector(&self.initial.velocity) };
         let noise = self.noise.as_ref().map(|n| MeasurementNoise::new(n.seed, vector(&n.position_std), vector(&n.velocity_std)));
-        Ok(PreparedRun { plant, online, x0, timing: self.timing, limits: self.limits, noise, fault_times, actuation_delay: mismatch.actuation_delay })
+        let sensor_faults: Vec<_> = self.sensor_faults.iter().map(|f| crate::fault::SensorFault { joint: f.joint - 1, ..*f }).collect();
+        let sensor_faults = SensorFaults::new(&sensor_faults);
+        Ok(PreparedRun { plant, online, x0, timing: self.timing, limits: self.limits, noise, sensor_faults, fault_times, actuation_delay: mismatch.actuation_delay })
     }
 }
 

@@ -62,7 +62,7 @@ impl<R: RobotModel<N> + Clone, const N: usize> PreparedRun<R, N> {
         }
         let mut metrics = MetricsAccumulator::new(&scenario.windows, self.online.observers().len(), self.timing.intervals() + 1, self.online.nominal().joint_limits());
         self.plant.reset();
-        let mut at = Checkpoint::start(&mut self.online, self.x0, self.noise.as_ref(), self.fault_times);
+        let mut at = Checkpoint::start(&mut self.online, self.x0, self.noise.as_ref(), &self.sensor_faults, self.fault_times);
         let stop = advance(&mut self.plant, &mut self.online, &self.timing, &self.limits, self.noise.as_ref(), &mut at, samples, &mut metrics);
         stop.is_none().then_some(Prefix { online: self.online, at, metrics })
     }

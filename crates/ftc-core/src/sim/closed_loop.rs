@@ -7,6 +7,7 @@ use serde::{Deserialize, Serialize};
 
 use super::recording::Recording;
 use super::sink::{Recorder, Sample};
+use crate::fault::SensorFaults;
 use crate::observer::{DetectionScore, DetectionSummary};
 use crate::online::{FaultTolerantController, Status, StepError};
 use crate::plant::{JointState, Plant};
@@ -151,6 +152,8 @@ pub struct Checkpoint<const N: usize> {
     next: usize,
     x: JointState<N>,
     rng: rand::rngs::ChaCha8Rng,
+    /// The sensor faults' held values and noise generators.
+    sensor_faults: SensorFaults<N>,
     scores: Vec<DetectionScore<N>>,
 }
 
@@ -160,17 +163,20 @@ impl<const N: usize> Clone for Checkpoint<N> {
         let mut rng = rand::rngs::ChaCha8Rng::from_seed(self.rng.get_seed());
         rng.set_stream(self.rng.get_stream());
         rng.set_word_pos(self.rng.get_word_pos());
-        Self { next: self.next, x: self.x, rng, scores: self.scores.clone() }
+        Self { next: self.next, x: self.x, rng, sensor_faults: self.sensor_faults.clone(), scores: self.scores.clone() }
     }
 }
 
 impl<const N: usize> Checkpoint<N> {
     /// Before sample 0: the online block reset, its observers started from x0's velocity.
     /// `fault_times` (true onsets per joint) only score the detector's alarms.
-    pub fn start<M: RobotModel<N>>(online: &mut FaultTolerantController<M, N>, x0: JointState<N>, noise: Option<&MeasurementNoise<N>>, fault_times: [Option<f64>; N]) -> Self {
+    /// `sensor_faults` corrupt the measurement after the noise, from their own fresh start.
+    pub fn start<M: RobotModel<N>>(online: &mut FaultTolerantController<M, N>, x0: JointState<N>, noise: Option<&MeasurementNoise<N>>, sensor_faults: &SensorFaults<N>, fault_times: [Option<f64>; N]) -> Self {
         online.reset_with(&x0.qd);
         let rng = rand::rngs::ChaCha8Rng::seed_from_u64(noise.map_or(0, |n| n.seed));
-        Self { next: 0, x: x0, rng, scores: online.observers().iter().map(|_| DetectionScore::new(fault_times)).collect() }
+        let mut sensor_faults = sensor_faults.clone();
+        sensor_faults.reset();
+        Self { next: 0, x: x0, rng, sensor_faults, scores: online.observers().iter().map(|_| DetectionScore::new(fault_times)).collect() }
     }
 
     pub fn next_sample(&self) -> usize {
@@ -225,6 +231,7 @@ pub fn advance<P: Plant<N>, M: RobotModel<N>, S: Recorder<N>, const N: usize>(
             Some(n) => n.measure(&mut at.rng, &x),
             None => x,
         };
+        let meas = at.sensor_faults.corrupt(t, &meas);
         let step = online.step(t, &meas);
         let diverged = match &step {
             Ok(_) => false,
@@ -252,7 +259,7 @@ pub fn advance<P: Plant<N>, M: RobotModel<N>, S: Recorder<N>, const N: usize>(
             score.record(t, &slot.diagnosis().raised);
         }
         let (tool, tool_reference) = (plant.tool_position(&x.q), plant.tool_position(&r.q));
-        recorder.record(&Sample { t, x: &x, reference: &r.q, tau: &tau, omega: &omega, tool: &tool, tool_reference: &tool_reference, observers: online.observers() });
+        recorder.record(&Sample { t, x: &x, reference: &r.q, tau: &tau, omega: &omega, tool: &tool, tool_reference: &tool_reference, observers: online.observers(), sensor: online.sensor_monitor() });
 
         next = k + 1;
         if k == intervals {
@@ -280,11 +287,12 @@ pub fn simulate<P: Plant<N>, M: RobotModel<N>, S: Recorder<N>, const N: usize>(
     limits: &Limits,
     x0: JointState<N>,
     noise: Option<&MeasurementNoise<N>>,
+    sensor_faults: &SensorFaults<N>,
     fault_times: [Option<f64>; N],
     recorder: &mut S,
 ) -> Outcome<N> {
     plant.reset();
-    let mut at = Checkpoint::start(online, x0, noise, fault_times);
+    let mut at = Checkpoint::start(online, x0, noise, sensor_faults, fault_times);
     let stop = advance(plant, online, timing, limits, noise, &mut at, timing.intervals() + 1, recorder);
     at.outcome(online, stop)
 }

@@ -7,7 +7,7 @@
 use nalgebra::{SVector, Vector3};
 
 use super::recording::{ColumnSpec, Recording};
-use crate::observer::IdentifiedKind;
+use crate::observer::{AlarmKind, IdentifiedKind, SensorConsistencyMonitor};
 use crate::online::ObserverSlot;
 use crate::plant::JointState;
 
@@ -26,6 +26,8 @@ pub struct Sample<'a, const N: usize> {
     pub tool_reference: &'a Vector3<f64>,
     /// The observers after the step, in slot order (driver first).
     pub observers: &'a [ObserverSlot<N>],
+    /// The sensor-consistency residual after the step.
+    pub sensor: &'a SensorConsistencyMonitor<N>,
 }
 
 /// Receives every sample of a run, in time order. Called inside the sample loop: an
@@ -47,6 +49,7 @@ pub struct RecordingSink {
     pub recording: Recording,
     obs_base: usize,
     cart_base: usize,
+    sensor_base: usize,
 }
 
 impl RecordingSink {
@@ -75,7 +78,13 @@ impl RecordingSink {
         for c in CARTESIAN {
             cols.push(ColumnSpec { name: c.into(), unit: "m" });
         }
-        Self { recording: Recording::with_capacity(cols, rows), obs_base, cart_base }
+        let sensor_base = cols.len();
+        joint(&mut cols, "sensor.residual", "rad");
+        joint(&mut cols, "sensor.alarm", "1");
+        for slot in observers {
+            joint(&mut cols, &format!("{}.alarm_kind", slot.name()), "code");
+        }
+        Self { recording: Recording::with_capacity(cols, rows), obs_base, cart_base, sensor_base }
     }
 }
 
@@ -113,5 +122,13 @@ impl<const N: usize> Recorder<N> for RecordingSink {
         let c = self.cart_base;
         row[c..c + 3].copy_from_slice(s.tool.as_slice());
         row[c + 3..c + 6].copy_from_slice(s.tool_reference.as_slice());
+        let b = self.sensor_base;
+        for i in 0..N {
+            row[b + i] = s.sensor.residual()[i];
+            row[b + N + i] = if s.sensor.alarm()[i] { 1.0 } else { 0.0 };
+            for (j, slot) in s.observers.iter().enumerate() {
+                row[b + (2 + j) * N + i] = AlarmKind::code(slot.diagnosis().kind[i]);
+            }
+        }
     }
 }
