@@ -14,6 +14,7 @@ pub mod report;
 pub mod reproduce;
 pub mod robot_args;
 pub mod robots;
+pub mod robustness;
 pub mod runner;
 pub mod scenario_file;
 pub mod settle;

@@ -6,7 +6,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 use ftc_cli::reproduce::ReproduceError;
-use ftc_cli::{bench, bounds_cmd, dynamics, report, robot_args, robots, runner, scenario_file, settle, study, sweep};
+use ftc_cli::{bench, bounds_cmd, dynamics, report, robot_args, robots, robustness, runner, scenario_file, settle, study, sweep};
 use ftc_core::scenario::{RunSpec, Scenario, CONTROLLERS, OBSERVERS, ROBOTS, SCENARIOS};
 
 #[derive(Parser)]
@@ -89,6 +89,21 @@ enum Command {
         inputs: Vec<PathBuf>,
         #[arg(long)]
         metric: Option<String>,
+    },
+    /// The paper's future work (section 6): the three controllers on paper-fault under torque
+    /// limits (100/50/25 % of GFxTSMC's peak; observers fed applied or commanded torque) and
+    /// under each sensor fault kind on joint 2 at 15 s, alone and with the actuator faults.
+    Robustness {
+        #[arg(long, default_value = "out/robustness")]
+        out: PathBuf,
+        /// Only these case groups (default both).
+        #[arg(long, value_parser = clap::builder::PossibleValuesParser::new(ftc_cli::robustness::GROUPS))]
+        group: Vec<String>,
+        /// Shorter runs, s (the windows are cut to it); default the scenario's 40 s.
+        #[arg(long)]
+        duration: Option<f64>,
+        #[arg(long)]
+        no_figures: bool,
     },
     /// How the observer comparison (Fig. 2) moves with phi_f and the Euler sub-steps.
     ObserverStudy {
@@ -219,6 +234,10 @@ fn main() -> ExitCode {
         }
         Command::Sweep { file, out, resume, shard, metric } => sweep::run(sweep::Options { file: &file, out: &out, resume, shard, metric }).map(|o| println!("{}", o.summary)).map_err(Failure::input),
         Command::SweepMerge { file, out, inputs, metric } => sweep::merge(&file, &inputs, &out, metric.as_deref()).map_err(Failure::input),
+        Command::Robustness { out, group, duration, no_figures } => match duration {
+            Some(d) if !(d.is_finite() && d > 0.0 && d <= 40.0) => Err(Failure::input(format!("--duration {d}: allowed 0 < duration <= 40 s (the paper-fault run)"))),
+            _ => robustness::run(&out, &group, duration, !no_figures).map_err(Failure::io),
+        },
         Command::ObserverStudy { out } => study::run(&out).map_err(Failure::io),
         Command::Bounds { file, scenario, json } => match (file, scenario) {
             (Some(f), _) => scenario_file::load(&f).and_then(|s| bounds_cmd::run_scenario(&s, json)).map_err(Failure::input),
