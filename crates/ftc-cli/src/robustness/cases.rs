@@ -23,7 +23,8 @@ pub const SENSOR_FAULTS: [(&str, &str); 6] = [
 const SENSOR_JOINT: usize = 2;
 const SENSOR_ONSET: f64 = 15.0;
 
-const CONTROLLERS: [&str; 3] = ["ctc", "nftsmc", "gfxtsmc"];
+/// The laws compared, in the study's order.
+pub const CONTROLLERS: [&str; 3] = ["ctc", "nftsmc", "gfxtsmc"];
 
 /// One run of the study.
 #[derive(Clone, Debug)]

@@ -5,10 +5,12 @@ use std::path::{Path, PathBuf};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
+use super::cases::CONTROLLERS;
 use super::{Record, Study, LIMIT_FRACTIONS, SENSOR_FAULTS};
 use crate::figures::{ensure_font, FONT};
 
-const CONTROLLERS: [(&str, RGBColor); 3] = [("ctc", RGBColor(31, 119, 180)), ("nftsmc", RGBColor(214, 39, 40)), ("gfxtsmc", RGBColor(44, 160, 44))];
+/// One colour per law of [`CONTROLLERS`], in its order.
+const COLORS: [RGBColor; 3] = [RGBColor(31, 119, 180), RGBColor(214, 39, 40), RGBColor(44, 160, 44)];
 
 /// What a figure plots per case.
 #[derive(Clone, Copy)]
@@ -91,7 +93,7 @@ fn limits_series(s: &Study, m: Metric) -> (Vec<String>, Vec<Series>) {
     let mut labels = vec!["unlimited".to_string()];
     labels.extend(LIMIT_FRACTIONS.iter().map(|f| format!("{:.0} % of peak", 100.0 * f)));
     let mut series = Vec::new();
-    for (c, color) in CONTROLLERS {
+    for (c, color) in CONTROLLERS.into_iter().zip(COLORS) {
         for (torque, filled) in [("applied", true), ("commanded", false)] {
             let at = |r: &Record| match r.limit_fraction {
                 None => Some(0.0),
@@ -112,7 +114,7 @@ fn limits_series(s: &Study, m: Metric) -> (Vec<String>, Vec<Series>) {
 fn sensor_series(s: &Study, m: Metric) -> (Vec<String>, Vec<Series>) {
     let labels: Vec<String> = SENSOR_FAULTS.iter().map(|(k, _)| k.to_string()).collect();
     let mut series = Vec::new();
-    for (c, color) in CONTROLLERS {
+    for (c, color) in CONTROLLERS.into_iter().zip(COLORS) {
         for (actuator, filled) in [(false, false), (true, true)] {
             let pts = s
                 .cases
