@@ -84,6 +84,9 @@ pub struct SensorConsistencyMonitor<const N: usize> {
     /// Window length W / h + 1 samples.
     q: Vec<SVector<f64, N>>,
     qd: Vec<SVector<f64, N>>,
+    /// Trapezoid of the interval ending at each slot, `h (q'_m(t_j-1) + q'_m(t_j)) / 2`: formed
+    /// once when its sample arrives, summed oldest first as the window slides.
+    segment: Vec<SVector<f64, N>>,
     /// Next slot to write, and samples stored (at most the ring's length).
     head: usize,
     filled: usize,
@@ -100,6 +103,7 @@ impl<const N: usize> SensorConsistencyMonitor<N> {
             threshold: p.threshold,
             q: vec![SVector::zeros(); intervals + 1],
             qd: vec![SVector::zeros(); intervals + 1],
+            segment: vec![SVector::zeros(); intervals + 1],
             head: 0,
             filled: 0,
             residual: SVector::zeros(),
@@ -120,15 +124,23 @@ impl<const N: usize> SensorConsistencyMonitor<N> {
     /// the window is full the residual covers the samples so far.
     pub fn update(&mut self, t: f64, q: &SVector<f64, N>, qd: &SVector<f64, N>) -> SVector<f64, N> {
         let len = self.q.len();
+        if self.filled > 0 {
+            self.segment[self.head] = (self.qd[(self.head + len - 1) % len] + qd) * (0.5 * self.h);
+        }
         self.q[self.head] = *q;
         self.qd[self.head] = *qd;
         self.head = (self.head + 1) % len;
         self.filled = (self.filled + 1).min(len);
         let oldest = (self.head + len - self.filled) % len;
+        // The window's segments end at the slots after the oldest: one or two runs of the ring.
+        let (start, count) = ((oldest + 1) % len, self.filled - 1);
+        let (first, second) = if start + count <= len { (start..start + count, 0..0) } else { (start..len, 0..start + count - len) };
         let mut integral = SVector::<f64, N>::zeros();
-        for k in 1..self.filled {
-            let (a, b) = ((oldest + k - 1) % len, (oldest + k) % len);
-            integral += (self.qd[a] + self.qd[b]) * (0.5 * self.h);
+        for s in &self.segment[first] {
+            integral += s;
+        }
+        for s in &self.segment[second] {
+            integral += s;
         }
         self.residual = q - self.q[oldest] - integral;
         for i in 0..N {
