@@ -168,7 +168,7 @@ impl<const N: usize> Uncertainty<N> {
     }
 
     /// F(q, q') of (61) plus the plant's joint friction, zero if the scenario has neither.
-    #[inline]
+    #[inline(always)]
     pub fn friction_torque(&self, q: &SVector<f64, N>, qd: &SVector<f64, N>) -> SVector<f64, N> {
         let f = self.model_friction_torque(q, qd);
         match &self.joint_friction {

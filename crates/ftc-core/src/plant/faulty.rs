@@ -73,14 +73,15 @@ impl<R: RobotModel<N>, const N: usize> FaultyPlant<R, N> {
         self.uncertainty.anchor(t, time(2 * substeps), &mut self.anchors);
         let at = |j: usize| self.uncertainty.time_inputs_near(time(j), t, &self.anchors);
         let mut u0 = at(0);
-        let (anchor, trig) = (x.q, self.robot.uses_joint_trig().then(|| JointTrig::of(&x.q)));
+        let used = self.robot.trig_joints();
+        let (anchor, trig) = (x.q, used.contains(&true).then(|| JointTrig::of(&x.q, &used)));
         let mut x = *x;
         let mut first = SVector::zeros();
         for m in 0..substeps {
             let (um, u1) = (at(2 * m + 1), at(2 * m + 2));
             let f = |u: &TimeInputs<N>, s: &JointState<N>| {
                 let d = match &trig {
-                    Some(a) => self.robot.dynamics_with_trig(&s.q, &a.shifted(&anchor, &s.q), &s.qd),
+                    Some(a) => self.robot.dynamics_with_trig(&s.q, &a.shifted(&anchor, &s.q, &used), &s.qd),
                     None => self.robot.dynamics(&s.q, &s.qd),
                 };
                 (s.qd, self.accelerate(u, s, d, tau))

@@ -86,13 +86,14 @@ pub trait RobotModel<const N: usize>: Send + Sync {
     /// M and C q' + G at (q, q').
     fn dynamics(&self, q: &SVector<f64, N>, qd: &SVector<f64, N>) -> DynamicsTerms<N>;
 
-    /// Whether [`RobotModel::dynamics_with_trig`] uses the sin/cos it is given; the plant then
-    /// hands its RK4 stages sin/cos by angle addition ([`JointTrig::shifted`]).
-    fn uses_joint_trig(&self) -> bool {
-        false
+    /// The joints whose sin/cos [`RobotModel::dynamics_with_trig`] reads (none: it does not
+    /// take them); the plant hands its RK4 stages these by angle addition ([`JointTrig::shifted`]).
+    fn trig_joints(&self) -> [bool; N] {
+        [false; N]
     }
 
-    /// [`RobotModel::dynamics`] given sin q and cos q (equal to `q`'s up to rounding).
+    /// [`RobotModel::dynamics`] given sin q and cos q (equal to `q`'s up to rounding) of the
+    /// joints of [`RobotModel::trig_joints`].
     #[inline]
     fn dynamics_with_trig(&self, q: &SVector<f64, N>, _trig: &JointTrig<N>, qd: &SVector<f64, N>) -> DynamicsTerms<N> {
         self.dynamics(q, qd)

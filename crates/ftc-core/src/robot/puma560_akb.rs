@@ -216,8 +216,10 @@ impl RobotModel<3> for Puma560Akb {
         DynamicsTerms { m, bias: cqd + g }
     }
 
-    fn uses_joint_trig(&self) -> bool {
-        true
+    /// M, C and G depend on q2 and q3 only.
+    #[inline(always)]
+    fn trig_joints(&self) -> [bool; 3] {
+        [false, true, true]
     }
 
     #[inline(always)]
