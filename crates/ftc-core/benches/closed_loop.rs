@@ -23,9 +23,8 @@ fn plant_rhs(c: &mut Criterion) {
         // t = 25 s: every fault of the scenario is active.
         c.bench_function(&format!("plant_rhs/{name}"), |b| b.iter(|| run.plant.acceleration(black_box(25.0), black_box(&x), black_box(&tau))));
     }
-    // One 1 ms sample of the plant: 10 RK4 substeps, 40 model evaluations at angles taken by
-    // angle addition from the sample's start.
-    let mut run = Scenario::paper_fault().build(&spec("fault-gfxtsmc")).unwrap();
+    // One 1 ms sample of the plant: 10 RK4 substeps, 40 model evaluations.
+    let run = Scenario::paper_fault().build(&spec("fault-gfxtsmc")).unwrap();
     c.bench_function("plant_sample/paper-fault", |b| b.iter(|| run.plant.integrate_sample(black_box(25.0), black_box(&x), black_box(&tau), 1e-4, 10)));
     let robot = ftc_core::robot::Puma560Akb::new();
     c.bench_function("dynamics/puma560-akb", |b| b.iter(|| robot.dynamics(black_box(&x.q), black_box(&x.qd))));

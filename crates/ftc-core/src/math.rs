@@ -18,27 +18,6 @@ pub fn sat(s: f64, c: f64) -> f64 {
     s / (s.abs() + c)
 }
 
-/// Largest step |d| (rad) [`sin_cos_shifted`] takes by angle addition. Its series stop at
-/// d^7 / 7! (sin) and d^8 / 8! (1 - cos); at |d| = 1/64 the first terms left out are below
-/// 2e-22, far under the 1.1e-16 of one rounding.
-pub const SMALL_ANGLE_STEP: f64 = 1.0 / 64.0;
-
-/// `(sin(a + d), cos(a + d))` from `(sin a, cos a)` by angle addition,
-/// `sin(a + d) = sin a + (cos a sin d - sin a (1 - cos d))` and its cosine twin, with sin d and
-/// 1 - cos d from their Taylor series; None if |d| > [`SMALL_ANGLE_STEP`]. Within 2 ulp of
-/// `(a + d).sin_cos()` for |sin|, |cos| <= 1, for a fifth of its cost: the plant's RK4 stages
-/// evaluate angles that differ by a few mrad from the sample's, 40 times per sample.
-#[inline(always)]
-pub fn sin_cos_shifted(sin_a: f64, cos_a: f64, d: f64) -> Option<(f64, f64)> {
-    if d.abs() > SMALL_ANGLE_STEP {
-        return None;
-    }
-    let d2 = d * d;
-    let sin_d = d * (1.0 - d2 * (1.0 / 6.0) * (1.0 - d2 * (1.0 / 20.0) * (1.0 - d2 * (1.0 / 42.0))));
-    let vers_d = 0.5 * d2 * (1.0 - d2 * (1.0 / 12.0) * (1.0 - d2 * (1.0 / 30.0) * (1.0 - d2 * (1.0 / 56.0))));
-    Some((sin_a + (cos_a * sin_d - sin_a * vers_d), cos_a - (sin_a * sin_d + cos_a * vers_d)))
-}
-
 /// A fixed exponent `p`, classified once so that the common fractional powers of the paper
 /// (1/2, 3/4, 3/2, 5/2, 7/4, 1/3, 4/3, ...) cost a square or cube root instead of `powf`.
 /// The sample loop evaluates dozens of these per millisecond of simulated time.

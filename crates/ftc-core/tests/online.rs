@@ -13,12 +13,10 @@ fn spec(id: &str) -> RunSpec {
 }
 
 /// Every metric of `ftc paper` as it was before the loop went through the online block
-/// (metrics.json of commit 8b5d26a). That refactor moved no bit; since then the plant's RK4
-/// stages take sin/cos by angle addition and M is solved by Cramer's rule, which move the
-/// last bits: every number x must stay within 1e-12 max(1, |x|) (a tracking error of 7e-6 rad
-/// is a difference of angles near 1 rad, whose last bit is 2e-16), every count and flag equal.
+/// (metrics.json of commit 8b5d26a); the refactor must not move a single bit (serde_json parses
+/// with `float_roundtrip`, so the comparison is exact).
 #[test]
-fn paper_metrics_are_those_before_the_online_block_to_1e_12() {
+fn paper_metrics_are_bit_identical_to_those_before_the_online_block() {
     let text = include_str!("fixtures/paper_metrics_before_online.json");
     let before: serde_json::Value = serde_json::from_str(text).unwrap();
     let before = before["runs"].as_array().unwrap();
@@ -34,40 +32,7 @@ fn paper_metrics_are_those_before_the_online_block_to_1e_12() {
         for (_, d) in now["detection"].as_object_mut().unwrap() {
             assert!(d.as_object_mut().unwrap().remove("kind").is_some(), "{}: detection kind is new", run.id);
         }
-        let mut worst = 0.0;
-        assert_close(&now, old, &run.id, &mut worst);
-        assert!(worst <= 1e-12, "{}: metrics moved by {worst:e}", run.id);
-    }
-}
-
-/// Equal structure, strings, flags and integers; floats within 1e-12 max(1, |a|, |b|), the
-/// largest `|a - b| / max(1, |a|, |b|)` kept in `worst`.
-fn assert_close(a: &serde_json::Value, b: &serde_json::Value, at: &str, worst: &mut f64) {
-    use serde_json::Value;
-    match (a, b) {
-        (Value::Object(x), Value::Object(y)) => {
-            assert_eq!(x.keys().collect::<Vec<_>>(), y.keys().collect::<Vec<_>>(), "{at}: keys");
-            for (k, v) in x {
-                assert_close(v, &y[k], &format!("{at}.{k}"), worst);
-            }
-        }
-        (Value::Array(x), Value::Array(y)) => {
-            assert_eq!(x.len(), y.len(), "{at}: length");
-            for (i, (u, v)) in x.iter().zip(y).enumerate() {
-                assert_close(u, v, &format!("{at}[{i}]"), worst);
-            }
-        }
-        (Value::Number(x), Value::Number(y)) if x.is_f64() || y.is_f64() => {
-            let (u, v) = (x.as_f64().unwrap(), y.as_f64().unwrap());
-            if u != v {
-                let r = (u - v).abs() / u.abs().max(v.abs()).max(1.0);
-                if r > *worst {
-                    *worst = r;
-                }
-                assert!(r <= 1e-12, "{at}: {u} vs {v}");
-            }
-        }
-        _ => assert_eq!(a, b, "{at}"),
+        assert_eq!(&now, old, "{}: metrics moved", run.id);
     }
 }
 

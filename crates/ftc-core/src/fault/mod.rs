@@ -96,79 +96,33 @@ impl<const N: usize> Uncertainty<N> {
     /// The time-dependent inputs at t (faults' profiles (4) and signals, tau_d).
     #[inline]
     pub fn time_inputs(&self, t: f64) -> TimeInputs<N> {
-        self.inputs_with(t, |s, _| s.eval(t))
-    }
-
-    /// Slots of [`Uncertainty::anchor`]: one per term of the additive faults' signals, then
-    /// of tau_d's.
-    pub fn trig_terms(&self) -> usize {
-        self.signals().map(|(_, s)| s.terms.len()).sum()
-    }
-
-    /// Each trigonometric term's `(sin, cos)` at t0, for [`Uncertainty::time_inputs_near`] at
-    /// times in [t0, until]; faults with their onset after `until` are left out.
-    pub fn anchor(&self, t0: f64, until: f64, anchors: &mut [(f64, f64)]) {
-        let mut slot = 0;
-        for (onset, s) in self.signals() {
-            let n = s.terms.len();
-            if onset <= until {
-                s.anchor(t0, &mut anchors[slot..slot + n]);
-            }
-            slot += n;
-        }
-    }
-
-    /// [`Uncertainty::time_inputs`] at t in [t0, until] from the anchors of
-    /// [`Uncertainty::anchor`]`(t0, until)`: the trigonometric terms by angle addition.
-    #[inline]
-    pub fn time_inputs_near(&self, t: f64, t0: f64, anchors: &[(f64, f64)]) -> TimeInputs<N> {
-        self.inputs_with(t, |s, slot| s.eval_near(t, t0, &anchors[slot..slot + s.terms.len()]))
-    }
-
-    /// The additive faults' signals with their onsets, then tau_d's series (onset 0), in slot order.
-    fn signals(&self) -> impl Iterator<Item = (f64, &TrigSeries)> {
-        let faults = self.faults.iter().filter_map(|f| match &f.kind {
-            FaultKind::Additive { signal } => Some((f.profile.onset, signal)),
-            _ => None,
-        });
-        faults.chain(self.disturbance.iter().flatten().map(|s| (0.0, s)))
-    }
-
-    /// The inputs at t with each series evaluated by `eval(series, its first slot)`.
-    #[inline(always)]
-    fn inputs_with(&self, t: f64, eval: impl Fn(&TrigSeries, usize) -> f64) -> TimeInputs<N> {
         let mut u: TimeInputs<N> = TimeInputs {
             torque_scale: SVector::repeat(1.0),
             literal_gain: SVector::zeros(),
             acceleration: SVector::zeros(),
             disturbance: SVector::zeros(),
         };
-        let mut slot = 0;
         for f in &self.faults {
             let gamma = f.profile.gamma(t);
+            if gamma == 0.0 {
+                continue;
+            }
             match &f.kind {
-                FaultKind::Additive { signal } => {
-                    if gamma != 0.0 {
-                        u.acceleration[f.joint] += gamma * eval(signal, slot);
-                    }
-                    slot += signal.terms.len();
-                }
-                _ if gamma == 0.0 => {}
+                FaultKind::Additive { signal } => u.acceleration[f.joint] += gamma * signal.eval(t),
                 FaultKind::LossOfEffectiveness { c } => u.torque_scale[f.joint] -= c * gamma,
                 FaultKind::LiteralTorqueProportional { c } => u.literal_gain[f.joint] += c * gamma,
             }
         }
         if let Some(d) = &self.disturbance {
             for (ui, di) in u.disturbance.iter_mut().zip(d.iter()) {
-                *ui = eval(di, slot);
-                slot += di.terms.len();
+                *ui = di.eval(t);
             }
         }
         u
     }
 
     /// F(q, q') of (61) plus the plant's joint friction, zero if the scenario has neither.
-    #[inline(always)]
+    #[inline]
     pub fn friction_torque(&self, q: &SVector<f64, N>, qd: &SVector<f64, N>) -> SVector<f64, N> {
         let f = self.model_friction_torque(q, qd);
         match &self.joint_friction {

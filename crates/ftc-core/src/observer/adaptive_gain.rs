@@ -39,13 +39,11 @@ pub struct AdaptiveGain<const N: usize> {
     pub w_eq: SVector<f64, N>,
     /// Joints under conditional integration: rho' = 0 and k' <= 0 (`online::AntiWindup`).
     pub held: [bool; N],
-    /// 1 / tau_w: the Euler step multiplies where it divided 30 times per sample.
-    inv_tau_w: f64,
 }
 
 impl<const N: usize> AdaptiveGain<N> {
     pub fn new(params: AdaptiveGainParams) -> Self {
-        Self { params, k: SVector::repeat(params.k0), rho: SVector::zeros(), w_eq: SVector::zeros(), held: [false; N], inv_tau_w: 1.0 / params.tau_w }
+        Self { params, k: SVector::repeat(params.k0), rho: SVector::zeros(), w_eq: SVector::zeros(), held: [false; N] }
     }
 
     pub fn reset(&mut self) {
@@ -66,7 +64,7 @@ impl<const N: usize> AdaptiveGain<N> {
             dk = dk.min(0.0);
             drho = 0.0;
         }
-        let dw = (injection - w) * self.inv_tau_w;
+        let dw = (injection - w) / p.tau_w;
         self.k[i] = (k + dt * dk).max(p.k_min);
         self.rho[i] = rho + dt * drho;
         self.w_eq[i] = w + dt * dw;

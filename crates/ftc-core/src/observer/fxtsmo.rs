@@ -83,14 +83,12 @@ impl<const N: usize> Observer<N> for FixedTimeSlidingModeObserver<N> {
 
     fn advance(&mut self, h: f64, qd: &SVector<f64, N>, a_nom: &SVector<f64, N>) {
         let dt = h / self.p.substeps as f64;
-        // A multiplication where the 30 divisions per sample held the divider.
-        let inv_phi = 1.0 / self.p.phi_f;
         for _ in 0..self.p.substeps {
             for i in 0..N {
                 let e = qd[i] - self.v[i];
                 let injection = (self.gain.k[i] + self.p.eps) * sign(e);
                 let dv = a_nom[i] + injection + self.p.kappa1 * self.pow1.signed(e) + self.p.kappa2 * self.pow2.signed(e);
-                let dz = (injection - self.z_f[i]) * inv_phi;
+                let dz = (injection - self.z_f[i]) / self.p.phi_f;
                 self.gain.euler_step(i, injection, dt);
                 self.v[i] += dt * dv;
                 self.z_f[i] += dt * dz;

@@ -4,7 +4,7 @@ use nalgebra::{SVector, Vector3};
 
 use super::{JointState, Plant};
 use crate::fault::{FaultKind, TimeInputs, Uncertainty};
-use crate::robot::{DynamicsTerms, JointTrig, RobotModel};
+use crate::robot::RobotModel;
 
 /// True system `q'' = M^-1 (s(t) o tau - C q' - G - F - tau_d) + a_f(t, tau)` (1), where the
 /// loss-of-effectiveness scale s and the additive acceleration a_f come from the faults.
@@ -12,9 +12,6 @@ use crate::robot::{DynamicsTerms, JointTrig, RobotModel};
 pub struct FaultyPlant<R, const N: usize> {
     pub robot: R,
     uncertainty: Uncertainty<N>,
-    /// Scratch of [`Uncertainty::anchor`]: each trigonometric term's (sin, cos) at the start
-    /// of the sample being integrated.
-    anchors: Vec<(f64, f64)>,
 }
 
 impl<R: RobotModel<N>, const N: usize> FaultyPlant<R, N> {
@@ -31,8 +28,7 @@ impl<R: RobotModel<N>, const N: usize> FaultyPlant<R, N> {
                 *s = s.merged();
             }
         }
-        let anchors = vec![(f64::NAN, f64::NAN); uncertainty.trig_terms()];
-        Self { robot, uncertainty, anchors }
+        Self { robot, uncertainty }
     }
 
     pub fn uncertainty(&self) -> &Uncertainty<N> {
@@ -48,11 +44,7 @@ impl<R: RobotModel<N>, const N: usize> FaultyPlant<R, N> {
     /// q'' of (1) given the time-dependent inputs at the current time.
     #[inline(always)]
     pub fn acceleration_with(&self, u: &TimeInputs<N>, x: &JointState<N>, tau: &SVector<f64, N>) -> SVector<f64, N> {
-        self.accelerate(u, x, self.robot.dynamics(&x.q, &x.qd), tau)
-    }
-
-    #[inline(always)]
-    fn accelerate(&self, u: &TimeInputs<N>, x: &JointState<N>, d: DynamicsTerms<N>, tau: &SVector<f64, N>) -> SVector<f64, N> {
+        let d = self.robot.dynamics(&x.q, &x.qd);
         let rhs = tau.component_mul(&u.torque_scale) - d.bias - self.uncertainty.friction_torque(&x.q, &x.qd) - u.disturbance;
         match d.solve_mass(&rhs) {
             Some(a) => a + u.acceleration - u.literal_gain.component_mul(tau),
@@ -63,29 +55,17 @@ impl<R: RobotModel<N>, const N: usize> FaultyPlant<R, N> {
     /// Integrates one sample of `substeps` classical RK4 steps of length dt with tau held
     /// (SPEC section 3). Returns the new state and q'' at the start (the first RK4 stage),
     /// from which the loop records the true Omega. Time inputs are evaluated once per distinct
-    /// stage time: 2 substeps + 1 per sample instead of 4 substeps. Their trigonometric terms,
-    /// and the joints' sin/cos of a model that takes them from outside, come by angle addition
-    /// from the sample's start, so a sample pays one `sin_cos` per term and joint.
+    /// stage time: 2 substeps + 1 per sample instead of 4 substeps.
     #[inline]
-    pub fn integrate_sample(&mut self, t: f64, x: &JointState<N>, tau: &SVector<f64, N>, dt: f64, substeps: usize) -> (JointState<N>, SVector<f64, N>) {
+    pub fn integrate_sample(&self, t: f64, x: &JointState<N>, tau: &SVector<f64, N>, dt: f64, substeps: usize) -> (JointState<N>, SVector<f64, N>) {
         let half = 0.5 * dt;
-        let time = |j: usize| t + j as f64 * half;
-        self.uncertainty.anchor(t, time(2 * substeps), &mut self.anchors);
-        let at = |j: usize| self.uncertainty.time_inputs_near(time(j), t, &self.anchors);
+        let at = |j: usize| self.uncertainty.time_inputs(t + j as f64 * half);
         let mut u0 = at(0);
-        let used = self.robot.trig_joints();
-        let (anchor, trig) = (x.q, used.contains(&true).then(|| JointTrig::of(&x.q, &used)));
         let mut x = *x;
         let mut first = SVector::zeros();
         for m in 0..substeps {
             let (um, u1) = (at(2 * m + 1), at(2 * m + 2));
-            let f = |u: &TimeInputs<N>, s: &JointState<N>| {
-                let d = match &trig {
-                    Some(a) => self.robot.dynamics_with_trig(&s.q, &a.shifted(&anchor, &s.q, &used), &s.qd),
-                    None => self.robot.dynamics(&s.q, &s.qd),
-                };
-                (s.qd, self.accelerate(u, s, d, tau))
-            };
+            let f = |u: &TimeInputs<N>, s: &JointState<N>| (s.qd, self.acceleration_with(u, s, tau));
             let shift = |k: &(SVector<f64, N>, SVector<f64, N>), a: f64| JointState { q: x.q + k.0 * a, qd: x.qd + k.1 * a };
             let k1 = f(&u0, &x);
             if m == 0 {

@@ -4,7 +4,7 @@
 use nalgebra::{Matrix3, Matrix4, SVector, Vector3};
 use serde::{Deserialize, Serialize};
 
-use super::{DynamicsTerms, JointTrig, RobotModel};
+use super::{DynamicsTerms, RobotModel};
 
 /// The constants of AKB's tables (kg m^2 for I*, Im*; N m for g*), named as printed there.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -143,16 +143,9 @@ impl Puma560Akb {
     /// of q2+q3 and 2q2+q3 come from angle-sum identities so that one call costs two `sin_cos`.
     #[inline]
     pub fn terms(&self, q: &SVector<f64, 3>, qd: &SVector<f64, 3>) -> (Matrix3<f64>, Vector3<f64>, Vector3<f64>) {
+        let k = &self.k;
         let (s2, c2) = q[1].sin_cos();
         let (s3, c3) = q[2].sin_cos();
-        self.terms_from_trig([s2, c2, s3, c3], qd)
-    }
-
-    /// [`Puma560Akb::terms`] from `[sin q2, cos q2, sin q3, cos q3]`. Always inlined: returned
-    /// through memory, the packed reads of M and the bias stall on store forwarding.
-    #[inline(always)]
-    fn terms_from_trig(&self, [s2, c2, s3, c3]: [f64; 4], qd: &SVector<f64, 3>) -> (Matrix3<f64>, Vector3<f64>, Vector3<f64>) {
-        let k = &self.k;
         let s23 = s2 * c3 + c2 * s3;
         let c23 = c2 * c3 - s2 * s3;
         let s223 = s2 * c23 + c2 * s23;
@@ -213,18 +206,6 @@ impl RobotModel<3> for Puma560Akb {
     #[inline]
     fn dynamics(&self, q: &SVector<f64, 3>, qd: &SVector<f64, 3>) -> DynamicsTerms<3> {
         let (m, cqd, g) = self.terms(q, qd);
-        DynamicsTerms { m, bias: cqd + g }
-    }
-
-    /// M, C and G depend on q2 and q3 only.
-    #[inline(always)]
-    fn trig_joints(&self) -> [bool; 3] {
-        [false, true, true]
-    }
-
-    #[inline(always)]
-    fn dynamics_with_trig(&self, _q: &SVector<f64, 3>, t: &JointTrig<3>, qd: &SVector<f64, 3>) -> DynamicsTerms<3> {
-        let (m, cqd, g) = self.terms_from_trig([t.sin[1], t.cos[1], t.sin[2], t.cos[2]], qd);
         DynamicsTerms { m, bias: cqd + g }
     }
 
