@@ -191,6 +191,36 @@ mod tests {
         assert_eq!(classify(1, Some(10.0), &[Some(9.0), None], g), Some(AlarmKind::Sensor));
     }
 
+    /// The running ring of trapezoids against the definition summed afresh each sample, bit
+    /// for bit: while the window fills, across every wrap of the ring, after a reset.
+    #[test]
+    fn residual_is_the_window_sum_recomputed_each_sample() {
+        let (h, window) = (1e-3, 0.007);
+        let mut m = SensorConsistencyMonitor::<2>::new(ConsistencyParams { window, threshold: SVector::repeat(1.0) }, h);
+        let samples: Vec<(SVector<f64, 2>, SVector<f64, 2>)> = (0..60)
+            .map(|k| {
+                let x = k as f64;
+                (SVector::from([(0.3 * x).sin(), 1.0 + 0.01 * x * x]), SVector::from([(0.7 * x).cos(), 0.02 * x - (1.1 * x).sin()]))
+            })
+            .collect();
+        let intervals = ConsistencyParams::<2>::intervals(window, h);
+        for (pass, from) in [(0, 0), (1, 17)] {
+            if pass == 1 {
+                m.reset();
+            }
+            for k in from..samples.len() {
+                let r = m.update(k as f64 * h, &samples[k].0, &samples[k].1);
+                let oldest = k.saturating_sub(intervals).max(from);
+                let mut integral = SVector::<f64, 2>::zeros();
+                for j in oldest + 1..=k {
+                    integral += (samples[j - 1].1 + samples[j].1) * (0.5 * h);
+                }
+                let want = samples[k].0 - samples[oldest].0 - integral;
+                assert_eq!(r.map(f64::to_bits), want.map(f64::to_bits), "pass {pass}, sample {k}");
+            }
+        }
+    }
+
     #[test]
     fn a_step_in_position_alarms_and_latches() {
         let mut m = SensorConsistencyMonitor::<1>::new(ConsistencyParams { window: 0.01, threshold: Vector1::new(1e-4) }, 1e-3);
