@@ -178,6 +178,31 @@ macro_rules! ready_enum {
             }
         }
 
+        /// The metrics of several prepared runs (`(index, spec, scenario, run)`), consecutive
+        /// runs of one type in lockstep ([`crate::runner::lanes_with`]); `(index, metrics)`.
+        pub fn metrics_lanes<'a>(runs: Vec<(usize, &'a RunSpec, &'a Scenario, Ready)>, prefix: Option<&crate::runner::SharedPrefix>) -> Vec<(usize, ftc_core::metrics::RunMetrics)> {
+            let mut out = Vec::with_capacity(runs.len());
+            let mut rest = runs.into_iter().peekable();
+            while let Some((i, spec, scenario, ready)) = rest.next() {
+                macro_rules! group {
+                    ($variant:ident, $p:expr) => {{
+                        let mut group = vec![(i, $p, spec, scenario)];
+                        while matches!(rest.peek(), Some((_, _, _, Ready::$variant(_)))) {
+                            if let Some((j, s, sc, Ready::$variant(q))) = rest.next() {
+                                group.push((j, q, s, sc));
+                            }
+                        }
+                        out.extend(crate::runner::lanes_with(group, prefix));
+                    }};
+                }
+                match ready {
+                    Ready::Akb(p) => group!(Akb, p),
+                    $(Ready::$v(p) => group!($v, p),)*
+                }
+            }
+            out
+        }
+
         /// The first `samples` samples of a prepared run, to continue other runs from.
         pub fn prefix(scenario: &Scenario, ready: Ready, samples: usize) -> Option<Box<dyn std::any::Any + Send>> {
             match ready {

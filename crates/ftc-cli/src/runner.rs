@@ -70,6 +70,34 @@ pub fn metrics_of(job: Job, prefix: Option<&SharedPrefix>) -> Result<RunMetrics,
     Ok(robots::metrics(&job.spec, &job.scenario, ready, prefix))
 }
 
+/// The metrics of several jobs, one result per job in their order, as [`metrics_of`] gives
+/// each: jobs that build to one model type run in lockstep groups so that their plants
+/// integrate together (a sweep's cases), with bit-identical results.
+pub fn metrics_of_lanes(jobs: &[Job], prefix: Option<&SharedPrefix>) -> Vec<Result<RunMetrics, String>> {
+    let mut out: Vec<Option<Result<RunMetrics, String>>> = jobs.iter().map(|_| None).collect();
+    let mut ready = Vec::new();
+    for (i, job) in jobs.iter().enumerate() {
+        let built = robots::of_scenario(&job.scenario, &job.base_dir).and_then(|robot| robots::prepare(&job.spec, &job.scenario, &robot).map_err(|e| e.to_string()));
+        match built {
+            Ok(r) => ready.push((i, &job.spec, &job.scenario, r)),
+            Err(e) => out[i] = Some(Err(e)),
+        }
+    }
+    for (i, m) in robots::metrics_lanes(ready, prefix) {
+        out[i] = Some(Ok(m));
+    }
+    out.into_iter().map(|m| m.unwrap_or_else(|| Err("internal: a case returned no metrics".into()))).collect()
+}
+
+/// [`PreparedRun::metrics_lanes`] of runs of one type, each continued from a copy of the
+/// shared prefix when it is of that type.
+#[allow(clippy::type_complexity)]
+pub fn lanes_with<R: RobotModel<N> + Clone + 'static, const N: usize>(runs: Vec<(usize, PreparedRun<R, N>, &RunSpec, &Scenario)>, prefix: Option<&SharedPrefix>) -> Vec<(usize, RunMetrics)> {
+    let index: Vec<usize> = runs.iter().map(|r| r.0).collect();
+    let jobs = runs.into_iter().map(|(_, p, spec, scenario)| (p, prefix.and_then(SharedPrefix::fork::<R, N>), spec, scenario)).collect();
+    index.into_iter().zip(PreparedRun::metrics_lanes(jobs)).collect()
+}
+
 /// The start that several runs share, run once ([`ftc_core::scenario::Prefix`] of the run's
 /// model type, behind a lock that is taken once per run to copy it, never inside the loop).
 pub struct SharedPrefix(Mutex<Box<dyn Any + Send>>);

@@ -26,6 +26,12 @@ fn plant_rhs(c: &mut Criterion) {
     // One 1 ms sample of the plant: 10 RK4 substeps, 40 model evaluations.
     let run = Scenario::paper_fault().build(&spec("fault-gfxtsmc")).unwrap();
     c.bench_function("plant_sample/paper-fault", |b| b.iter(|| run.plant.integrate_sample(black_box(25.0), black_box(&x), black_box(&tau), 1e-4, 10)));
+    // Four plants (four sweep cases) in lockstep over one sample, in SIMD lanes.
+    let four: Vec<_> = (0..4).map(|_| Scenario::paper_fault().build(&spec("fault-gfxtsmc")).unwrap().plant).collect();
+    let refs: Vec<_> = four.iter().collect();
+    let xs: Vec<JointState<3>> = (0..4).map(|l| JointState { q: x.q.add_scalar(0.01 * l as f64), qd: x.qd }).collect();
+    let taus = [tau; 4];
+    c.bench_function("plant_sample_lanes/paper-fault-x4", |b| b.iter(|| ftc_core::plant::FaultyPlant::integrate_lanes(&refs, black_box(25.0), black_box(&xs), &taus, 1e-4, 10)));
     let robot = ftc_core::robot::Puma560Akb::new();
     c.bench_function("dynamics/puma560-akb", |b| b.iter(|| robot.dynamics(black_box(&x.q), black_box(&x.qd))));
 }

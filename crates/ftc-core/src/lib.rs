@@ -5,6 +5,7 @@
 pub mod bounds;
 pub mod control;
 pub mod fault;
+pub mod lanes;
 pub mod math;
 pub mod metrics;
 pub mod observer;

@@ -144,3 +144,37 @@ fn sensor_faults_match_the_recording_path() {
     let continued = s.build(&run).unwrap().metrics_from(prefix.fork().unwrap(), &run, &s);
     assert_eq!(format!("{continued:?}"), format!("{m:?}"));
 }
+
+/// Cases in lockstep (`PreparedRun::metrics_lanes`, plants in SIMD lanes) get, case by case,
+/// the metrics each gets alone: six sweep cases continued from their shared start (a group
+/// of four and one of two), and from t = 0 a group where two runs diverge mid-run (literal
+/// faults, near 20 s) while the others go on, one of them with measurement noise.
+#[test]
+fn cases_in_lockstep_match_each_alone() {
+    let spec: SweepSpec = toml::from_str(include_str!("../../../sweeps/fault-1000.toml")).unwrap();
+    let base = Scenario::builtin(spec.base.as_deref().unwrap()).unwrap();
+    let scenarios: Vec<Scenario> = spec.cases().unwrap()[..6].iter().map(|c| apply(&base, &spec.axes, c).unwrap()).collect();
+    let runs: Vec<RunSpec> = scenarios.iter().map(|s| RunSpec { scenario: s.name.clone(), ..RunSpec::of(&base) }).collect();
+    let prefix = scenarios[0].build(&runs[0]).unwrap().into_prefix(&scenarios[0], scenarios[0].timing.samples_before(10.0)).unwrap();
+    let jobs = scenarios.iter().zip(&runs).map(|(s, r)| (s.build(r).unwrap(), Some(prefix.fork().unwrap()), r, s)).collect();
+    let together = ftc_core::scenario::PreparedRun::metrics_lanes(jobs);
+    for (k, (s, r)) in scenarios.iter().zip(&runs).enumerate() {
+        let alone = s.build(r).unwrap().simulate_metrics(r, s);
+        assert_eq!(format!("{:?}", together[k]), format!("{alone:?}"), "sweep case {k} in lockstep");
+    }
+
+    let literal = Scenario::paper_fault_literal();
+    let mut late = literal.clone();
+    late.faults[1].profile.onset = 25.0;
+    let mut noisy = Scenario::paper_fault();
+    noisy.noise = Some(SensorNoise { seed: 7, position_std: vec![1e-5; 3], velocity_std: vec![1e-4; 3] });
+    let mixed = [literal, Scenario::paper_fault(), late, noisy];
+    let runs: Vec<RunSpec> = mixed.iter().map(RunSpec::of).collect();
+    let jobs = mixed.iter().zip(&runs).map(|(s, r)| (s.build(r).unwrap(), None, r, s)).collect();
+    let together = ftc_core::scenario::PreparedRun::metrics_lanes(jobs);
+    for (k, (s, r)) in mixed.iter().zip(&runs).enumerate() {
+        let alone = s.build(r).unwrap().simulate_metrics(r, s);
+        assert_eq!(format!("{:?}", together[k]), format!("{alone:?}"), "mixed run {k} ({}) in lockstep", s.name);
+    }
+    assert!(together[0].stop.is_some() && together[2].stop.is_some() && together[1].stop.is_none(), "the literal runs stop, the others complete");
+}

@@ -121,3 +121,28 @@ fn the_metrics_only_loops_do_not_allocate() {
         assert_eq!(short, long, "shared start {shared}: {short} allocations for 500 samples, {long} for 5000");
     }
 }
+
+/// Four runs in lockstep (a sweep's group, plants in SIMD lanes): no allocation per sample.
+#[test]
+fn the_lockstep_loop_does_not_allocate() {
+    COUNTING.with(|c| c.set(true));
+    let lockstep = |duration: f64| {
+        let spec = RunSpec::paper_runs().into_iter().find(|r| r.id == "fault-gfxtsmc").unwrap();
+        let scenarios: Vec<Scenario> = (0..4)
+            .map(|l| {
+                let mut s = Scenario::paper_fault();
+                s.timing.duration = duration;
+                s.faults[0].profile.rate = 1.0 + l as f64;
+                s
+            })
+            .collect();
+        let jobs = scenarios.iter().map(|s| (s.build(&spec).unwrap(), None, &spec, s)).collect();
+        let before = allocs();
+        let m = ftc_core::scenario::PreparedRun::metrics_lanes(jobs);
+        let n = allocs() - before;
+        assert!(m.iter().all(|m| m.stop.is_none()));
+        n
+    };
+    let (short, long) = (lockstep(0.5), lockstep(5.0));
+    assert_eq!(short, long, "{short} allocations for 4 x 500 samples, {long} for 4 x 5000");
+}

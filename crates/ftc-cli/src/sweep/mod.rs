@@ -15,6 +15,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 use std::time::Instant;
 
+use ftc_core::lanes::LANES;
 use ftc_core::scenario::{RunSpec, Scenario};
 use ftc_core::sweep::{apply, value_at, Case, SweepMode, SweepSpec};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -94,16 +95,28 @@ pub fn shared_prefix(l: &Loaded, cases: &[&Case]) -> Option<runner::SharedPrefix
 /// if given (from [`shared_prefix`] of cases including this one); never fails: a case that
 /// cannot be built or run is a row with its error.
 pub fn run_case(l: &Loaded, prefix: Option<&runner::SharedPrefix>, case: &Case) -> Row {
-    let empty = |error: String| Row { index: case.index, values: case.values.clone(), completed: None, t_end: None, metrics: vec![None; l.layout.metrics.len()], error: Some(error) };
-    let scenario = match apply(&l.base, &l.spec.axes, case) {
-        Ok(s) => s,
-        Err(e) => return empty(e),
-    };
-    let spec = RunSpec { scenario: scenario.name.clone(), ..l.run.clone() };
-    match runner::metrics_of(runner::Job { spec, scenario, base_dir: l.base_dir.clone() }, prefix) {
-        Ok(m) => Row { index: case.index, values: case.values.clone(), completed: Some(m.completed), t_end: Some(m.t_end), metrics: l.layout.metric_values(&m), error: m.stop.as_ref().map(|s| s.message.clone()) },
-        Err(e) => empty(e),
-    }
+    run_group(l, prefix, &[case]).remove(0)
+}
+
+/// Cases run together, in lockstep ([`runner::metrics_of_lanes`]), one row per case in their
+/// order, each what [`run_case`] of it alone gives.
+pub fn run_group(l: &Loaded, prefix: Option<&runner::SharedPrefix>, cases: &[&Case]) -> Vec<Row> {
+    let empty = |case: &Case, error: String| Row { index: case.index, values: case.values.clone(), completed: None, t_end: None, metrics: vec![None; l.layout.metrics.len()], error: Some(error) };
+    let scenarios: Vec<Result<Scenario, String>> = cases.iter().map(|c| apply(&l.base, &l.spec.axes, c)).collect();
+    let jobs: Vec<runner::Job> = scenarios
+        .iter()
+        .filter_map(|s| s.as_ref().ok())
+        .map(|scenario| runner::Job { spec: RunSpec { scenario: scenario.name.clone(), ..l.run.clone() }, scenario: scenario.clone(), base_dir: l.base_dir.clone() })
+        .collect();
+    let mut metrics = runner::metrics_of_lanes(&jobs, prefix).into_iter();
+    cases
+        .iter()
+        .zip(scenarios)
+        .map(|(case, s)| match s.and_then(|_| metrics.next().unwrap_or_else(|| Err("internal: a case returned no metrics".into()))) {
+            Ok(m) => Row { index: case.index, values: case.values.clone(), completed: Some(m.completed), t_end: Some(m.t_end), metrics: l.layout.metric_values(&m), error: m.stop.as_ref().map(|s| s.message.clone()) },
+            Err(e) => empty(case, e),
+        })
+        .collect()
 }
 
 fn pick(l: &Loaded, indices: &[usize]) -> Result<Vec<Case>, String> {
@@ -115,7 +128,8 @@ fn pick(l: &Loaded, indices: &[usize]) -> Result<Vec<Case>, String> {
 pub fn run_cases(l: &Loaded, indices: &[usize]) -> Result<Vec<Row>, String> {
     let cases = pick(l, indices)?;
     let prefix = shared_prefix(l, &cases.iter().collect::<Vec<_>>());
-    Ok(cases.par_iter().map(|c| run_case(l, prefix.as_ref(), c)).collect())
+    let refs: Vec<&Case> = cases.iter().collect();
+    Ok(refs.par_chunks(LANES).flat_map_iter(|g| run_group(l, prefix.as_ref(), g)).collect())
 }
 
 /// The partial-file lines of the cases with these indices, one after the other on this
@@ -123,7 +137,8 @@ pub fn run_cases(l: &Loaded, indices: &[usize]) -> Result<Vec<Row>, String> {
 pub fn case_lines(l: &Loaded, indices: &[usize]) -> Result<Vec<(usize, String)>, String> {
     let cases = pick(l, indices)?;
     let prefix = shared_prefix(l, &cases.iter().collect::<Vec<_>>());
-    Ok(cases.iter().map(|c| (c.index, case_line(l, prefix.as_ref(), c).1)).collect())
+    let refs: Vec<&Case> = cases.iter().collect();
+    Ok(refs.chunks(LANES).flat_map(|g| group_lines(l, prefix.as_ref(), g)).map(|(row, line)| (row.index, line)).collect())
 }
 
 /// Rows of a partial or results file; lines cut short by an interruption are dropped.
@@ -182,15 +197,16 @@ pub fn run(o: Options) -> Result<Outcome, String> {
     let start = Instant::now();
     let prefix = shared_prefix(&l, &todo);
     let fresh: Vec<Row> = todo
-        .par_iter()
-        .map(|c| {
-            let (row, line) = case_line(&l, prefix.as_ref(), c);
+        .par_chunks(LANES)
+        .flat_map_iter(|g| {
+            let done = group_lines(&l, prefix.as_ref(), g);
             if let Ok(mut f) = sink.lock() {
-                // A failed append only costs a re-run of this case on --resume.
-                let _ = f.write_all(line.as_bytes()).and_then(|_| f.flush());
+                // A failed append only costs a re-run of these cases on --resume.
+                let text: String = done.iter().map(|(_, line)| line.as_str()).collect();
+                let _ = f.write_all(text.as_bytes()).and_then(|_| f.flush());
             }
-            bar.inc(1);
-            row
+            bar.inc(done.len() as u64);
+            done.into_iter().map(|(row, _)| row)
         })
         .collect();
     bar.finish_and_clear();
@@ -250,14 +266,18 @@ pub fn begin(l: &Loaded, out: &Path, resume: bool) -> Result<Begun, String> {
     Ok(Begun::Partial(done))
 }
 
-/// Runs one case; its row as the table will hold it (read back from its partial-file line,
-/// so a fresh row equals a resumed one even where the error text was cleaned of separators)
-/// and that line, newline included.
-pub fn case_line(l: &Loaded, prefix: Option<&runner::SharedPrefix>, c: &Case) -> (Row, String) {
-    let row = run_case(l, prefix, c);
-    let line = l.layout.format(&row);
-    let row = l.layout.parse(&line).unwrap_or(row);
-    (row, line + "\n")
+/// Runs cases together; per case its row as the table will hold it (read back from its
+/// partial-file line, so a fresh row equals a resumed one even where the error text was
+/// cleaned of separators) and that line, newline included.
+pub fn group_lines(l: &Loaded, prefix: Option<&runner::SharedPrefix>, cases: &[&Case]) -> Vec<(Row, String)> {
+    run_group(l, prefix, cases)
+        .into_iter()
+        .map(|row| {
+            let line = l.layout.format(&row);
+            let row = l.layout.parse(&line).unwrap_or(row);
+            (row, line + "\n")
+        })
+        .collect()
 }
 
 /// How long the cases run by this executor took, for timing.json.

@@ -96,29 +96,54 @@ impl<const N: usize> Uncertainty<N> {
     /// The time-dependent inputs at t (faults' profiles (4) and signals, tau_d).
     #[inline]
     pub fn time_inputs(&self, t: f64) -> TimeInputs<N> {
+        self.time_inputs_with(t, |_, s| s.eval(t), |_, s| s.eval(t))
+    }
+
+    /// [`Uncertainty::time_inputs`] with the additive faults' signals (by fault index) and the
+    /// disturbance (by joint) valued at t by the caller, who may hold them already (plants in
+    /// lanes sharing a signal); a signal is asked for only when its fault acts.
+    #[inline(always)]
+    pub fn time_inputs_with(&self, t: f64, signal: impl Fn(usize, &TrigSeries) -> f64, disturbance: impl Fn(usize, &TrigSeries) -> f64) -> TimeInputs<N> {
         let mut u: TimeInputs<N> = TimeInputs {
             torque_scale: SVector::repeat(1.0),
             literal_gain: SVector::zeros(),
             acceleration: SVector::zeros(),
             disturbance: SVector::zeros(),
         };
-        for f in &self.faults {
+        for (i, f) in self.faults.iter().enumerate() {
             let gamma = f.profile.gamma(t);
             if gamma == 0.0 {
                 continue;
             }
             match &f.kind {
-                FaultKind::Additive { signal } => u.acceleration[f.joint] += gamma * signal.eval(t),
+                FaultKind::Additive { signal: s } => u.acceleration[f.joint] += gamma * signal(i, s),
                 FaultKind::LossOfEffectiveness { c } => u.torque_scale[f.joint] -= c * gamma,
                 FaultKind::LiteralTorqueProportional { c } => u.literal_gain[f.joint] += c * gamma,
             }
         }
         if let Some(d) = &self.disturbance {
-            for (ui, di) in u.disturbance.iter_mut().zip(d.iter()) {
-                *ui = di.eval(t);
+            for (j, (ui, di)) in u.disturbance.iter_mut().zip(d.iter()).enumerate() {
+                *ui = disturbance(j, di);
             }
         }
         u
+    }
+
+    /// Whether `other` has the same fault signals (fault by fault, whatever the profiles) and
+    /// disturbance: then both value them alike at any time, bit for bit.
+    pub fn same_signals(&self, other: &Self) -> bool {
+        fn signal(f: &Fault) -> Option<&TrigSeries> {
+            match &f.kind {
+                FaultKind::Additive { signal } => Some(signal),
+                _ => None,
+            }
+        }
+        self.faults.len() == other.faults.len() && self.faults.iter().zip(&other.faults).all(|(a, b)| signal(a) == signal(b)) && self.disturbance == other.disturbance
+    }
+
+    /// Whether [`Uncertainty::friction_torque`] can be nonzero.
+    pub fn has_friction(&self) -> bool {
+        self.friction.is_some() || self.joint_friction.is_some()
     }
 
     /// F(q, q') of (61) plus the plant's joint friction, zero if the scenario has neither.

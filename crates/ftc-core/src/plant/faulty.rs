@@ -1,10 +1,14 @@
 //! ftc's own plant: robot dynamics with faults, friction and disturbance, (1).
 
-use nalgebra::{SVector, Vector3};
+use std::cell::Cell;
 
+use nalgebra::{SMatrix, SVector, Vector3};
+
+use super::rk4::{rk4_sample, LaneState, Rk4System};
 use super::{JointState, Plant};
-use crate::fault::{FaultKind, TimeInputs, Uncertainty};
-use crate::robot::RobotModel;
+use crate::fault::{FaultKind, TimeInputs, TrigSeries, Uncertainty};
+use crate::lanes::{inverse_times_3, lane, pack, F64x4, LANES};
+use crate::robot::{DynamicsTerms, RobotModel};
 
 /// True system `q'' = M^-1 (s(t) o tau - C q' - G - F - tau_d) + a_f(t, tau)` (1), where the
 /// loss-of-effectiveness scale s and the additive acceleration a_f come from the faults.
@@ -54,41 +58,148 @@ impl<R: RobotModel<N>, const N: usize> FaultyPlant<R, N> {
 
     /// Integrates one sample of `substeps` classical RK4 steps of length dt with tau held
     /// (SPEC section 3). Returns the new state and q'' at the start (the first RK4 stage),
-    /// from which the loop records the true Omega. Time inputs are evaluated once per distinct
-    /// stage time: 2 substeps + 1 per sample instead of 4 substeps.
+    /// from which the loop records the true Omega.
     #[inline]
     pub fn integrate_sample(&self, t: f64, x: &JointState<N>, tau: &SVector<f64, N>, dt: f64, substeps: usize) -> (JointState<N>, SVector<f64, N>) {
-        let half = 0.5 * dt;
-        let at = |j: usize| self.uncertainty.time_inputs(t + j as f64 * half);
-        let mut u0 = at(0);
-        let mut x = *x;
-        let mut first = SVector::zeros();
-        for m in 0..substeps {
-            let (um, u1) = (at(2 * m + 1), at(2 * m + 2));
-            let f = |u: &TimeInputs<N>, s: &JointState<N>| (s.qd, self.acceleration_with(u, s, tau));
-            let shift = |k: &(SVector<f64, N>, SVector<f64, N>), a: f64| JointState { q: x.q + k.0 * a, qd: x.qd + k.1 * a };
-            let k1 = f(&u0, &x);
-            if m == 0 {
-                first = k1.1;
-            }
-            let k2 = f(&um, &shift(&k1, half));
-            let k3 = f(&um, &shift(&k2, half));
-            let k4 = f(&u1, &shift(&k3, dt));
-            let w = dt / 6.0;
-            x = JointState {
-                q: x.q + (k1.0 + (k2.0 + k3.0) * 2.0 + k4.0) * w,
-                qd: x.qd + (k1.1 + (k2.1 + k3.1) * 2.0 + k4.1) * w,
-            };
-            u0 = u1;
-        }
-        (x, first)
+        let (x, first) = rk4_sample(&Alone { plant: self, t, half: 0.5 * dt, tau }, *x, dt, substeps);
+        (x, first.map_or(SVector::zeros(), |k| k.qd))
     }
+
+    /// [`FaultyPlant::integrate_sample`] of up to [`LANES`] plants over the same sample (sweep
+    /// cases in lockstep), result `l` bit for bit that of plant `l` alone. Plants on one robot
+    /// model with a lane form integrate together in SIMD lanes; others one by one.
+    pub fn integrate_lanes(plants: &[&Self], t: f64, x: &[JointState<N>], tau: &[SVector<f64, N>], dt: f64, substeps: usize) -> [(JointState<N>, SVector<f64, N>); LANES] {
+        let n = plants.len().min(x.len()).min(tau.len());
+        let alone = |l: usize| plants[l].integrate_sample(t, &x[l], &tau[l], dt, substeps);
+        if n == 0 || n > LANES {
+            let nan = SVector::repeat(f64::NAN);
+            return [(JointState { q: nan, qd: nan }, nan); LANES];
+        }
+        // Unused lanes repeat lane 0, whose results are then dropped.
+        let p: [&Self; LANES] = std::array::from_fn(|l| plants[if l < n { l } else { 0 }]);
+        let robots: [&R; LANES] = p.map(|p| &p.robot);
+        if n == 1 || !R::lanes_alike(&robots) {
+            return std::array::from_fn(|l| alone(if l < n { l } else { 0 }));
+        }
+        let pick = |l: usize| if l < n { l } else { 0 };
+        let x0 = LaneState { q: pack(|l| x[pick(l)].q), qd: pack(|l| x[pick(l)].qd) };
+        let sys = Lanes { p, t, half: 0.5 * dt, tau: pack(|l| tau[pick(l)]), frictionless: p.iter().all(|p| !p.uncertainty.has_friction()),
+            shared_signals: p[0].uncertainty.faults.len() <= SHARED_SIGNALS && p.iter().all(|q| q.uncertainty.same_signals(&p[0].uncertainty)),
+        };
+        let (xn, first) = rk4_sample(&sys, x0, dt, substeps);
+        std::array::from_fn(|l| (JointState { q: lane(&xn.q, l), qd: lane(&xn.qd, l) }, first.map_or(SVector::zeros(), |k| lane(&k.qd, l))))
+    }
+
+    /// [`FaultyPlant::acceleration_with`] in lanes, with this plant's robot for every lane.
+    #[inline(always)]
+    fn acceleration_lanes(&self, u: &LaneInputs<N>, x: &LaneState<N>, tau: &[F64x4; N], friction: &[F64x4; N]) -> [F64x4; N] {
+        let (m, bias) = self.robot.dynamics_lanes(&x.q, &x.qd);
+        let rhs: [F64x4; N] = std::array::from_fn(|i| tau[i] * u.torque_scale[i] - bias[i] - friction[i] - u.disturbance[i]);
+        let a = solve_lanes(&m, &rhs);
+        std::array::from_fn(|i| a[i] + u.acceleration[i] - u.literal_gain[i] * tau[i])
+    }
+}
+
+/// One plant over one sample, tau held.
+struct Alone<'a, R, const N: usize> {
+    plant: &'a FaultyPlant<R, N>,
+    t: f64,
+    half: f64,
+    tau: &'a SVector<f64, N>,
+}
+
+impl<R: RobotModel<N>, const N: usize> Rk4System for Alone<'_, R, N> {
+    type State = JointState<N>;
+    type Inputs = TimeInputs<N>;
+
+    #[inline(always)]
+    fn inputs(&self, j: usize) -> TimeInputs<N> {
+        self.plant.uncertainty.time_inputs(self.t + j as f64 * self.half)
+    }
+
+    #[inline(always)]
+    fn derivative(&self, u: &TimeInputs<N>, x: &JointState<N>) -> JointState<N> {
+        JointState { q: x.qd, qd: self.plant.acceleration_with(u, x, self.tau) }
+    }
+}
+
+/// [`LANES`] plants on one robot model over one sample, in lanes.
+struct Lanes<'a, R, const N: usize> {
+    p: [&'a FaultyPlant<R, N>; LANES],
+    t: f64,
+    half: f64,
+    tau: [F64x4; N],
+    frictionless: bool,
+    /// Every lane's fault signals and disturbance are lane 0's (a sweep over profiles and
+    /// losses), with at most SHARED_SIGNALS faults.
+    shared_signals: bool,
+}
+
+/// Faults whose signal values lanes can share.
+const SHARED_SIGNALS: usize = 8;
+
+impl<R: RobotModel<N>, const N: usize> Rk4System for Lanes<'_, R, N> {
+    type State = LaneState<N>;
+    type Inputs = LaneInputs<N>;
+
+    #[inline(always)]
+    fn inputs(&self, j: usize) -> LaneInputs<N> {
+        let t = self.t + j as f64 * self.half;
+        let u: [TimeInputs<N>; LANES] = if self.shared_signals {
+            // One signal value per fault and time for all lanes, taken when first asked for.
+            let signals: [Cell<Option<f64>>; SHARED_SIGNALS] = Default::default();
+            let disturbance: [Cell<Option<f64>>; N] = std::array::from_fn(|_| Cell::new(None));
+            let once = |c: &Cell<Option<f64>>, s: &TrigSeries| c.get().unwrap_or_else(|| {
+                let v = s.eval(t);
+                c.set(Some(v));
+                v
+            });
+            std::array::from_fn(|l| self.p[l].uncertainty.time_inputs_with(t, |i, s| once(&signals[i], s), |j, s| once(&disturbance[j], s)))
+        } else {
+            std::array::from_fn(|l| self.p[l].uncertainty.time_inputs(t))
+        };
+        LaneInputs { torque_scale: pack(|l| u[l].torque_scale), literal_gain: pack(|l| u[l].literal_gain), acceleration: pack(|l| u[l].acceleration), disturbance: pack(|l| u[l].disturbance) }
+    }
+
+    #[inline(always)]
+    fn derivative(&self, u: &LaneInputs<N>, s: &LaneState<N>) -> LaneState<N> {
+        let friction = if self.frictionless { [F64x4::splat(0.0); N] } else { pack(|l| self.p[l].uncertainty.friction_torque(&lane(&s.q, l), &lane(&s.qd, l))) };
+        LaneState { q: s.qd, qd: self.p[0].acceleration_lanes(u, s, &self.tau, &friction) }
+    }
+}
+
+/// [`TimeInputs`] of four plants, one per lane.
+struct LaneInputs<const N: usize> {
+    torque_scale: [F64x4; N],
+    literal_gain: [F64x4; N],
+    acceleration: [F64x4; N],
+    disturbance: [F64x4; N],
+}
+
+/// `M^-1 b` per lane as [`crate::robot::DynamicsTerms::solve_mass`] gives it: NaN where M is
+/// singular. 3x3 in lanes, other sizes lane by lane.
+#[inline(always)]
+fn solve_lanes<const N: usize>(m: &[[F64x4; N]; N], b: &[F64x4; N]) -> [F64x4; N] {
+    if N == 3 {
+        let (x, det) = inverse_times_3(&std::array::from_fn(|i| std::array::from_fn(|j| m[i][j])), &std::array::from_fn(|i| b[i]));
+        let singular = wide::CmpEq::cmp_eq(det, F64x4::splat(0.0));
+        return std::array::from_fn(|i| singular.blend(F64x4::splat(f64::NAN), x[i]));
+    }
+    pack(|l| {
+        let d = DynamicsTerms { m: SMatrix::from_fn(|i, j| m[i][j].as_array_ref()[l]), bias: SVector::zeros() };
+        d.solve_mass(&lane(b, l)).unwrap_or(SVector::repeat(f64::NAN))
+    })
 }
 
 impl<R: RobotModel<N>, const N: usize> Plant<N> for FaultyPlant<R, N> {
     #[inline]
     fn advance(&mut self, t: f64, x: &JointState<N>, tau: &SVector<f64, N>, h: f64, substeps: usize) -> (JointState<N>, SVector<f64, N>) {
         self.integrate_sample(t, x, tau, h / substeps as f64, substeps)
+    }
+
+    fn advance_lanes(plants: &[&Self], t: f64, x: &[JointState<N>], tau: &[SVector<f64, N>], h: f64, substeps: usize) -> Option<[(JointState<N>, SVector<f64, N>); LANES]> {
+        let n = plants.len();
+        (n > 0 && n <= LANES && x.len() == n && tau.len() == n).then(|| Self::integrate_lanes(plants, t, x, tau, h / substeps as f64, substeps))
     }
 
     fn acceleration(&self, t: f64, x: &JointState<N>, tau: &SVector<f64, N>) -> SVector<f64, N> {

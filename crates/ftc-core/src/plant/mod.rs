@@ -4,8 +4,11 @@
 
 mod delay;
 mod faulty;
+mod rk4;
 
 use nalgebra::{SVector, Vector3};
+
+use crate::lanes::LANES;
 
 pub use delay::ActuationDelay;
 pub use faulty::FaultyPlant;
@@ -32,6 +35,17 @@ pub trait Plant<const N: usize> {
         h: f64,
         substeps: usize,
     ) -> (JointState<N>, SVector<f64, N>);
+
+    /// [`Plant::advance`] of several plants over one sample, result l bit for bit that of
+    /// `plants[l]` alone, for plants that keep nothing between samples and can integrate
+    /// together (SIMD lanes); None otherwise, and the loop advances each alone.
+    #[allow(clippy::type_complexity)]
+    fn advance_lanes(_plants: &[&Self], _t: f64, _x: &[JointState<N>], _tau: &[SVector<f64, N>], _h: f64, _substeps: usize) -> Option<[(JointState<N>, SVector<f64, N>); LANES]>
+    where
+        Self: Sized,
+    {
+        None
+    }
 
     /// `q''(t)` under the command `tau`, without advancing (the last sample of a run).
     fn acceleration(&self, t: f64, x: &JointState<N>, tau: &SVector<f64, N>) -> SVector<f64, N>;

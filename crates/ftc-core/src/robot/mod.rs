@@ -3,6 +3,7 @@
 pub mod puma560_akb;
 pub mod rigid_body;
 
+use crate::lanes::{lane, pack, F64x4, LANES};
 use nalgebra::{SMatrix, SVector, Vector3};
 
 pub use puma560_akb::{AkbConstants, Puma560Akb, PUMA560_QLIM_AKB};
@@ -61,6 +62,23 @@ pub trait RobotModel<const N: usize>: Send + Sync {
 
     /// G(q).
     fn gravity(&self, q: &SVector<f64, N>) -> SVector<f64, N>;
+
+    /// Whether these are one model, so that [`RobotModel::dynamics_lanes`] of the first serves
+    /// them all (sweep cases in lockstep); false unless a model says so.
+    fn lanes_alike(_models: &[&Self]) -> bool
+    where
+        Self: Sized,
+    {
+        false
+    }
+
+    /// M (row-major) and C q' + G at four states in lanes, lane l bit for bit [`RobotModel::dynamics`]
+    /// at (q[l], qd[l]). This default takes the lanes one by one; a closed form computes them at once.
+    fn dynamics_lanes(&self, q: &[F64x4; N], qd: &[F64x4; N]) -> ([[F64x4; N]; N], [F64x4; N]) {
+        let d: [DynamicsTerms<N>; LANES] = std::array::from_fn(|l| self.dynamics(&lane(q, l), &lane(qd, l)));
+        let m = std::array::from_fn(|i| std::array::from_fn(|j| F64x4::from(std::array::from_fn::<f64, LANES, _>(|l| d[l].m[(i, j)]))));
+        (m, pack(|l| d[l].bias))
+    }
 
     /// C(q, q') q', for inspection (the loop uses the bias as a whole).
     fn coriolis(&self, q: &SVector<f64, N>, qd: &SVector<f64, N>) -> SVector<f64, N> {

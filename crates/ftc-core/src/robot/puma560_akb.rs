@@ -5,6 +5,7 @@ use nalgebra::{Matrix3, Matrix4, SVector, Vector3};
 use serde::{Deserialize, Serialize};
 
 use super::{DynamicsTerms, RobotModel};
+use crate::lanes::{F64x4, Real};
 
 /// The constants of AKB's tables (kg m^2 for I*, Im*; N m for g*), named as printed there.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -143,7 +144,16 @@ impl Puma560Akb {
     /// of q2+q3 and 2q2+q3 come from angle-sum identities so that one call costs two `sin_cos`.
     #[inline]
     pub fn terms(&self, q: &SVector<f64, 3>, qd: &SVector<f64, 3>) -> (Matrix3<f64>, Vector3<f64>, Vector3<f64>) {
+        let (m, cqd, g) = self.terms_in([q[0], q[1], q[2]], [qd[0], qd[1], qd[2]]);
+        (Matrix3::from_fn(|i, j| m[i][j]), Vector3::from(cqd), Vector3::from(g))
+    }
+
+    /// [`Puma560Akb::terms`] in any [`Real`]: f64, or four states in lanes (M row-major).
+    #[inline(always)]
+    #[allow(clippy::type_complexity)]
+    fn terms_in<T: Real>(&self, q: [T; 3], qd: [T; 3]) -> ([[T; 3]; 3], [T; 3], [T; 3]) {
         let k = &self.k;
+        let c = T::splat;
         let (s2, c2) = q[1].sin_cos();
         let (s3, c3) = q[2].sin_cos();
         let s23 = s2 * c3 + c2 * s3;
@@ -151,32 +161,32 @@ impl Puma560Akb {
         let s223 = s2 * c23 + c2 * s23;
         let c223 = c2 * c23 - s2 * s23;
         let (s2c2, s23c23, c2s23, c2c23) = (s2 * c2, s23 * c23, c2 * s23, c2 * c23);
-        let cos2_23 = 1.0 - 2.0 * s23 * s23;
+        let cos2_23 = c(1.0) - c(2.0) * s23 * s23;
 
-        let a11 = k.a11_0 + k.a11_c2c2 * c2 * c2 + k.a11_s23s23 * s23 * s23 + k.a11_s23c23 * s23c23 + k.a11_s2c2 * s2c2
-            + k.a11_c2s23 * c2s23 + k.a11_c2c23 * c2c23;
-        let a13 = k.a12_c23 * c23 + k.a12_s23 * s23;
-        let a12 = a13 + k.a12_s2 * s2 + k.a12_c2 * c2;
-        let a22 = k.a22_0 + k.a22_s3 * s3 + k.a22_c3 * c3;
-        let a23 = k.a23_0 + k.a23_s3 * s3 + k.a23_c3 * c3;
-        let m = Matrix3::new(a11, a12, a13, a12, a22, a23, a13, a23, k.a33);
+        let a11 = c(k.a11_0) + c(k.a11_c2c2) * c2 * c2 + c(k.a11_s23s23) * s23 * s23 + c(k.a11_s23c23) * s23c23 + c(k.a11_s2c2) * s2c2
+            + c(k.a11_c2s23) * c2s23 + c(k.a11_c2c23) * c2c23;
+        let a13 = c(k.a12_c23) * c23 + c(k.a12_s23) * s23;
+        let a12 = a13 + c(k.a12_s2) * s2 + c(k.a12_c2) * c2;
+        let a22 = c(k.a22_0) + c(k.a22_s3) * s3 + c(k.a22_c3) * c3;
+        let a23 = c(k.a23_0) + c(k.a23_s3) * s3 + c(k.a23_c3) * c3;
+        let m = [[a11, a12, a13], [a12, a22, a23], [a13, a23, c(k.a33)]];
 
-        let common = k.b_s23c23 * s23c23 + k.b_cos2 * cos2_23;
-        let b112 = common + k.b_s2c2 * s2c2 + k.b_c223 * c223 + k.b_s223 * s223 + k.i11 * (1.0 - 2.0 * s2 * s2);
-        let b113 = common + k.b_c2c23 * c2c23 + k.b_c2s23 * c2s23;
-        let b123 = k.b123_s23 * s23 + k.b123_c23 * c23;
-        let b223 = k.b223_s3 * s3 + k.b223_c3 * c3;
-        let c12 = k.c12_c2 * c2 + k.c12_s2 * s2 + 0.5 * b123;
+        let common = c(k.b_s23c23) * s23c23 + c(k.b_cos2) * cos2_23;
+        let b112 = common + c(k.b_s2c2) * s2c2 + c(k.b_c223) * c223 + c(k.b_s223) * s223 + c(k.i11) * (c(1.0) - c(2.0) * s2 * s2);
+        let b113 = common + c(k.b_c2c23) * c2c23 + c(k.b_c2s23) * c2s23;
+        let b123 = c(k.b123_s23) * s23 + c(k.b123_c23) * c23;
+        let b223 = c(k.b223_s3) * s3 + c(k.b223_c3) * c3;
+        let c12 = c(k.c12_c2) * c2 + c(k.c12_s2) * s2 + c(0.5) * b123;
         let (w1, w2, w3) = (qd[0], qd[1], qd[2]);
         // c13 = b123/2, c21 = -b112/2, c23 = b223/2, c31 = -b113/2, c32 = -c23.
-        let cqd = Vector3::new(
-            b112 * w1 * w2 + b113 * w1 * w3 + b123 * w2 * w3 + c12 * w2 * w2 + 0.5 * b123 * w3 * w3,
-            b223 * w2 * w3 - 0.5 * b112 * w1 * w1 + 0.5 * b223 * w3 * w3,
-            -0.5 * b113 * w1 * w1 - 0.5 * b223 * w2 * w2,
-        );
+        let cqd = [
+            b112 * w1 * w2 + b113 * w1 * w3 + b123 * w2 * w3 + c12 * w2 * w2 + c(0.5) * b123 * w3 * w3,
+            b223 * w2 * w3 - c(0.5) * b112 * w1 * w1 + c(0.5) * b223 * w3 * w3,
+            c(-0.5) * b113 * w1 * w1 - c(0.5) * b223 * w2 * w2,
+        ];
 
-        let g23 = k.g_s23 * s23 + k.g4 * c23;
-        let g = Vector3::new(0.0, k.g1 * c2 + k.g3 * s2 + g23, g23);
+        let g23 = c(k.g_s23) * s23 + c(k.g4) * c23;
+        let g = [c(0.0), c(k.g1) * c2 + c(k.g3) * s2 + g23, g23];
         (m, cqd, g)
     }
 
@@ -211,6 +221,16 @@ impl RobotModel<3> for Puma560Akb {
 
     fn gravity(&self, q: &SVector<f64, 3>) -> SVector<f64, 3> {
         self.terms(q, &SVector::zeros()).2
+    }
+
+    fn lanes_alike(models: &[&Self]) -> bool {
+        models.iter().all(|m| *m == models[0])
+    }
+
+    #[inline]
+    fn dynamics_lanes(&self, q: &[F64x4; 3], qd: &[F64x4; 3]) -> ([[F64x4; 3]; 3], [F64x4; 3]) {
+        let (m, cqd, g) = self.terms_in(*q, *qd);
+        (m, std::array::from_fn(|i| cqd[i] + g[i]))
     }
 
     fn coriolis(&self, q: &SVector<f64, 3>, qd: &SVector<f64, 3>) -> SVector<f64, 3> {

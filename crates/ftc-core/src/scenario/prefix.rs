@@ -8,7 +8,7 @@ use crate::metrics::{MetricsAccumulator, RunMetrics};
 use crate::online::FaultTolerantController;
 use crate::robot::RobotModel;
 use crate::plant::Plant;
-use crate::sim::{advance, Checkpoint, Outcome};
+use crate::sim::{advance, advance_lanes, Checkpoint, Outcome, Run, StopReason};
 
 impl Scenario {
     /// Time before which a run of `self` and one of `other` (same run choice) compute the
@@ -78,3 +78,73 @@ impl<R: RobotModel<N> + Clone, const N: usize> PreparedRun<R, N> {
         metrics.finish(run, scenario, &outcome)
     }
 }
+
+/// A run's blocks ready to continue, from a prefix or from its start.
+struct Continuing<R, const N: usize> {
+    run: PreparedRun<R, N>,
+    at: Checkpoint<N>,
+    metrics: MetricsAccumulator<N>,
+    stop: Option<StopReason>,
+}
+
+impl<R: RobotModel<N> + Clone, const N: usize> PreparedRun<R, N> {
+    /// The metrics of several runs, each continued from its prefix if given (as
+    /// [`PreparedRun::metrics_from`]) or run from its start (as [`PreparedRun::simulate_metrics`]),
+    /// in lockstep groups of [`crate::lanes::LANES`] so that their plants integrate together.
+    /// Each run's metrics are bit for bit those it has alone; a run with an actuation delay
+    /// runs alone.
+    #[allow(clippy::type_complexity)]
+    pub fn metrics_lanes(jobs: Vec<(PreparedRun<R, N>, Option<Prefix<R, N>>, &RunSpec, &Scenario)>) -> Vec<RunMetrics> {
+        let mut out: Vec<Option<RunMetrics>> = (0..jobs.len()).map(|_| None).collect();
+        let mut together: Vec<(usize, Continuing<R, N>)> = Vec::new();
+        let labels: Vec<(&RunSpec, &Scenario)> = jobs.iter().map(|j| (j.2, j.3)).collect();
+        for (i, (mut p, prefix, run, scenario)) in jobs.into_iter().enumerate() {
+            if p.actuation_delay > 0 {
+                out[i] = Some(match prefix {
+                    Some(start) => p.metrics_from(start, run, scenario),
+                    None => p.simulate_metrics(run, scenario),
+                });
+                continue;
+            }
+            let c = match prefix {
+                Some(Prefix { online, mut at, metrics }) => {
+                    p.online = online;
+                    at.rescore(p.fault_times);
+                    Continuing { run: p, at, metrics, stop: None }
+                }
+                None => {
+                    let metrics = MetricsAccumulator::new(&scenario.windows, p.online.observers().len(), p.timing.intervals() + 1, p.online.nominal().joint_limits());
+                    p.plant.reset();
+                    let at = Checkpoint::start(&mut p.online, p.x0, p.noise.as_ref(), &p.sensor_faults, p.fault_times);
+                    Continuing { run: p, at, metrics, stop: None }
+                }
+            };
+            together.push((i, c));
+        }
+        for group in together.chunks_mut(crate::lanes::LANES) {
+            let (timing, limits) = (group[0].1.run.timing, group[0].1.run.limits);
+            if group.iter().all(|(_, c)| c.run.timing == timing && c.run.limits == limits) {
+                let mut runs: Vec<Run<'_, _, R, _, N>> = group
+                    .iter_mut()
+                    .map(|(_, c)| Run { plant: &mut c.run.plant, online: &mut c.run.online, noise: c.run.noise.as_ref(), at: &mut c.at, recorder: &mut c.metrics, stop: None })
+                    .collect();
+                advance_lanes(&mut runs, &timing, &limits, timing.intervals() + 1);
+                let stops: Vec<_> = runs.into_iter().map(|r| r.stop).collect();
+                for ((_, c), stop) in group.iter_mut().zip(stops) {
+                    c.stop = stop;
+                }
+            } else {
+                for (_, c) in group.iter_mut() {
+                    let p = &mut c.run;
+                    c.stop = advance(&mut p.plant, &mut p.online, &p.timing, &p.limits, p.noise.as_ref(), &mut c.at, p.timing.intervals() + 1, &mut c.metrics);
+                }
+            }
+        }
+        for (i, c) in together {
+            let outcome: Outcome<N> = c.at.outcome(&c.run.online, c.stop);
+            out[i] = Some(c.metrics.finish(labels[i].0, labels[i].1, &outcome));
+        }
+        out.into_iter().flatten().collect()
+    }
+}
+

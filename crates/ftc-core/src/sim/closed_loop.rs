@@ -9,7 +9,8 @@ use super::recording::Recording;
 use super::sink::{Recorder, Sample};
 use crate::fault::SensorFaults;
 use crate::observer::{DetectionScore, DetectionSummary};
-use crate::online::{FaultTolerantController, Status, StepError};
+use crate::lanes::LANES;
+use crate::online::{FaultTolerantController, Status, StepError, StepOutput};
 use crate::plant::{JointState, Plant};
 use crate::robot::RobotModel;
 
@@ -197,6 +198,80 @@ impl<const N: usize> Checkpoint<N> {
     }
 }
 
+/// What the online block decided at one sample, before the plant moves.
+#[derive(Clone, Copy)]
+struct Command<const N: usize> {
+    t: f64,
+    out: StepOutput<N>,
+    /// The step on which an observer diverged: the run stops after this sample.
+    diverged: Option<StepError<N>>,
+}
+
+/// One run of a loop that drives several: its blocks, borrowed for a stretch of samples.
+pub struct Run<'a, P, M, S, const N: usize> {
+    pub plant: &'a mut P,
+    pub online: &'a mut FaultTolerantController<M, N>,
+    pub noise: Option<&'a MeasurementNoise<N>>,
+    pub at: &'a mut Checkpoint<N>,
+    pub recorder: &'a mut S,
+    /// Why the run stopped, once it has.
+    pub stop: Option<StopReason>,
+}
+
+/// How a sample left the run.
+enum Flow {
+    Next,
+    Stop(StopReason),
+    End,
+}
+
+impl<P: Plant<N>, M: RobotModel<N>, S: Recorder<N>, const N: usize> Run<'_, P, M, S, N> {
+    /// Sample t_k up to the plant: the measurement (noise, sensor faults) and the online
+    /// block's step, which computes tau_k and advances its observers over [t_k, t_k + h].
+    fn command(&mut self, k: usize, h: f64, limits: &Limits) -> Result<Command<N>, StopReason> {
+        let (t, x) = (k as f64 * h, self.at.x);
+        if let Some(s) = check_state(t, &x, limits) {
+            return Err(s);
+        }
+        let meas = match self.noise {
+            Some(n) => n.measure(&mut self.at.rng, &x),
+            None => x,
+        };
+        let meas = self.at.sensor_faults.corrupt(t, &meas);
+        let diverged = match self.online.step(t, &meas) {
+            Ok(_) => None,
+            Err(e) if e.status == Status::ObserverDiverged => Some(e),
+            Err(e) => return Err(stop_reason(t, h, self.online, &e)),
+        };
+        Ok(Command { t, out: *self.online.output(), diverged })
+    }
+
+    /// Sample t_k after the plant gave x(t_k + h) and q''(t_k): the true Omega, the alarms'
+    /// scores and the recorder's sample.
+    fn conclude(&mut self, k: usize, h: f64, intervals: usize, c: &Command<N>, (x_next, qdd): (JointState<N>, SVector<f64, N>)) -> Flow {
+        let (t, x, tau, r) = (c.t, self.at.x, c.out.tau, c.out.reference);
+        // Omega is defined on the true state; with noise the observers' a_nom is not that.
+        let omega = match self.noise {
+            None => qdd - c.out.nominal_acceleration,
+            Some(_) => qdd - self.online.nominal().dynamics(&x.q, &x.qd).nominal_acceleration(&tau).unwrap_or(c.out.nominal_acceleration),
+        };
+        for (score, slot) in self.at.scores.iter_mut().zip(self.online.observers()) {
+            score.record(t, &slot.diagnosis().raised);
+        }
+        let (tool, tool_reference) = (self.plant.tool_position(&x.q), self.plant.tool_position(&r.q));
+        self.recorder.record(&Sample { t, x: &x, reference: &r.q, tau: &tau, omega: &omega, tool: &tool, tool_reference: &tool_reference, observers: self.online.observers(), sensor: self.online.sensor_monitor() });
+        self.at.next = k + 1;
+        if k == intervals {
+            return Flow::End;
+        }
+        if let Some(e) = &c.diverged {
+            return Flow::Stop(stop_reason(t, h, self.online, e));
+        }
+        self.at.x = x_next;
+        Flow::Next
+    }
+}
+
 /// Runs the closed loop over the samples from `at` up to (not including) `until`, or to the
 /// end of the run, handing each to `recorder`; `at` is left before the first sample not run.
 ///
@@ -215,66 +290,81 @@ pub fn advance<P: Plant<N>, M: RobotModel<N>, S: Recorder<N>, const N: usize>(
     until: usize,
     recorder: &mut S,
 ) -> Option<StopReason> {
-    let intervals = timing.intervals();
-    let h = timing.sample_period;
-    // Locals, not fields behind `at`, so the state stays in registers across the loop.
-    let (mut x, mut next) = (at.x, at.next);
-    let mut stop = None;
+    let mut run = [Run { plant, online, noise, at, recorder, stop: None }];
+    advance_lanes(&mut run, timing, limits, until);
+    let [run] = run;
+    run.stop
+}
 
-    for k in next..until.min(intervals + 1) {
-        let t = k as f64 * h;
-        if let Some(s) = check_state(t, &x, limits) {
-            stop = Some(s);
-            break;
+/// [`advance`] of up to [`LANES`] runs in lockstep, sample by sample: the same results, run
+/// by run, as each alone, but plants that integrate in SIMD lanes ([`Plant::advance_lanes`])
+/// move together (sweep cases). Runs not at the same sample, or more than LANES of them, go
+/// one after the other. Each run's `stop` says why it stopped.
+pub fn advance_lanes<P: Plant<N>, M: RobotModel<N>, S: Recorder<N>, const N: usize>(runs: &mut [Run<'_, P, M, S, N>], timing: &Timing, limits: &Limits, until: usize) {
+    let Some(first) = runs.first().map(|r| r.at.next) else { return };
+    if runs.len() > LANES || runs.iter().any(|r| r.at.next != first) {
+        for r in runs.chunks_mut(1) {
+            advance_lanes(r, timing, limits, until);
         }
-        let meas = match noise {
-            Some(n) => n.measure(&mut at.rng, &x),
-            None => x,
-        };
-        let meas = at.sensor_faults.corrupt(t, &meas);
-        let step = online.step(t, &meas);
-        let diverged = match &step {
-            Ok(_) => false,
-            Err(e) if e.status == Status::ObserverDiverged => true,
-            Err(e) => {
-                stop = Some(stop_reason(t, h, online, e));
-                break;
-            }
-        };
-        let out = *online.output();
-        let (tau, r) = (out.tau, out.reference);
-        // The plant's first RK4 stage is q''(t_k): the true Omega comes from it for free.
-        let (x_next, qdd) = if k < intervals {
-            plant.advance(t, &x, &tau, h, timing.plant_substeps)
-        } else {
-            (x, plant.acceleration(t, &x, &tau))
-        };
-        // Omega is defined on the true state; with noise the observers' a_nom is not that.
-        let omega = match noise {
-            None => qdd - out.nominal_acceleration,
-            Some(_) => qdd - online.nominal().dynamics(&x.q, &x.qd).nominal_acceleration(&tau).unwrap_or(out.nominal_acceleration),
-        };
-
-        for (score, slot) in at.scores.iter_mut().zip(online.observers()) {
-            score.record(t, &slot.diagnosis().raised);
-        }
-        let (tool, tool_reference) = (plant.tool_position(&x.q), plant.tool_position(&r.q));
-        recorder.record(&Sample { t, x: &x, reference: &r.q, tau: &tau, omega: &omega, tool: &tool, tool_reference: &tool_reference, observers: online.observers(), sensor: online.sensor_monitor() });
-
-        next = k + 1;
-        if k == intervals {
-            break;
-        }
-        if diverged {
-            if let Err(e) = &step {
-                stop = Some(stop_reason(t, h, online, e));
-            }
-            break;
-        }
-        x = x_next;
+        return;
     }
-    (at.x, at.next) = (x, next);
-    stop
+    let (intervals, h) = (timing.intervals(), timing.sample_period);
+    let mut active: [bool; LANES] = std::array::from_fn(|i| i < runs.len());
+    for k in first..until.min(intervals + 1) {
+        let mut commands: [Option<Command<N>>; LANES] = [None; LANES];
+        for (i, r) in runs.iter_mut().enumerate() {
+            if !active[i] {
+                continue;
+            }
+            match r.command(k, h, limits) {
+                Ok(c) => commands[i] = Some(c),
+                Err(s) => {
+                    r.stop = Some(s);
+                    active[i] = false;
+                }
+            }
+        }
+        let mut idx = [0usize; LANES];
+        let mut n = 0;
+        for i in (0..runs.len()).filter(|&i| active[i]) {
+            idx[n] = i;
+            n += 1;
+        }
+        if n == 0 {
+            break;
+        }
+        let t = k as f64 * h;
+        let tau = |i: usize| commands[i].as_ref().map_or(SVector::zeros(), |c| c.out.tau);
+        let mut moved: [Option<(JointState<N>, SVector<f64, N>)>; LANES] = [None; LANES];
+        if k < intervals && n > 1 {
+            let plants: [&P; LANES] = std::array::from_fn(|l| &*runs[idx[l.min(n - 1)]].plant);
+            let xs: [JointState<N>; LANES] = std::array::from_fn(|l| runs[idx[l.min(n - 1)]].at.x);
+            let taus: [SVector<f64, N>; LANES] = std::array::from_fn(|l| tau(idx[l.min(n - 1)]));
+            if let Some(r) = P::advance_lanes(&plants[..n], t, &xs[..n], &taus[..n], h, timing.plant_substeps) {
+                for l in 0..n {
+                    moved[idx[l]] = Some(r[l]);
+                }
+            }
+        }
+        for &i in &idx[..n] {
+            let Some(c) = commands[i].take() else { continue };
+            let r = &mut runs[i];
+            let step = match moved[i] {
+                Some(m) => m,
+                // The plant's first RK4 stage is q''(t_k): the true Omega comes from it for free.
+                None if k < intervals => r.plant.advance(t, &r.at.x, &c.out.tau, h, timing.plant_substeps),
+                None => (r.at.x, r.plant.acceleration(t, &r.at.x, &c.out.tau)),
+            };
+            match r.conclude(k, h, intervals, &c, step) {
+                Flow::Next => {}
+                Flow::Stop(s) => {
+                    r.stop = Some(s);
+                    active[i] = false;
+                }
+                Flow::End => active[i] = false,
+            }
+        }
+    }
 }
 
 /// Runs the closed loop from x0 to the end, handing every sample to `recorder`: the plant

@@ -4,6 +4,6 @@ pub mod closed_loop;
 pub mod recording;
 pub mod sink;
 
-pub use closed_loop::{advance, simulate, Checkpoint, Limits, MeasurementNoise, Outcome, SimResult, StopReason, Timing};
+pub use closed_loop::{advance, advance_lanes, simulate, Checkpoint, Run, Limits, MeasurementNoise, Outcome, SimResult, StopReason, Timing};
 pub use recording::{ColumnSpec, Recording};
 pub use sink::{Recorder, RecordingSink, Sample};
