@@ -78,7 +78,7 @@ impl<R: RobotModel<N>, const N: usize> FaultyPlant<R, N> {
         // Unused lanes repeat lane 0, whose results are then dropped.
         let p: [&Self; LANES] = std::array::from_fn(|l| plants[if l < n { l } else { 0 }]);
         let robots: [&R; LANES] = p.map(|p| &p.robot);
-        if n == 1 || !R::lanes_alike(&robots) {
+        if n < MIN_LANES || !R::lanes_alike(&robots) {
             return std::array::from_fn(|l| alone(if l < n { l } else { 0 }));
         }
         let pick = |l: usize| if l < n { l } else { 0 };
@@ -134,6 +134,10 @@ struct Lanes<'a, R, const N: usize> {
     /// losses), with at most SHARED_SIGNALS faults.
     shared_signals: bool,
 }
+
+/// Fewer plants than this integrate faster one by one: a sample of four in lanes costs about
+/// 2.9 samples of one alone (`cargo bench -p ftc-core --bench closed_loop -- plant_sample`).
+const MIN_LANES: usize = 3;
 
 /// Faults whose signal values lanes can share.
 const SHARED_SIGNALS: usize = 8;
