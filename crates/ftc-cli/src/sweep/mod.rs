@@ -124,12 +124,18 @@ fn pick(l: &Loaded, indices: &[usize]) -> Result<Vec<Case>, String> {
     indices.iter().map(|&i| cases.get(i).cloned().ok_or_else(|| format!("case {i} does not exist; the sweep has {} cases (0..{})", cases.len(), cases.len()))).collect()
 }
 
+/// Cases per lockstep group when `n` cases share this machine's threads: LANES, unless that
+/// would leave threads without a group (4 cases on 2 threads run as 2 + 2, not 4 + 0).
+fn group_size(n: usize) -> usize {
+    n.div_ceil(rayon::current_num_threads().max(1)).clamp(1, LANES)
+}
+
 /// The cases with these indices, in parallel, in the order given.
 pub fn run_cases(l: &Loaded, indices: &[usize]) -> Result<Vec<Row>, String> {
     let cases = pick(l, indices)?;
     let prefix = shared_prefix(l, &cases.iter().collect::<Vec<_>>());
     let refs: Vec<&Case> = cases.iter().collect();
-    Ok(refs.par_chunks(LANES).flat_map_iter(|g| run_group(l, prefix.as_ref(), g)).collect())
+    Ok(refs.par_chunks(group_size(refs.len())).flat_map_iter(|g| run_group(l, prefix.as_ref(), g)).collect())
 }
 
 /// The partial-file lines of the cases with these indices, one after the other on this
@@ -197,7 +203,7 @@ pub fn run(o: Options) -> Result<Outcome, String> {
     let start = Instant::now();
     let prefix = shared_prefix(&l, &todo);
     let fresh: Vec<Row> = todo
-        .par_chunks(LANES)
+        .par_chunks(group_size(todo.len()))
         .flat_map_iter(|g| {
             let done = group_lines(&l, prefix.as_ref(), g);
             if let Ok(mut f) = sink.lock() {
