@@ -70,18 +70,20 @@ impl<R: RobotModel<N>, const N: usize> FaultyPlant<R, N> {
     /// model with a lane form integrate together in SIMD lanes; others one by one.
     pub fn integrate_lanes(plants: &[&Self], t: f64, x: &[JointState<N>], tau: &[SVector<f64, N>], dt: f64, substeps: usize) -> [(JointState<N>, SVector<f64, N>); LANES] {
         let n = plants.len().min(x.len()).min(tau.len());
-        let alone = |l: usize| plants[l].integrate_sample(t, &x[l], &tau[l], dt, substeps);
         if n == 0 || n > LANES {
             let nan = SVector::repeat(f64::NAN);
             return [(JointState { q: nan, qd: nan }, nan); LANES];
         }
         // Unused lanes repeat lane 0, whose results are then dropped.
-        let p: [&Self; LANES] = std::array::from_fn(|l| plants[if l < n { l } else { 0 }]);
-        let robots: [&R; LANES] = p.map(|p| &p.robot);
-        if n < MIN_LANES || !R::lanes_alike(&robots) {
-            return std::array::from_fn(|l| alone(if l < n { l } else { 0 }));
-        }
         let pick = |l: usize| if l < n { l } else { 0 };
+        let p: [&Self; LANES] = std::array::from_fn(|l| plants[pick(l)]);
+        if n < MIN_LANES || !R::lanes_alike(&p.map(|p| &p.robot)) {
+            let mut out = [plants[0].integrate_sample(t, &x[0], &tau[0], dt, substeps); LANES];
+            for l in 1..n {
+                out[l] = plants[l].integrate_sample(t, &x[l], &tau[l], dt, substeps);
+            }
+            return out;
+        }
         let x0 = LaneState { q: pack(|l| x[pick(l)].q), qd: pack(|l| x[pick(l)].qd) };
         let sys = Lanes { p, t, half: 0.5 * dt, tau: pack(|l| tau[pick(l)]), frictionless: p.iter().all(|p| !p.uncertainty.has_friction()),
             shared_signals: p[0].uncertainty.faults.len() <= SHARED_SIGNALS && p.iter().all(|q| q.uncertainty.same_signals(&p[0].uncertainty)),
