@@ -91,15 +91,10 @@ pub fn shared_prefix(l: &Loaded, cases: &[&Case]) -> Option<runner::SharedPrefix
     runner::SharedPrefix::new(&runner::Job { spec, scenario: first.clone(), base_dir: l.base_dir.clone() }, samples)
 }
 
-/// One case on its own (the unit a distributed executor hands out), continued from `prefix`
-/// if given (from [`shared_prefix`] of cases including this one); never fails: a case that
-/// cannot be built or run is a row with its error.
-pub fn run_case(l: &Loaded, prefix: Option<&runner::SharedPrefix>, case: &Case) -> Row {
-    run_group(l, prefix, &[case]).remove(0)
-}
-
-/// Cases run together, in lockstep ([`runner::metrics_of_lanes`]), one row per case in their
-/// order, each what [`run_case`] of it alone gives.
+/// Cases run together, in lockstep ([`runner::metrics_of_lanes`]), continued from `prefix` if
+/// given (from [`shared_prefix`] of cases including these); one row per case in their order,
+/// each what it gives alone. Never fails: a case that cannot be built or run is a row with its
+/// error.
 pub fn run_group(l: &Loaded, prefix: Option<&runner::SharedPrefix>, cases: &[&Case]) -> Vec<Row> {
     let empty = |case: &Case, error: String| Row { index: case.index, values: case.values.clone(), completed: None, t_end: None, metrics: vec![None; l.layout.metrics.len()], error: Some(error) };
     let scenarios: Vec<Result<Scenario, String>> = cases.iter().map(|c| apply(&l.base, &l.spec.axes, c)).collect();
