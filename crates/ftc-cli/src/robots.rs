@@ -169,15 +169,6 @@ macro_rules! ready_enum {
             }
         }
 
-        /// The metrics of a prepared run, without keeping its recording (a sweep's case),
-        /// continued from `prefix` when it is one of this run's type.
-        pub fn metrics(spec: &RunSpec, scenario: &Scenario, ready: Ready, prefix: Option<&crate::runner::SharedPrefix>) -> ftc_core::metrics::RunMetrics {
-            match ready {
-                Ready::Akb(p) => crate::runner::metrics_with(p, spec, scenario, prefix),
-                $(Ready::$v(p) => crate::runner::metrics_with(p, spec, scenario, prefix),)*
-            }
-        }
-
         /// The metrics of several prepared runs (`(index, spec, scenario, run)`), consecutive
         /// runs of one type in lockstep ([`crate::runner::lanes_with`]); `(index, metrics)`.
         pub fn metrics_lanes<'a>(runs: Vec<(usize, &'a RunSpec, &'a Scenario, Ready)>, prefix: Option<&crate::runner::SharedPrefix>) -> Vec<(usize, ftc_core::metrics::RunMetrics)> {

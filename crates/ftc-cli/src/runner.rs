@@ -65,13 +65,11 @@ pub fn run_all(jobs: Vec<Job>) -> Result<Vec<RunOutput>, String> {
 /// samples folded into the metrics instead of a recording, and continued from `prefix` if
 /// given (which must come from a run that computes the same samples as this one so far).
 pub fn metrics_of(job: Job, prefix: Option<&SharedPrefix>) -> Result<RunMetrics, String> {
-    let robot = robots::of_scenario(&job.scenario, &job.base_dir)?;
-    let ready = robots::prepare(&job.spec, &job.scenario, &robot).map_err(|e| e.to_string())?;
-    Ok(robots::metrics(&job.spec, &job.scenario, ready, prefix))
+    metrics_of_lanes(std::slice::from_ref(&job), prefix).pop().unwrap_or_else(|| Err("internal: the run returned no metrics".into()))
 }
 
-/// The metrics of several jobs, one result per job in their order, as [`metrics_of`] gives
-/// each: jobs that build to one model type run in lockstep groups so that their plants
+/// The metrics of several jobs, one result per job in their order, each what the job gives
+/// alone: jobs that build to one model type run in lockstep groups so that their plants
 /// integrate together (a sweep's cases), with bit-identical results.
 pub fn metrics_of_lanes(jobs: &[Job], prefix: Option<&SharedPrefix>) -> Vec<Result<RunMetrics, String>> {
     let mut out: Vec<Option<Result<RunMetrics, String>>> = jobs.iter().map(|_| None).collect();
@@ -112,14 +110,6 @@ impl SharedPrefix {
 
     fn fork<R: RobotModel<N> + Clone + 'static, const N: usize>(&self) -> Option<Prefix<R, N>> {
         self.0.lock().ok()?.downcast_ref::<Prefix<R, N>>()?.fork()
-    }
-}
-
-/// The metrics of `p`, from the shared prefix when it is of p's type and can be copied.
-pub fn metrics_with<R: RobotModel<N> + Clone + 'static, const N: usize>(mut p: PreparedRun<R, N>, spec: &RunSpec, scenario: &Scenario, prefix: Option<&SharedPrefix>) -> RunMetrics {
-    match prefix.and_then(SharedPrefix::fork::<R, N>) {
-        Some(start) => p.metrics_from(start, spec, scenario),
-        None => p.simulate_metrics(spec, scenario),
     }
 }
 

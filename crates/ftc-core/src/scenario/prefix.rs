@@ -56,26 +56,37 @@ impl<R: RobotModel<N> + Clone, const N: usize> PreparedRun<R, N> {
     /// Runs the first `samples` samples into metrics for `scenario`'s windows; None if the run
     /// stops within them (then there is nothing to continue).
     /// None too for a run with an actuation delay: its queue of commands is not carried.
-    pub fn into_prefix(mut self, scenario: &Scenario, samples: usize) -> Option<Prefix<R, N>> {
+    pub fn into_prefix(self, scenario: &Scenario, samples: usize) -> Option<Prefix<R, N>> {
         if self.actuation_delay > 0 {
             return None;
         }
-        let mut metrics = MetricsAccumulator::new(&scenario.windows, self.online.observers().len(), self.timing.intervals() + 1, self.online.nominal().joint_limits());
-        self.plant.reset();
-        let mut at = Checkpoint::start(&mut self.online, self.x0, self.noise.as_ref(), &self.sensor_faults, self.fault_times);
-        let stop = advance(&mut self.plant, &mut self.online, &self.timing, &self.limits, self.noise.as_ref(), &mut at, samples, &mut metrics);
-        stop.is_none().then_some(Prefix { online: self.online, at, metrics })
+        let mut c = self.started(scenario);
+        c.advance(samples);
+        c.stop.is_none().then_some(Prefix { online: c.run.online, at: c.at, metrics: c.metrics })
     }
 
     /// This run's metrics, continued from `prefix` (a fork of a prefix of a run that computes
     /// the same samples so far: see [`Scenario::shared_until`] and [`Timing::samples_before`]).
-    pub fn metrics_from(mut self, prefix: Prefix<R, N>, run: &RunSpec, scenario: &Scenario) -> RunMetrics {
-        let Prefix { online, mut at, mut metrics } = prefix;
+    pub fn metrics_from(self, prefix: Prefix<R, N>, run: &RunSpec, scenario: &Scenario) -> RunMetrics {
+        let mut c = self.continued(prefix);
+        c.advance(usize::MAX);
+        c.finish(run, scenario)
+    }
+
+    /// Before sample 0, metrics for `scenario`'s windows (the plant as ftc's own: no delay).
+    fn started(mut self, scenario: &Scenario) -> Continuing<R, N> {
+        let metrics = MetricsAccumulator::new(&scenario.windows, self.online.observers().len(), self.timing.intervals() + 1, self.online.nominal().joint_limits());
+        self.plant.reset();
+        let at = Checkpoint::start(&mut self.online, self.x0, self.noise.as_ref(), &self.sensor_faults, self.fault_times);
+        Continuing { run: self, at, metrics, stop: None }
+    }
+
+    /// Where `prefix` left off, alarms from here on scored against this run's onsets.
+    fn continued(mut self, prefix: Prefix<R, N>) -> Continuing<R, N> {
+        let Prefix { online, mut at, metrics } = prefix;
         self.online = online;
         at.rescore(self.fault_times);
-        let stop = advance(&mut self.plant, &mut self.online, &self.timing, &self.limits, self.noise.as_ref(), &mut at, self.timing.intervals() + 1, &mut metrics);
-        let outcome: Outcome<N> = at.outcome(&self.online, stop);
-        metrics.finish(run, scenario, &outcome)
+        Continuing { run: self, at, metrics, stop: None }
     }
 }
 
@@ -85,6 +96,19 @@ struct Continuing<R, const N: usize> {
     at: Checkpoint<N>,
     metrics: MetricsAccumulator<N>,
     stop: Option<StopReason>,
+}
+
+impl<R: RobotModel<N>, const N: usize> Continuing<R, N> {
+    /// Alone, up to (not including) sample `until` or the end.
+    fn advance(&mut self, until: usize) {
+        let p = &mut self.run;
+        self.stop = advance(&mut p.plant, &mut p.online, &p.timing, &p.limits, p.noise.as_ref(), &mut self.at, until, &mut self.metrics);
+    }
+
+    fn finish(self, run: &RunSpec, scenario: &Scenario) -> RunMetrics {
+        let outcome: Outcome<N> = self.at.outcome(&self.run.online, self.stop);
+        self.metrics.finish(run, scenario, &outcome)
+    }
 }
 
 impl<R: RobotModel<N> + Clone, const N: usize> PreparedRun<R, N> {
@@ -99,27 +123,12 @@ impl<R: RobotModel<N> + Clone, const N: usize> PreparedRun<R, N> {
         let mut together: Vec<(usize, Continuing<R, N>)> = Vec::new();
         let labels: Vec<(&RunSpec, &Scenario)> = jobs.iter().map(|j| (j.2, j.3)).collect();
         for (i, (mut p, prefix, run, scenario)) in jobs.into_iter().enumerate() {
-            if p.actuation_delay > 0 {
-                out[i] = Some(match prefix {
-                    Some(start) => p.metrics_from(start, run, scenario),
-                    None => p.simulate_metrics(run, scenario),
-                });
-                continue;
+            match prefix {
+                Some(start) if p.actuation_delay > 0 => out[i] = Some(p.metrics_from(start, run, scenario)),
+                None if p.actuation_delay > 0 => out[i] = Some(p.simulate_metrics(run, scenario)),
+                Some(start) => together.push((i, p.continued(start))),
+                None => together.push((i, p.started(scenario))),
             }
-            let c = match prefix {
-                Some(Prefix { online, mut at, metrics }) => {
-                    p.online = online;
-                    at.rescore(p.fault_times);
-                    Continuing { run: p, at, metrics, stop: None }
-                }
-                None => {
-                    let metrics = MetricsAccumulator::new(&scenario.windows, p.online.observers().len(), p.timing.intervals() + 1, p.online.nominal().joint_limits());
-                    p.plant.reset();
-                    let at = Checkpoint::start(&mut p.online, p.x0, p.noise.as_ref(), &p.sensor_faults, p.fault_times);
-                    Continuing { run: p, at, metrics, stop: None }
-                }
-            };
-            together.push((i, c));
         }
         for group in together.chunks_mut(crate::lanes::LANES) {
             let (timing, limits) = (group[0].1.run.timing, group[0].1.run.limits);
@@ -128,23 +137,20 @@ impl<R: RobotModel<N> + Clone, const N: usize> PreparedRun<R, N> {
                     .iter_mut()
                     .map(|(_, c)| Run { plant: &mut c.run.plant, online: &mut c.run.online, noise: c.run.noise.as_ref(), at: &mut c.at, recorder: &mut c.metrics, stop: None })
                     .collect();
-                advance_lanes(&mut runs, &timing, &limits, timing.intervals() + 1);
+                advance_lanes(&mut runs, &timing, &limits, usize::MAX);
                 let stops: Vec<_> = runs.into_iter().map(|r| r.stop).collect();
                 for ((_, c), stop) in group.iter_mut().zip(stops) {
                     c.stop = stop;
                 }
             } else {
                 for (_, c) in group.iter_mut() {
-                    let p = &mut c.run;
-                    c.stop = advance(&mut p.plant, &mut p.online, &p.timing, &p.limits, p.noise.as_ref(), &mut c.at, p.timing.intervals() + 1, &mut c.metrics);
+                    c.advance(usize::MAX);
                 }
             }
         }
         for (i, c) in together {
-            let outcome: Outcome<N> = c.at.outcome(&c.run.online, c.stop);
-            out[i] = Some(c.metrics.finish(labels[i].0, labels[i].1, &outcome));
+            out[i] = Some(c.finish(labels[i].0, labels[i].1));
         }
         out.into_iter().flatten().collect()
     }
 }
-
