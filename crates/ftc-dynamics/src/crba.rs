@@ -7,8 +7,7 @@
 use nalgebra::{DMatrix, DVector, SMatrix, SVector};
 
 use crate::data::Data;
-use crate::kinematics::{joint_transform, joint_transforms};
-use crate::model::{Body, FixedModel, JointKind, Model};
+use crate::model::{joint_transforms, Body, FixedModel, JointKind, Model};
 use crate::spatial::{Force, Inertia, Iso};
 
 #[inline(always)]
@@ -56,7 +55,7 @@ pub(crate) fn crba_core(bodies: &[Body], xs: &[Iso], ic: &mut [Inertia], m: &mut
 impl<const N: usize> FixedModel<N> {
     /// Joint-space mass matrix, armature on the diagonal.
     pub fn mass_matrix(&self, q: &SVector<f64, N>) -> SMatrix<f64, N, N> {
-            let xs: [Iso; N] = std::array::from_fn(|i| joint_transform(&self.bodies[i], q[i]));
+        let xs = self.joint_transforms(q);
         let mut ic = [Inertia::ZERO; N];
         let mut m = SMatrix::<f64, N, N>::zeros();
         crba_core(&self.bodies, &xs, &mut ic, m.as_mut_slice());

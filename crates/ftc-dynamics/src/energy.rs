@@ -6,7 +6,6 @@
 use nalgebra::{DVector, SVector, Vector3};
 
 use crate::data::Data;
-use crate::kinematics::joint_transform;
 use crate::model::{Body, FixedModel, Model};
 use crate::spatial::Iso;
 
@@ -15,7 +14,7 @@ fn potential(bodies: &[Body], g: &Vector3<f64>, q: &[f64]) -> f64 {
     let mut t = Iso::IDENTITY;
     let mut v = 0.0;
     for (b, &qi) in bodies.iter().zip(q) {
-        t = t.compose(&joint_transform(b, qi));
+        t = t.compose(&b.joint_transform(qi));
         // m c_world = R h + m p
         v -= g.dot(&(t.rot * b.inertia.h + t.trans * b.inertia.m));
     }

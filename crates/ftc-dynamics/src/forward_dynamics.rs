@@ -11,10 +11,9 @@ use nalgebra::{DVector, SMatrix, SVector, Vector3};
 
 use crate::crba::crba_core;
 use crate::data::Data;
-use crate::kinematics::{joint_transform, joint_transforms};
-use crate::model::{FixedModel, Model};
+use crate::model::{joint_transforms, FixedModel, Model};
 use crate::rnea::rnea_core;
-use crate::spatial::{Force, Inertia, Iso};
+use crate::spatial::{Force, Inertia};
 
 /// Solves `m x = b` in place (`b` becomes `x`); `m` (n x n column-major,
 /// symmetric) is overwritten by its Cholesky factor in the lower triangle.
@@ -62,7 +61,7 @@ pub(crate) fn cholesky_solve(m: &mut [f64], b: &mut [f64]) -> bool {
 impl<const N: usize> FixedModel<N> {
     /// Joint accelerations under torque `tau` (armature included in M).
     pub fn forward_dynamics(&self, q: &SVector<f64, N>, qd: &SVector<f64, N>, tau: &SVector<f64, N>) -> SVector<f64, N> {
-            let xs: [Iso; N] = std::array::from_fn(|i| joint_transform(&self.bodies[i], q[i]));
+        let xs = self.joint_transforms(q);
         let mut ic = [Inertia::ZERO; N];
         let mut f = [Force::ZERO; N];
         let mut m = SMatrix::<f64, N, N>::zeros();

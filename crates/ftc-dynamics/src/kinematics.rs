@@ -16,39 +16,12 @@ use crate::data::Data;
 use crate::model::{Body, FixedModel, JointKind, Model};
 use crate::spatial::Iso;
 
-/// Pose of body `b` in its parent at joint value `q` (offset added here).
-#[inline(always)]
-pub(crate) fn joint_transform(b: &Body, q: f64) -> Iso {
-    let qj = q + b.offset;
-    let r = &b.tree.rot;
-    match b.kind {
-        JointKind::Revolute => {
-            let (s, c) = qj.sin_cos();
-            // tree.rot * Rz(q): only the first two columns change.
-            let c0 = r.column(0);
-            let c1 = r.column(1);
-            let mut rot = *r;
-            rot.set_column(0, &(c0 * c + c1 * s));
-            rot.set_column(1, &(c1 * c - c0 * s));
-            Iso { rot, trans: b.tree.trans }
-        }
-        JointKind::Prismatic => Iso { rot: *r, trans: b.tree.trans + r.column(2) * qj },
-    }
-}
-
-#[inline(always)]
-pub(crate) fn joint_transforms(bodies: &[Body], q: &[f64], xs: &mut [Iso]) {
-    for ((x, b), &qi) in xs.iter_mut().zip(bodies).zip(q) {
-        *x = joint_transform(b, qi);
-    }
-}
-
 /// World pose of every body frame.
 #[inline(always)]
 fn world_poses(bodies: &[Body], q: &[f64], poses: &mut [Iso]) {
     let mut t = Iso::IDENTITY;
     for ((p, b), &qi) in poses.iter_mut().zip(bodies).zip(q) {
-        t = t.compose(&joint_transform(b, qi));
+        t = t.compose(&b.joint_transform(qi));
         *p = t;
     }
 }
@@ -57,7 +30,7 @@ fn world_poses(bodies: &[Body], q: &[f64], poses: &mut [Iso]) {
 fn pose_of_body(bodies: &[Body], q: &[f64], k: usize) -> Iso {
     let mut t = Iso::IDENTITY;
     for (b, &qi) in bodies[..=k].iter().zip(q) {
-        t = t.compose(&joint_transform(b, qi));
+        t = t.compose(&b.joint_transform(qi));
     }
     t
 }

@@ -52,6 +52,7 @@ mod gravity;
 mod inertia_check;
 mod kinematics;
 mod loaded;
+mod lock;
 mod mjcf;
 mod mjcf_inertia;
 mod mjcf_read;

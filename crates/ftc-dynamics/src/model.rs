@@ -11,7 +11,7 @@
 //! link frame) is kept as the fixed transform `to_link` from the body frame;
 //! the end-effector frame as `ee` from the last body frame.
 
-use nalgebra::{Matrix3, Rotation3, Vector3};
+use nalgebra::{Matrix3, Rotation3, SVector, Vector3};
 use serde::{Deserialize, Serialize};
 
 use crate::error::ModelError;
@@ -35,6 +35,37 @@ pub(crate) struct Body {
     pub inertia: Inertia,
     /// Reflected motor inertia (`Jm G^2`), added to `M_ii`.
     pub armature: f64,
+}
+
+impl Body {
+    /// Pose of the body frame in its parent at joint value `q` (offset added
+    /// here): `tree * Rz(q + offset)` or `tree * Tz(q + offset)`.
+    #[inline(always)]
+    pub(crate) fn joint_transform(&self, q: f64) -> Iso {
+        let qj = q + self.offset;
+        let r = &self.tree.rot;
+        match self.kind {
+            JointKind::Revolute => {
+                let (s, c) = qj.sin_cos();
+                // tree.rot * Rz(q): only the first two columns change.
+                let c0 = r.column(0);
+                let c1 = r.column(1);
+                let mut rot = *r;
+                rot.set_column(0, &(c0 * c + c1 * s));
+                rot.set_column(1, &(c1 * c - c0 * s));
+                Iso { rot, trans: self.tree.trans }
+            }
+            JointKind::Prismatic => Iso { rot: *r, trans: self.tree.trans + r.column(2) * qj },
+        }
+    }
+}
+
+/// Every body's [`Body::joint_transform`] at `q`, into `xs`.
+#[inline(always)]
+pub(crate) fn joint_transforms(bodies: &[Body], q: &[f64], xs: &mut [Iso]) {
+    for ((x, b), &qi) in xs.iter_mut().zip(bodies).zip(q) {
+        *x = b.joint_transform(qi);
+    }
 }
 
 /// Descriptive data of a joint, not used by the algorithms.
@@ -192,53 +223,6 @@ impl Model {
         self.bodies.iter().map(|b| b.inertia.m).sum()
     }
 
-    /// Fixes the given joints (0-based index, joint value) and merges each
-    /// locked link into its parent (mass, first moment and inertia summed in
-    /// the parent's frame: the parallel-axis theorem). Links locked before any
-    /// moving joint become part of the fixed base and drop out. The motors of
-    /// locked joints drop out too, and the end-effector frame is kept.
-    pub fn lock(&self, locked: &[(usize, f64)]) -> Result<Model, ModelError> {
-        let n = self.dof();
-        let mut value = vec![None; n];
-        for &(index, v) in locked {
-            if index >= n {
-                return Err(ModelError::LockIndex { index, dof: n });
-            }
-            if !v.is_finite() {
-                return Err(ModelError::LockValue { index, value: v });
-            }
-            if value[index].replace(v).is_some() {
-                return Err(ModelError::LockDuplicate { index });
-            }
-        }
-        if value.iter().all(Option::is_some) {
-            return Err(ModelError::LockAll { dof: n });
-        }
-        let mut out = Model { name: self.name.clone(), bodies: vec![], to_link: vec![], ee: self.ee, gravity: self.gravity, joints: vec![] };
-        // Pose of the current (possibly locked) body frame in the last kept body frame.
-        let mut acc = Iso::IDENTITY;
-        for (i, b) in self.bodies.iter().enumerate() {
-            match value[i] {
-                Some(v) => {
-                    acc = acc.compose(&crate::kinematics::joint_transform(b, v));
-                    if let Some(parent) = out.bodies.last_mut() {
-                        parent.inertia = parent.inertia.add(&b.inertia.to_parent(&acc));
-                    }
-                }
-                None => {
-                    let mut nb = *b;
-                    nb.tree = acc.compose(&b.tree);
-                    out.bodies.push(nb);
-                    out.to_link.push(self.to_link[i]);
-                    out.joints.push(self.joints[i].clone());
-                    acc = Iso::IDENTITY;
-                }
-            }
-        }
-        out.ee = acc.compose(&self.ee);
-        Ok(out)
-    }
-
     /// Stack-allocated copy for a known number of joints.
     pub fn to_fixed<const N: usize>(&self) -> Result<FixedModel<N>, ModelError> {
         if self.dof() != N {
@@ -255,6 +239,13 @@ impl Model {
 
 impl<const N: usize> FixedModel<N> {
     pub const DOF: usize = N;
+
+    /// Every body's pose in its parent at `q`, built in place (no identity
+    /// fill to overwrite).
+    #[inline(always)]
+    pub(crate) fn joint_transforms(&self, q: &SVector<f64, N>) -> [Iso; N] {
+        std::array::from_fn(|i| self.bodies[i].joint_transform(q[i]))
+    }
 
     /// Gravity acceleration in the world (base) frame, m/s².
     pub fn gravity_vector(&self) -> Vector3<f64> {

@@ -18,8 +18,7 @@
 use nalgebra::{DVector, SVector, Vector3};
 
 use crate::data::Data;
-use crate::kinematics::{joint_transform, joint_transforms};
-use crate::model::{Body, FixedModel, JointKind, Model};
+use crate::model::{joint_transforms, Body, FixedModel, JointKind, Model};
 use crate::spatial::{Force, Iso, Motion};
 
 /// Core pass on precomputed joint transforms `xs`. `VEL`/`ACC` false skip
@@ -92,8 +91,7 @@ pub(crate) fn rnea_core<const VEL: bool, const ACC: bool>(
 
 #[inline(always)]
 pub(crate) fn fixed_run<const N: usize, const VEL: bool, const ACC: bool>(m: &FixedModel<N>, q: &SVector<f64, N>, qd: &[f64], qdd: &[f64], g: &Vector3<f64>) -> SVector<f64, N> {
-    // Built in place: no identity fill to overwrite.
-    let xs: [Iso; N] = std::array::from_fn(|i| joint_transform(&m.bodies[i], q[i]));
+    let xs = m.joint_transforms(q);
     let mut f = [Force::ZERO; N];
     let mut tau = SVector::<f64, N>::zeros();
     rnea_core::<VEL, ACC>(&m.bodies, &xs, g, qd, qdd, &mut f, tau.as_mut_slice());
