@@ -34,7 +34,7 @@ use urdf_rs::{JointType, Robot};
 
 use crate::error::ModelError;
 use crate::inertia_check::{check, InertiaChecks, Refusal};
-use crate::loaded::Loaded;
+use crate::loaded_model::LoadedModel;
 use crate::model::{JointInfo, JointKind, Model, RawJoint, DEFAULT_GRAVITY};
 use crate::spatial::{Inertia, Iso};
 
@@ -236,7 +236,7 @@ impl Model {
 
     /// Model from URDF text with the notes of what loaded leniently or was
     /// ignored (see the module docs).
-    pub fn load_urdf_str(xml: &str, opts: &UrdfOptions) -> Result<Loaded, ModelError> {
+    pub fn load_urdf_str(xml: &str, opts: &UrdfOptions) -> Result<LoadedModel, ModelError> {
         let robot = urdf_rs::read_from_string(xml).map_err(|e| ModelError::UrdfParse(e.to_string()))?;
         let arm = armatures(xml)?;
         let tree = Tree::new(&robot, opts.checks)?;
@@ -348,7 +348,7 @@ impl Model {
         };
         // The tip and everything below it ride on the last moving link.
         tree.subtree_inertia(link, &acc, None, &mut last.inertia)?;
-        Ok(Loaded { model: Model::assemble(robot.name.clone(), raw, acc, opts.gravity), notes })
+        Ok(LoadedModel { model: Model::assemble(robot.name.clone(), raw, acc, opts.gravity), notes })
     }
 }
 

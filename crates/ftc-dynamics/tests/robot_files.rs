@@ -12,7 +12,7 @@ fn text(name: &str) -> String {
     std::fs::read_to_string(PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures").join(name)).unwrap()
 }
 
-fn load(name: &str, checks: InertiaChecks) -> Result<ftc_dynamics::Loaded, String> {
+fn load(name: &str, checks: InertiaChecks) -> Result<ftc_dynamics::LoadedModel, String> {
     Model::load_urdf_str(&text(name), &UrdfOptions { checks, ..Default::default() }).map_err(|e| e.to_string())
 }
 

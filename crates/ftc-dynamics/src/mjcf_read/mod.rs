@@ -40,7 +40,7 @@ use nalgebra::{Matrix3, Vector3};
 
 use crate::error::ModelError;
 use crate::inertia_check::{check, InertiaChecks, Refusal};
-use crate::loaded::Loaded;
+use crate::loaded_model::LoadedModel;
 use crate::model::{JointInfo, JointKind, Model, RawJoint, DEFAULT_GRAVITY};
 use crate::spatial::{Inertia, Iso};
 use defaults::Defaults;
@@ -321,7 +321,7 @@ impl Reader {
     }
 }
 
-fn build(root: &El, checks: InertiaChecks) -> Result<Loaded, ModelError> {
+fn build(root: &El, checks: InertiaChecks) -> Result<LoadedModel, ModelError> {
     let (mut r, gravity) = Reader::new(root, checks)?;
     let worlds: Vec<&El> = root.kids("worldbody").collect();
     if worlds.is_empty() {
@@ -351,18 +351,18 @@ fn build(root: &El, checks: InertiaChecks) -> Result<Loaded, ModelError> {
     }
     let name = root.attr("model").unwrap_or("mjcf").to_string();
     let ee = r.ee;
-    Ok(Loaded { model: Model::assemble(name, r.raw, ee, gravity), notes: r.notes })
+    Ok(LoadedModel { model: Model::assemble(name, r.raw, ee, gravity), notes: r.notes })
 }
 
 impl Model {
     /// Model from an MJCF file (includes resolved relative to its folder),
     /// with notes on what loaded leniently; see the module docs.
-    pub fn load_mjcf_file(path: &Path, checks: InertiaChecks) -> Result<Loaded, ModelError> {
+    pub fn load_mjcf_file(path: &Path, checks: InertiaChecks) -> Result<LoadedModel, ModelError> {
         build(&tree::read_file(path)?, checks)
     }
 
     /// Model from MJCF text (no `<include>`); `label` names it in messages.
-    pub fn load_mjcf_str(text: &str, label: &str, checks: InertiaChecks) -> Result<Loaded, ModelError> {
+    pub fn load_mjcf_str(text: &str, label: &str, checks: InertiaChecks) -> Result<LoadedModel, ModelError> {
         build(&tree::read_str(text, label)?, checks)
     }
 }

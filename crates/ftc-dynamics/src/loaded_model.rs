@@ -7,7 +7,7 @@ use crate::model::Model;
 /// inertias, meshes, extension elements, friction kept aside). The CLI
 /// prints the notes with `--verbose`; nothing in them changes the dynamics.
 #[derive(Clone, Debug)]
-pub struct Loaded {
+pub struct LoadedModel {
     pub model: Model,
     pub notes: Vec<String>,
 }
