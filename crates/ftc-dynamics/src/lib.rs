@@ -61,7 +61,7 @@ mod model;
 mod rnea;
 pub mod spatial;
 mod urdf;
-mod urdf_notes;
+mod xml;
 
 pub use builtin::{builtin, builtin_table, BUILTIN_NAMES};
 pub use data::Data;

@@ -18,6 +18,7 @@ use std::fmt::Write as _;
 use crate::error::ModelError;
 use crate::model::{JointKind, Model};
 use crate::spatial::Iso;
+use crate::xml::escape;
 
 /// MuJoCo's `<option integrator>`.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -151,8 +152,4 @@ pub fn to_mjcf(model: &Model, opts: &MjcfOptions) -> Result<String, ModelError> 
     }
     let _ = writeln!(s, "  </actuator>\n</mujoco>");
     Ok(s)
-}
-
-pub(crate) fn escape(s: &str) -> String {
-    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
 }

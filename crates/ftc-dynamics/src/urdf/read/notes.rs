@@ -31,7 +31,7 @@ fn known(parent: &str, name: &str) -> bool {
 }
 
 /// One note per kind of ignored element and per mesh file.
-pub(crate) fn scan(xml: &str) -> Vec<String> {
+pub(super) fn scan(xml: &str) -> Vec<String> {
     let mut reader = quick_xml::Reader::from_str(xml);
     let mut stack: Vec<String> = vec![];
     // Unknown element path -> count; mesh file -> count.
