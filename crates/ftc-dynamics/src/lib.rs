@@ -54,8 +54,6 @@ mod kinematics;
 mod loaded_model;
 mod lock;
 mod mjcf;
-mod mjcf_inertia;
-mod mjcf_read;
 mod mismatch;
 mod model;
 mod rnea;

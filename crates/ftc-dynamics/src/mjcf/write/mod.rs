@@ -10,8 +10,10 @@
 //! (`<compiler angle="radian">`, MuJoCo's default is degrees).
 //!
 //! Degenerate inertias (frame-only links, point masses, rods, plates,
-//! rotor-like DH links) are written as `mjcf_inertia` explains, so MuJoCo
+//! rotor-like DH links) are written as [`inertia`] explains, so MuJoCo
 //! loads them and `M`, `C qd + G` stay within 1e-9 (measured: see README).
+
+mod inertia;
 
 use std::fmt::Write as _;
 
@@ -97,7 +99,7 @@ pub fn to_mjcf(model: &Model, opts: &MjcfOptions) -> Result<String, ModelError> 
             return Err(ModelError::MjcfOption { field: "timestep", value: t.to_string(), allowed: "finite and > 0 s".into() });
         }
     }
-    let inertials = crate::mjcf_inertia::inertials(model)?;
+    let inertials = inertia::inertials(model)?;
     let mut s = String::new();
     let _ = writeln!(s, "<mujoco model=\"{}\">", escape(&model.name));
     let _ = writeln!(s, "  <!-- written by ftc (ftc_dynamics::to_mjcf): dynamics only, no geoms -->");

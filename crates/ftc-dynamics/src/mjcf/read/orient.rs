@@ -60,6 +60,11 @@ pub(crate) fn numbers(el: &El, key: &str, v: &str, n: usize) -> Result<Vec<f64>,
     }
 }
 
+/// One finite number from attribute `key`'s value `v`, `default` if absent.
+pub(crate) fn num(el: &El, key: &str, v: Option<&str>, default: f64) -> Result<f64, ModelError> {
+    v.map_or(Ok(default), |v| numbers(el, key, v, 1).map(|x| x[0]))
+}
+
 pub(crate) fn vec3(el: &El, key: &str, v: Option<&str>) -> Result<Vector3<f64>, ModelError> {
     match v {
         Some(v) => Ok(Vector3::from_column_slice(&numbers(el, key, v, 3)?)),
