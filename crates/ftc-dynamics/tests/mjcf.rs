@@ -8,12 +8,9 @@ use std::path::PathBuf;
 
 mod common;
 
+use common::{fixture, fixture_text};
 use ftc_dynamics::{builtin, to_mjcf, Data, InertiaChecks, Integrator, MjcfOptions, Model, BUILTIN_NAMES};
 use nalgebra::DVector;
-
-fn fixture(name: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures").join(name)
-}
 
 /// Deterministic pseudo-random states.
 fn states(n: usize, count: usize) -> Vec<(DVector<f64>, DVector<f64>)> {
@@ -62,7 +59,7 @@ fn locked_and_urdf_models_round_trip_too() {
     let (m, b) = worst(&locked, &back.model);
     assert!(m <= 1e-9 && b <= 1e-9, "{m:e} {b:e}");
     for f in ["frame_only.urdf", "point_mass.urdf", "rod_plate.urdf"] {
-        let model = Model::load_urdf_str(&std::fs::read_to_string(fixture(f)).unwrap(), &Default::default()).unwrap().model;
+        let model = Model::load_urdf_str(&fixture_text(f), &Default::default()).unwrap().model;
         let xml = to_mjcf(&model, &MjcfOptions::default()).unwrap();
         let back = Model::load_mjcf_str(&xml, f, InertiaChecks::Lenient).unwrap_or_else(|e| panic!("{f}: {e}\n{xml}"));
         let (m, b) = worst(&model, &back.model);

@@ -13,7 +13,7 @@
 
 mod common;
 
-use common::{load, matrix, rel_err, vector};
+use common::{col, load, matrix, rel_err, vector};
 use ftc_dynamics::{builtin, Data, Model};
 use nalgebra::{DMatrix, DVector};
 
@@ -53,10 +53,6 @@ fn upd(st: &mut Stat, a: &DMatrix<f64>, b: &DMatrix<f64>) {
     st.entry_rel = st.entry_rel.max(rel_err(a, b));
     st.max_diff = st.max_diff.max((a - b).norm());
     st.max_ref = st.max_ref.max(b.norm());
-}
-
-fn col(v: &DVector<f64>) -> DMatrix<f64> {
-    DMatrix::from_column_slice(v.len(), 1, v.as_slice())
 }
 
 #[test]

@@ -4,13 +4,10 @@
 //! degenerate ones as before; what no engine can use is refused by default
 //! too, naming the link and the value.
 
-use std::path::PathBuf;
+mod common;
 
+use common::fixture_text as text;
 use ftc_dynamics::{InertiaChecks, Model, UrdfOptions};
-
-fn text(name: &str) -> String {
-    std::fs::read_to_string(PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures").join(name)).unwrap()
-}
 
 fn load(name: &str, checks: InertiaChecks) -> Result<ftc_dynamics::LoadedModel, String> {
     Model::load_urdf_str(&text(name), &UrdfOptions { checks, ..Default::default() }).map_err(|e| e.to_string())
@@ -65,7 +62,7 @@ fn what_no_engine_can_use_is_refused_naming_link_and_value() {
         e
     };
     let e = refuse("<mass value=\"0.8\"/>", "<mass value=\"-0.8\"/>");
-    assert!(e.contains("'plate'") && e.contains("-0.8") && e.contains(">= 0") || e.contains("positive"), "{e}");
+    assert_eq!(e, "URDF link 'plate': mass = -0.8 kg; a mass must be finite and positive (a link with zero mass must also have zero inertia)");
     let e = refuse("<mass value=\"0.8\"/>", "<mass value=\"inf\"/>");
     assert!(e.contains("'plate'") && e.contains("inf"), "{e}");
     let e = refuse("ixx=\"0.003\" iyy=\"0.0045\" izz=\"0.0075\"", "ixx=\"0.003\" iyy=\"0.0045\" izz=\"0.0076\"");

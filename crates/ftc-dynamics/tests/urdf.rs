@@ -4,17 +4,10 @@
 
 mod common;
 
+use common::{col, rel_err as rel};
 use ftc_dynamics::spatial::Iso;
 use ftc_dynamics::{builtin, to_urdf, Data, InertiaChecks, Model, ModelError, UrdfOptions};
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
-
-fn rel(a: &DMatrix<f64>, b: &DMatrix<f64>) -> f64 {
-    a.iter().zip(b.iter()).map(|(x, y)| (x - y).abs() / y.abs().max(1.0)).fold(0.0, f64::max)
-}
-
-fn col(v: &DVector<f64>) -> DMatrix<f64> {
-    DMatrix::from_column_slice(v.len(), 1, v.as_slice())
-}
 
 /// Deterministic pseudo-random states (no extra dependency).
 fn states(n: usize, count: usize) -> Vec<(DVector<f64>, DVector<f64>, DVector<f64>)> {
