@@ -1,4 +1,6 @@
-//! Built-in models, with the parameters of the Robotics Toolbox's models.
+//! Built-in models, with the parameters of the Robotics Toolbox's models, so
+//! that the paper's arms need no file and their numbers can be compared with
+//! RTB's own (tests/reference_rtb.rs).
 
 use std::f64::consts::PI;
 

@@ -1,4 +1,7 @@
-//! Composite-rigid-body algorithm for the joint-space mass matrix (RBDA §6.2,
+//! The joint-space mass matrix, which controllers and forward dynamics need
+//! every step; CRBA builds it in one inward pass instead of n RNEA calls.
+//!
+//! Composite-rigid-body algorithm (RBDA §6.2,
 //! Table 6.2): inward, accumulate the composite inertia `Ic_{i-1} += X_i^T
 //! Ic_i X_i`; for each joint `i`, `F = Ic_i S`, `M_ii = S^T F + armature_i`,
 //! then carry `F` toward the base (`F = X_j^T F`) giving `M_ji = S^T F` for
@@ -53,7 +56,7 @@ pub(crate) fn crba_core(bodies: &[Body], xs: &[Iso], ic: &mut [Inertia], m: &mut
 }
 
 impl<const N: usize> FixedModel<N> {
-    /// Joint-space mass matrix, armature on the diagonal.
+    /// Joint-space mass matrix `M(q)` (kg m² for revolute pairs), armature on the diagonal.
     pub fn mass_matrix(&self, q: &SVector<f64, N>) -> SMatrix<f64, N, N> {
         let xs = self.joint_transforms(q);
         let mut ic = [Inertia::ZERO; N];
@@ -64,6 +67,8 @@ impl<const N: usize> FixedModel<N> {
 }
 
 impl Model {
+    /// Joint-space mass matrix `M(q)` (kg m² for revolute pairs), armature
+    /// on the diagonal, into `data`.
     pub fn mass_matrix<'d>(&self, data: &'d mut Data, q: &DVector<f64>) -> &'d DMatrix<f64> {
         data.check(self);
         assert_eq!(q.len(), self.dof(), "q has {} entries; model '{}' has {} joints", q.len(), self.name, self.dof());

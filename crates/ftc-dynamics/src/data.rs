@@ -1,11 +1,18 @@
 //! Workspace for the dynamic-size path: allocated once per model by
-//! [`Data::new`], then reused by every call so none allocates.
+//! [`Data::new`], then reused by every call so none allocates. Kept apart
+//! from the model (as Pinocchio's `Data`) so one immutable model can be
+//! shared while each thread computes in its own workspace.
 
 use nalgebra::{DMatrix, DVector};
 
 use crate::model::Model;
 use crate::spatial::{Force, Inertia, Iso};
 
+/// Scratch space and results of the dynamic-size algorithms on one model:
+/// joint transforms, spatial forces, composite inertias, and the last
+/// `tau`, `M`, `qdd` and Jacobian computed (the algorithms return references
+/// into it). Made for a model by [`Data::new`]; using it with a model of
+/// another size panics.
 #[derive(Clone, Debug)]
 pub struct Data {
     pub(crate) xs: Vec<Iso>,
@@ -19,6 +26,7 @@ pub struct Data {
 }
 
 impl Data {
+    /// A workspace sized for `model` (its number of joints).
     pub fn new(model: &Model) -> Data {
         let n = model.dof();
         Data {

@@ -28,21 +28,26 @@ fn quadratic(m: &[f64], x: &[f64]) -> f64 {
 }
 
 impl<const N: usize> FixedModel<N> {
+    /// Potential energy `V(q)` in gravity (J), zero with every centre of
+    /// mass at the world origin's height.
     pub fn potential_energy(&self, q: &SVector<f64, N>) -> f64 {
         potential(&self.bodies, &self.gravity, q.as_slice())
     }
 
+    /// Kinetic energy `½ qdᵀ M(q) qd` (J), motor rotors included.
     pub fn kinetic_energy(&self, q: &SVector<f64, N>, qd: &SVector<f64, N>) -> f64 {
         0.5 * quadratic(self.mass_matrix(q).as_slice(), qd.as_slice())
     }
 }
 
 impl Model {
+    /// See [`FixedModel::potential_energy`].
     pub fn potential_energy(&self, q: &DVector<f64>) -> f64 {
         assert_eq!(q.len(), self.dof(), "q has {} entries; model '{}' has {} joints", q.len(), self.name, self.dof());
         potential(&self.bodies, &self.gravity, q.as_slice())
     }
 
+    /// See [`FixedModel::kinetic_energy`]; `data` holds M afterwards.
     pub fn kinetic_energy(&self, data: &mut Data, q: &DVector<f64>, qd: &DVector<f64>) -> f64 {
         assert_eq!(qd.len(), self.dof(), "qd has {} entries; model '{}' has {} joints", qd.len(), self.name, self.dof());
         0.5 * quadratic(self.mass_matrix(data, q).as_slice(), qd.as_slice())

@@ -59,7 +59,8 @@ pub(crate) fn cholesky_solve(m: &mut [f64], b: &mut [f64]) -> bool {
 }
 
 impl<const N: usize> FixedModel<N> {
-    /// Joint accelerations under torque `tau` (armature included in M).
+    /// Joint accelerations `qdd` (rad/s² or m/s²) under joint torques or
+    /// forces `tau` (armature included in M); all NaN if M is singular.
     pub fn forward_dynamics(&self, q: &SVector<f64, N>, qd: &SVector<f64, N>, tau: &SVector<f64, N>) -> SVector<f64, N> {
         let xs = self.joint_transforms(q);
         let mut ic = [Inertia::ZERO; N];
@@ -77,6 +78,8 @@ impl<const N: usize> FixedModel<N> {
 }
 
 impl Model {
+    /// Joint accelerations under torque `tau`, into `data` (see
+    /// [`FixedModel::forward_dynamics`]).
     pub fn forward_dynamics<'d>(&self, data: &'d mut Data, q: &DVector<f64>, qd: &DVector<f64>, tau: &DVector<f64>) -> &'d DVector<f64> {
         data.check(self);
         for (what, v) in [("q", q), ("qd", qd), ("tau", tau)] {

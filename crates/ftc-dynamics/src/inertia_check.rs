@@ -1,25 +1,26 @@
-//! What a link's mass and inertia may be, shared by the URDF and MJCF loaders.
-//!
-//! Robot files people have are not all physical: CAD exports and hand-written
-//! files hold frame-only links (no `<inertial>`, or mass and inertia zero),
-//! point masses (a mass, zero inertia), rods (one principal moment zero) and
-//! plates (`A + B = C` exactly, so rounding puts it a hair over). Pinocchio
-//! and MuJoCo (after its bounds) simulate all of them, so the default
-//! ([`InertiaChecks::Lenient`]) accepts them and says so in a note. What
-//! no engine can use is refused, naming the value: a negative or non-finite
-//! mass, an inertia with a negative principal moment beyond
-//! [`PSD_TOLERANCE`] of the largest one, or one that breaks the triangle
-//! inequality `A + B >= C` by more than [`TRIANGLE_TOLERANCE`] of `C`
-//! (1e-6 admits inertias printed with six significant digits, as CAD tools
-//! write them; a real body breaks it by far more, e.g. the rotor-like links of
-//! DH tables: `A = B = 0`).
+//! What a link's mass and inertia may be, in one place so the URDF and MJCF
+//! loaders accept and refuse the same bodies with the same words.
 
 use nalgebra::{Matrix3, SymmetricEigen};
 
 /// How strictly link inertias are checked.
+///
+/// Robot files people have are not all physical: CAD exports and hand-written
+/// files hold frame-only links (no `<inertial>`, or mass and inertia zero),
+/// point masses (a mass, zero inertia), rods (one principal moment zero) and
+/// plates (`A + B = C` exactly, so rounding puts it a hair over). Pinocchio
+/// and MuJoCo (after its bounds) simulate all of them, so the default
+/// ([`InertiaChecks::Lenient`]) accepts them and says so in a note. What
+/// no engine can use is refused, naming the value: a negative or non-finite
+/// mass, an inertia with a negative principal moment beyond
+/// [`PSD_TOLERANCE`] of the largest one, or one that breaks the triangle
+/// inequality `A + B >= C` by more than [`TRIANGLE_TOLERANCE`] of `C`
+/// (1e-6 admits inertias printed with six significant digits, as CAD tools
+/// write them; a real body breaks it by far more, e.g. the rotor-like links of
+/// DH tables: `A = B = 0`).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum InertiaChecks {
-    /// What robot files have (see the module docs): mass >= 0, positive
+    /// What robot files have (see above): mass >= 0, positive
     /// semidefinite inertia within [`PSD_TOLERANCE`], triangle inequality
     /// within [`TRIANGLE_TOLERANCE`].
     #[default]

@@ -1,4 +1,5 @@
-//! Forward kinematics and the geometric Jacobian.
+//! Forward kinematics and the geometric Jacobian: where the tool is, and the
+//! independent route (Σ Jᵀ I J) the tests check the mass matrix against.
 //!
 //! Poses compose outward from the world (base) frame:
 //! `T_i = T_{i-1} * tree_i * J(q_i + offset_i)`. The Jacobian of a point `p`
@@ -93,24 +94,27 @@ impl Model {
         assert_eq!(q.len(), self.dof(), "q has {} entries; model '{}' has {} joints", q.len(), self.name, self.dof());
     }
 
+    /// See [`FixedModel::end_effector_pose`].
     pub fn end_effector_pose(&self, q: &DVector<f64>) -> Matrix4<f64> {
         self.check_q(q);
         pose_of_body(&self.bodies, q.as_slice(), self.dof() - 1).compose(&self.ee).to_matrix4()
     }
 
+    /// See [`FixedModel::link_pose`].
     pub fn link_pose(&self, q: &DVector<f64>, link: usize) -> Matrix4<f64> {
         self.check_q(q);
         check_link(link, self.dof());
         pose_of_body(&self.bodies, q.as_slice(), link).compose(&self.to_link[link]).to_matrix4()
     }
 
+    /// See [`FixedModel::point_position`].
     pub fn point_position(&self, q: &DVector<f64>, link: usize, point: &Vector3<f64>) -> Vector3<f64> {
         self.check_q(q);
         check_link(link, self.dof());
         pose_of_body(&self.bodies, q.as_slice(), link).compose(&self.to_link[link]).transform_point(point)
     }
 
-    /// Geometric Jacobian into `data` (6 x n).
+    /// Geometric Jacobian into `data` (6 x n; see [`FixedModel::jacobian`]).
     pub fn jacobian<'d>(&self, data: &'d mut Data, q: &DVector<f64>, link: usize, point: &Vector3<f64>) -> &'d DMatrix<f64> {
         self.check_q(q);
         check_link(link, self.dof());

@@ -2,7 +2,9 @@
 //! in the style of Pinocchio: an immutable [`Model`] built from a DH table,
 //! a URDF or MJCF file ([`Model::load_urdf_str`], [`Model::load_mjcf_file`],
 //! lenient as [`InertiaChecks`] says) or a built-in name, and allocation-free
-//! algorithms. [`to_urdf`] and [`to_mjcf`] write a model back out.
+//! algorithms. [`to_urdf`] and [`to_mjcf`] write a model back out;
+//! [`load_dh_file`], [`load_urdf_file`] and [`load_mjcf_file`] read robot
+//! files from disk with the command-line tool's checks and messages.
 //!
 //! * Fixed size: [`FixedModel<N>`] (from [`Model::to_fixed`]) keeps everything
 //!   in stack arrays and takes/returns `SVector`/`SMatrix`; no call allocates.
@@ -40,6 +42,8 @@
 //! let m = arm.mass_matrix(&mut data, &DVector::from_vec(vec![0.1, 0.5, -0.3]));
 //! assert_eq!(m.shape(), (3, 3));
 //! ```
+
+#![warn(missing_docs)]
 
 mod builtin;
 mod crba;

@@ -1,4 +1,6 @@
-//! A model with what the loader noticed on the way.
+//! A model with what the loader noticed on the way: the notes are returned,
+//! not printed, so the library never writes to a terminal and the caller
+//! decides (the CLI prints them with `--verbose`).
 
 use crate::model::Model;
 
@@ -8,6 +10,9 @@ use crate::model::Model;
 /// prints the notes with `--verbose`; nothing in them changes the dynamics.
 #[derive(Clone, Debug)]
 pub struct LoadedModel {
+    /// The model read.
     pub model: Model,
+    /// One sentence per thing accepted leniently or ignored, naming the
+    /// link, body or element.
     pub notes: Vec<String>,
 }

@@ -1,5 +1,10 @@
 //! The immutable model: a serial chain of 1-DoF joints.
 //!
+//! It is a leaf, as in Pinocchio: the model holds the chain's constants and
+//! each algorithm (RNEA, CRBA, kinematics, ...) is a file of its own on top,
+//! so a new algorithm never changes the model and the model never depends on
+//! an algorithm.
+//!
 //! Internally every joint moves about (revolute) or along (prismatic) the local
 //! z axis of its *body frame*, the frame attached to the moving link right
 //! after the joint's motion. Arbitrary joint axes (URDF) are rotated onto z
@@ -21,8 +26,12 @@ use crate::spatial::{Inertia, Iso};
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum JointKind {
+    /// Turns about its axis; the joint coordinate is an angle (rad), the
+    /// generalised force a torque (N m).
     #[default]
     Revolute,
+    /// Slides along its axis; the joint coordinate is a length (m), the
+    /// generalised force a force (N).
     Prismatic,
 }
 
@@ -71,11 +80,13 @@ pub(crate) fn joint_transforms(bodies: &[Body], q: &[f64], xs: &mut [Iso]) {
 /// Descriptive data of a joint, not used by the algorithms.
 #[derive(Clone, Debug, PartialEq)]
 pub struct JointInfo {
+    /// The joint's name (from the file, or `joint{i}` for DH tables, 1-based).
     pub name: String,
     /// Name of the link this joint moves.
     pub link: String,
+    /// Revolute or prismatic.
     pub kind: JointKind,
-    /// `[lower, upper]` in the model's joint coordinate, if known.
+    /// `[lower, upper]` in the model's joint coordinate (rad or m), if known.
     pub qlim: Option<[f64; 2]>,
     /// Viscous friction (N m s/rad or N s/m) the source file gives (URDF
     /// `<dynamics damping>`, MJCF `damping`); kept for a plant that models
@@ -169,10 +180,12 @@ impl Model {
         self.bodies.len()
     }
 
+    /// The robot's name (the DH table's, the URDF `<robot name>`, the MJCF `model`).
     pub fn name(&self) -> &str {
         &self.name
     }
 
+    /// Each joint's name, link, kind, limits and the friction its file gave, base first.
     pub fn joints(&self) -> &[JointInfo] {
         &self.joints
     }
@@ -182,6 +195,7 @@ impl Model {
         self.gravity
     }
 
+    /// The same arm under gravity acceleration `g` (world frame, m/s²).
     pub fn with_gravity(mut self, g: Vector3<f64>) -> Model {
         self.gravity = g;
         self
@@ -201,12 +215,13 @@ impl Model {
         self
     }
 
+    /// The same arm under another name.
     pub fn with_name(mut self, name: &str) -> Model {
         self.name = name.to_string();
         self
     }
 
-    /// Reflected motor inertia of each joint (added to the diagonal of M).
+    /// Reflected motor inertia of each joint (kg m² or kg; added to the diagonal of M).
     pub fn armature(&self) -> Vec<f64> {
         self.bodies.iter().map(|b| b.armature).collect()
     }
@@ -238,6 +253,7 @@ impl Model {
 }
 
 impl<const N: usize> FixedModel<N> {
+    /// Number of joints.
     pub const DOF: usize = N;
 
     /// Every body's pose in its parent at `q`, built in place (no identity

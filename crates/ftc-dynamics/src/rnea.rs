@@ -1,5 +1,7 @@
-//! Recursive Newton–Euler inverse dynamics (RBDA §5.3, Table 5.1), in body
-//! coordinates:
+//! Inverse dynamics, the one pass every torque comes from (`tau`, the bias,
+//! the Coriolis and gravity terms are this pass with terms compiled out).
+//!
+//! Recursive Newton–Euler (RBDA §5.3, Table 5.1), in body coordinates:
 //!
 //! * outward: `v_i = X_i v_{i-1} + S qd_i`,
 //!   `a_i = X_i a_{i-1} + S qdd_i + v_i x S qd_i`, `a_0 = -g` (gravity enters
@@ -99,17 +101,19 @@ pub(crate) fn fixed_run<const N: usize, const VEL: bool, const ACC: bool>(m: &Fi
 }
 
 impl<const N: usize> FixedModel<N> {
-    /// Inverse dynamics `tau = M qdd + C qd + G`, armature included.
+    /// Inverse dynamics: the joint torques or forces `tau` (N m or N) that
+    /// give accelerations `qdd` at `q`, `qd`: `tau = M qdd + C qd + G`,
+    /// armature included.
     pub fn rnea(&self, q: &SVector<f64, N>, qd: &SVector<f64, N>, qdd: &SVector<f64, N>) -> SVector<f64, N> {
         fixed_run::<N, true, true>(self, q, qd.as_slice(), qdd.as_slice(), &self.gravity)
     }
 
-    /// `C(q, qd) qd + G(q)`.
+    /// Bias torque `C(q, qd) qd + G(q)` (N m or N): `tau` at `qdd = 0`.
     pub fn bias(&self, q: &SVector<f64, N>, qd: &SVector<f64, N>) -> SVector<f64, N> {
         fixed_run::<N, true, false>(self, q, qd.as_slice(), &[], &self.gravity)
     }
 
-    /// `C(q, qd) qd` alone (gravity off).
+    /// Coriolis and centrifugal torque `C(q, qd) qd` alone (gravity off).
     pub fn coriolis(&self, q: &SVector<f64, N>, qd: &SVector<f64, N>) -> SVector<f64, N> {
         fixed_run::<N, true, false>(self, q, qd.as_slice(), &[], &Vector3::zeros())
     }
@@ -135,11 +139,13 @@ impl Model {
         self.run::<true, true>(data, q, qd.as_slice(), qdd.as_slice(), self.gravity)
     }
 
+    /// `C(q, qd) qd + G(q)` into `data` (see [`FixedModel::bias`]).
     pub fn bias<'d>(&self, data: &'d mut Data, q: &DVector<f64>, qd: &DVector<f64>) -> &'d DVector<f64> {
         self.check_len("qd", qd);
         self.run::<true, false>(data, q, qd.as_slice(), &[], self.gravity)
     }
 
+    /// `C(q, qd) qd` into `data` (see [`FixedModel::coriolis`]).
     pub fn coriolis<'d>(&self, data: &'d mut Data, q: &DVector<f64>, qd: &DVector<f64>) -> &'d DVector<f64> {
         self.check_len("qd", qd);
         self.run::<true, false>(data, q, qd.as_slice(), &[], Vector3::zeros())

@@ -20,7 +20,9 @@ use nalgebra::{Matrix3, Matrix4, Vector3};
 /// Rigid transform (pose of a child frame in its parent frame).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Iso {
+    /// The child's axes as columns, in parent coordinates.
     pub rot: Matrix3<f64>,
+    /// The child's origin in parent coordinates (m).
     pub trans: Vector3<f64>,
 }
 
@@ -31,30 +33,37 @@ impl Default for Iso {
 }
 
 impl Iso {
+    /// The child frame is the parent frame.
     pub const IDENTITY: Iso = Iso {
         rot: Matrix3::new(1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0),
         trans: Vector3::new(0.0, 0.0, 0.0),
     };
 
+    /// From the rotation (columns: child axes in the parent) and the child's
+    /// origin in the parent (m); `rot` is taken as given, not re-orthonormalised.
     pub fn new(rot: Matrix3<f64>, trans: Vector3<f64>) -> Self {
         Self { rot, trans }
     }
 
+    /// Rotation by `a` (rad) about the x axis.
     pub fn rot_x(a: f64) -> Self {
         let (s, c) = a.sin_cos();
         Self::new(Matrix3::new(1.0, 0.0, 0.0, 0.0, c, -s, 0.0, s, c), Vector3::zeros())
     }
 
+    /// Rotation by `a` (rad) about the y axis.
     pub fn rot_y(a: f64) -> Self {
         let (s, c) = a.sin_cos();
         Self::new(Matrix3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c), Vector3::zeros())
     }
 
+    /// Rotation by `a` (rad) about the z axis.
     pub fn rot_z(a: f64) -> Self {
         let (s, c) = a.sin_cos();
         Self::new(Matrix3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0), Vector3::zeros())
     }
 
+    /// Translation by `(x, y, z)` (m), no rotation.
     pub fn translation(x: f64, y: f64, z: f64) -> Self {
         Self::new(Matrix3::identity(), Vector3::new(x, y, z))
     }
@@ -83,16 +92,19 @@ impl Iso {
         Iso { rot: self.rot * other.rot, trans: self.rot * other.trans + self.trans }
     }
 
+    /// Pose of the parent in the child.
     pub fn inverse(&self) -> Iso {
         let rt = self.rot.transpose();
         Iso { rot: rt, trans: -(rt * self.trans) }
     }
 
+    /// A point given in the child frame, in parent coordinates.
     #[inline(always)]
     pub fn transform_point(&self, p: &Vector3<f64>) -> Vector3<f64> {
         self.rot * p + self.trans
     }
 
+    /// The 4x4 homogeneous transform `[rot trans; 0 1]`.
     pub fn to_matrix4(&self) -> Matrix4<f64> {
         let mut m = Matrix4::identity();
         m.fixed_view_mut::<3, 3>(0, 0).copy_from(&self.rot);
@@ -117,20 +129,26 @@ impl Iso {
 /// Spatial motion vector (velocity or acceleration).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Motion {
+    /// Angular part (rad/s, or rad/s² for an acceleration).
     pub w: Vector3<f64>,
+    /// Linear part at the frame origin (m/s, or m/s²).
     pub v: Vector3<f64>,
 }
 
 /// Spatial force vector.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Force {
+    /// Moment about the frame origin (N m).
     pub n: Vector3<f64>,
+    /// Force (N).
     pub f: Vector3<f64>,
 }
 
 impl Force {
+    /// No force and no moment.
     pub const ZERO: Force = Force { n: Vector3::new(0.0, 0.0, 0.0), f: Vector3::new(0.0, 0.0, 0.0) };
 
+    /// The sum of two forces expressed in the same frame.
     #[inline(always)]
     pub fn add(&self, o: &Force) -> Force {
         Force { n: self.n + o.n, f: self.f + o.f }
@@ -138,6 +156,7 @@ impl Force {
 }
 
 impl Motion {
+    /// At rest.
     pub const ZERO: Motion = Motion { w: Vector3::new(0.0, 0.0, 0.0), v: Vector3::new(0.0, 0.0, 0.0) };
 
     /// Force cross product `self ×* f` (RBDA eq. 2.32).
@@ -152,8 +171,11 @@ impl Motion {
 /// origin (`= I_c - m [c]x [c]x`, parallel-axis theorem).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Inertia {
+    /// Mass (kg).
     pub m: f64,
+    /// First moment `m c` (kg m), `c` the centre of mass.
     pub h: Vector3<f64>,
+    /// Rotational inertia about the frame origin (kg m²).
     pub ibar: Matrix3<f64>,
 }
 
@@ -169,6 +191,7 @@ fn skew(v: &Vector3<f64>) -> Matrix3<f64> {
 }
 
 impl Inertia {
+    /// No mass: a frame only.
     pub const ZERO: Inertia = Inertia { m: 0.0, h: Vector3::new(0.0, 0.0, 0.0), ibar: Matrix3::new(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0) };
 
     /// From mass, centre of mass and the inertia tensor about the centre of mass
@@ -194,6 +217,7 @@ impl Inertia {
         self.ibar + sc * sc * self.m
     }
 
+    /// Two bodies rigidly joined (both expressed in the same frame).
     #[inline(always)]
     pub fn add(&self, o: &Inertia) -> Inertia {
         Inertia { m: self.m + o.m, h: self.h + o.h, ibar: self.ibar + o.ibar }

@@ -53,7 +53,8 @@ fn link_inertia(c: &Check, l: &DhLink) -> Result<Inertia, ModelError> {
 }
 
 impl Model {
-    /// Builds a model from a DH table (see the module docs for conventions).
+    /// Builds a model from a DH table (conventions on [`DhTable`]), refusing
+    /// values no arm has, with the table, 1-based link and field named.
     pub fn from_dh(table: &DhTable) -> Result<Model, ModelError> {
         if table.links.is_empty() {
             return Err(ModelError::NoLinks(table.name.clone()));

@@ -3,9 +3,9 @@
 //!
 //! The two directions share nothing but the format. The reader resolves a
 //! file as MuJoCo's compiler would (includes, default classes, angle units)
-//! so a model means the same here as in MuJoCo ([`read`]); the writer must
+//! so a model means the same here as in MuJoCo ([`read`](mod@read)); the writer must
 //! produce what MuJoCo accepts, which for degenerate inertias takes a proof
-//! of its own ([`write`]).
+//! of its own ([`write`](mod@write)).
 
 mod read;
 mod write;

@@ -3,8 +3,8 @@
 //!
 //! Reading and writing live apart because they share no code and are read for
 //! different reasons: the reader is where the leniency towards real robot
-//! files lives ([`read`]), the writer decides how a model's body frames map
-//! onto URDF links ([`write`]).
+//! files lives ([`read`](mod@read)), the writer decides how a model's body frames map
+//! onto URDF links ([`write`](mod@write)).
 
 mod read;
 mod write;

@@ -1,10 +1,5 @@
-//! URDF export: [`to_urdf`].
-//!
-//! [`to_urdf`] writes one URDF link per joint in its body frame
-//! (the frame right after the joint's motion; for standard DH that is DH
-//! frame i-1 turned by q_i, not DH frame i), joint offsets folded into the
-//! joint origins, the end effector as the fixed child link `tool`, and the
-//! armature as transmissions (rotor inertia = armature, gear ratio 1).
+//! URDF export: [`to_urdf`], so a model from a DH table or MJCF can be used
+//! by ROS tools and checked by loading it back (tests/urdf.rs).
 
 use std::fmt::Write as _;
 
@@ -18,9 +13,16 @@ fn xyz_rpy(x: &Iso) -> String {
     format!("xyz=\"{:?} {:?} {:?}\" rpy=\"{:?} {:?} {:?}\"", t.x, t.y, t.z, r[0], r[1], r[2])
 }
 
-/// URDF text of a model (see the module docs for the frames used). Loading
-/// it back gives the same M, bias, gravity torque and end-effector pose;
-/// use [`InertiaChecks::PsdOnly`] for DH tables with rotor-like links.
+/// URDF text of a model. Loading it back gives the same M, bias, gravity
+/// torque and end-effector pose; use
+/// [`InertiaChecks::PsdOnly`](crate::InertiaChecks::PsdOnly) for DH tables
+/// with rotor-like links.
+///
+/// It writes one URDF link per joint in its body frame (the frame right
+/// after the joint's motion; for standard DH that is DH frame i-1 turned by
+/// q_i, not DH frame i), joint offsets folded into the joint origins, the end
+/// effector as the fixed child link `tool`, and the armature as
+/// transmissions (rotor inertia = armature, gear ratio 1).
 pub fn to_urdf(model: &Model) -> String {
     let mut s = String::new();
     let _ = writeln!(s, "<?xml version=\"1.0\"?>");

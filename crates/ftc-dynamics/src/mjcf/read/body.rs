@@ -14,7 +14,7 @@ use crate::model::{JointInfo, JointKind, RawJoint};
 use crate::spatial::{Inertia, Iso};
 
 impl Reader {
-    /// The body's inertia in its own frame (see the module docs).
+    /// The body's inertia in its own frame (the rules are on `Model::load_mjcf_file`).
     pub(super) fn inertial(&mut self, body: &El, name: &str) -> Result<Inertia, ModelError> {
         let mut it = body.kids("inertial");
         let (inl, more) = (it.next(), it.next());

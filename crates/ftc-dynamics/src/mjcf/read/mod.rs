@@ -1,34 +1,9 @@
-//! MJCF (MuJoCo XML) import of serial arms: [`Model::load_mjcf_file`].
+//! MJCF (MuJoCo XML) import of serial arms: [`Model::load_mjcf_file`]. A
+//! file must mean the same arm here as in MuJoCo, so it is read as MuJoCo's
+//! compiler resolves it, and what would need MuJoCo's own computations
+//! (inertia from geoms, rewritten inertias) is refused rather than guessed.
 //!
-//! Read as MuJoCo resolves it: `<include file>` spliced in first, `<default>`
-//! classes (nested, `class` / `childclass`), `<compiler angle eulerseq
-//! autolimits inertiafromgeom>` (angles are **degrees** unless
-//! `angle="radian"`), `<option gravity>`. Bodies give `pos` and an
-//! orientation (`quat`, `euler`, `axisangle`, `xyaxes`, `zaxis`); `<frame>`
-//! wrappers compose into their children. Each moving body has one `hinge`
-//! or `slide` joint (`pos`, `axis`, `range`, `ref`, `armature`, `damping`,
-//! `frictionloss`); bodies without a joint are welded to their parent and
-//! merged into it like URDF fixed joints, and welded to the world they drop
-//! out. The chain must not branch: at most one child subtree may hold
-//! joints. The end effector is the last moving body's frame, moved down an
-//! unbranched tail of welded bodies, and to its site named `ee` if it has one.
-//!
-//! Inertia comes only from `<inertial>` (`pos`, orientation, `mass`,
-//! `diaginertia` or `fullinertia`), checked like URDF links
-//! ([`crate::InertiaChecks`]). A body without `<inertial>` is massless if
-//! it has no geoms; **with geoms it is refused**, naming the body: MuJoCo
-//! would compute its inertia from the geoms' shapes and densities, which
-//! this loader does not (with `inertiafromgeom="true"` every body with geoms
-//! is refused; with `"false"` geoms never count, as in MuJoCo). Compiler
-//! settings that rewrite inertias (`settotalmass`, `balanceinertia`,
-//! `boundmass`, `boundinertia`) are refused rather than imitated.
-//!
-//! Top-level `<actuator>`, `<equality>`, `<tendon>`, `<sensor>`, ... are
-//! ignored with a note (tendons and equality constraints would couple joints,
-//! which a serial-chain model does not). `damping` and `frictionloss` are
-//! kept on the joints ([`crate::JointInfo`]); the rigid-body algorithms do
-//! not use them. MuJoCo's `qpos` is the model's `q` (a joint's `ref` becomes
-//! the offset `-ref`).
+//! What is read, and how, is on [`Model::load_mjcf_file`].
 
 mod body;
 mod defaults;
@@ -81,7 +56,37 @@ fn build(root: &El, checks: InertiaChecks) -> Result<LoadedModel, ModelError> {
 
 impl Model {
     /// Model from an MJCF file (includes resolved relative to its folder),
-    /// with notes on what loaded leniently; see the module docs.
+    /// with notes on what loaded leniently or was ignored.
+    ///
+    /// As MuJoCo resolves it: `<include file>` spliced in first, `<default>`
+    /// classes (nested, `class` / `childclass`), `<compiler angle eulerseq
+    /// autolimits inertiafromgeom>` (angles are **degrees** unless
+    /// `angle="radian"`), `<option gravity>`. Bodies give `pos` and an
+    /// orientation (`quat`, `euler`, `axisangle`, `xyaxes`, `zaxis`); `<frame>`
+    /// wrappers compose into their children. Each moving body has one `hinge`
+    /// or `slide` joint (`pos`, `axis`, `range`, `ref`, `armature`, `damping`,
+    /// `frictionloss`); bodies without a joint are welded to their parent and
+    /// merged into it like URDF fixed joints, and welded to the world they drop
+    /// out. The chain must not branch: at most one child subtree may hold
+    /// joints. The end effector is the last moving body's frame, moved down an
+    /// unbranched tail of welded bodies, and to its site named `ee` if it has one.
+    ///
+    /// Inertia comes only from `<inertial>` (`pos`, orientation, `mass`,
+    /// `diaginertia` or `fullinertia`), checked like URDF links
+    /// ([`crate::InertiaChecks`]). A body without `<inertial>` is massless if
+    /// it has no geoms; **with geoms it is refused**, naming the body: MuJoCo
+    /// would compute its inertia from the geoms' shapes and densities, which
+    /// this loader does not (with `inertiafromgeom="true"` every body with geoms
+    /// is refused; with `"false"` geoms never count, as in MuJoCo). Compiler
+    /// settings that rewrite inertias (`settotalmass`, `balanceinertia`,
+    /// `boundmass`, `boundinertia`) are refused rather than imitated.
+    ///
+    /// Top-level `<actuator>`, `<equality>`, `<tendon>`, `<sensor>`, ... are
+    /// ignored with a note (tendons and equality constraints would couple joints,
+    /// which a serial-chain model does not). `damping` and `frictionloss` are
+    /// kept on the joints ([`crate::JointInfo`]); the rigid-body algorithms do
+    /// not use them. MuJoCo's `qpos` is the model's `q` (a joint's `ref` becomes
+    /// the offset `-ref`).
     pub fn load_mjcf_file(path: &Path, checks: InertiaChecks) -> Result<LoadedModel, ModelError> {
         build(&tree::read_file(path)?, checks)
     }

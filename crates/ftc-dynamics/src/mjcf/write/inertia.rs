@@ -1,50 +1,8 @@
-//! Body inertias as MuJoCo will take them, for [`crate::to_mjcf`].
-//!
-//! MuJoCo refuses a moving body whose mass or any principal moment is below
-//! `mjMINVAL` (1e-15), and any inertia breaking `A + B >= C` (checked
-//! exactly on the written moments, so rounding alone can fail a plate).
-//! Frame-only links, point masses, rods and plates (all of which the URDF and
-//! MJCF loaders accept, like Pinocchio), the rotor-like links of DH tables and
-//! RTB's non-physical PUMA link 3 would be refused, so each such body is
-//! written changed in one of three ways, chosen so the joint-space dynamics
-//! stay within 1e-9 (measured: 7e-13 at worst, README):
-//!
-//! 1. **Exactly** for the first body when its joint is revolute: its axis
-//!    is fixed in the world and its origin is on the axis, so of its inertia
-//!    only the moment about the axis, `Ibar_zz`, and the first moments `h_x`,
-//!    `h_y` (gravity) enter `M` and `C qd + G` (its angular velocity is
-//!    `qd_1 z`, so `z . (w x Ibar w) = 0`, and it moves no other joint). It
-//!    is written with the same `h`, mass `max(m, eps_m)` and the tiny
-//!    isotropic inertia `eps_I 1` about its centre of mass, and the
-//!    difference in `Ibar_zz` goes into the joint's armature. This is what
-//!    the rotor-like link 1 of the PUMA tables becomes (`diag(0, 0.35, 0)`
-//!    is a motor, not a body).
-//! 2. **Within a proven bound** otherwise: a point mass `eps_m` at the body
-//!    origin (if `m < eps_m`) and `eps_I 1` added about the centre of mass.
-//!    Adding a spatial inertia `dI` to body k changes `M` by `J_kᵀ dI J_k`,
-//!    so `‖ΔM‖₂ <= Σ_k (eps_m |J_v,k|² + eps_I |J_w,k|²) <= n_k n (eps_m R² +
-//!    eps_I)` with `R` the reach (sum of all joint-frame offsets and the
-//!    tool: no point of the chain is farther from an axis; prismatic strokes
-//!    are counted by their limits). With `eps_I = 1e-12 L / n²` and
-//!    `eps_m = eps_I / R²` that is `<= 2e-12 L`, where
-//!    `L = max_i (armature_i + S_iᵀ I_i S_i)` (the body's own part of
-//!    `M_ii`, independent of q) is a lower bound of `‖M(q)‖₂` at every q: the
-//!    change stays below 2e-12 of the matrix norm. Both values are at least
-//!    1e-14, ten times MuJoCo's 1e-15 floor; where that floor decides (small
-//!    arms: `L < 1e-2 n²` kg m²) the bound is the absolute
-//!    `n_k n 1e-14 (R² + 1)` instead.
-//!
-//! 3. **Exactly**, before either, for a body `j > 1` whose inertia breaks
-//!    `A + B >= C` (RTB's PUMA link 3 does: moments 0.066, 0.0125 about the
-//!    axes across joint 3, 0.086 about it): a pure rotational inertia
-//!    `dI = a (1 - z zᵀ)` (z the joint axis; `a 1` for a prismatic joint)
-//!    is added to body j and taken from body j-1. `dI z = 0` and
-//!    `Rz dI Rzᵀ = dI`, so its kinetic energy `½ ω_jᵀ dI ω_j` equals
-//!    `½ ω_{j-1}ᵀ dI ω_{j-1}` at every state: the Lagrangian, hence M and
-//!    `C qd + G`, is unchanged (the regrouping of base-parameter
-//!    identification). `a` is found by bisection; body j-1 is then checked in
-//!    turn, down to the first body and rule 1. Only if no `a` works is the
-//!    body refused: MuJoCo cannot hold the arm.
+//! Body inertias as MuJoCo will take them, for [`crate::to_mjcf`]: MuJoCo
+//! refuses the degenerate inertias every loader here accepts, so each is
+//! written changed, by three rules (two exact, one within a proven bound)
+//! set out with the proof on [`to_mjcf`](crate::to_mjcf) under "Degenerate
+//! inertias"; the code below refers to them by number.
 
 use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
 
@@ -66,7 +24,7 @@ pub(crate) struct Written {
     pub change: Option<&'static str>,
 }
 
-/// The tiny mass and inertia of the bound in the module docs.
+/// The tiny mass and inertia of rule 2's bound (on `to_mjcf`).
 fn epsilons(model: &Model) -> (f64, f64) {
     let n = model.dof() as f64;
     let own = |i: usize| {
@@ -145,7 +103,7 @@ fn loads(inertia: &Inertia) -> bool {
     inertia.m >= FLOOR && d[0] >= FLOOR && margin(&inertia.i_com()) >= 0.0
 }
 
-/// Rule 3 of the module docs on the bodies' inertias, last to second.
+/// Rule 3 (on `to_mjcf`) on the bodies' inertias, last to second.
 fn regroup(model: &Model, inertias: &mut [Inertia], eps_i: f64) -> Result<(), ModelError> {
     for j in (1..inertias.len()).rev() {
         let ic = inertias[j].i_com();
@@ -183,7 +141,7 @@ fn regroup(model: &Model, inertias: &mut [Inertia], eps_i: f64) -> Result<(), Mo
     Ok(())
 }
 
-/// Every body's inertial as written (see the module docs).
+/// Every body's inertial as written (the rules on `to_mjcf`).
 pub(crate) fn inertials(model: &Model) -> Result<Vec<Written>, ModelError> {
     let (eps_m, eps_i) = epsilons(model);
     let mut inertias: Vec<Inertia> = model.bodies.iter().map(|b| b.inertia).collect();

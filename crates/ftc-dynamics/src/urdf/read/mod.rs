@@ -1,24 +1,8 @@
-//! URDF import of serial chains.
+//! URDF import of serial chains. URDF describes trees with fixed joints,
+//! meshes and extensions; the reader reduces that to the serial chain the
+//! algorithms need and says (in notes) what it merged or ignored.
 //!
-//! Import: the file is parsed with `urdf-rs`; the chain runs from the root
-//! link (the one that is no joint's child) to `tip_link`, or, without a tip,
-//! down the only branch that holds moving joints. Fixed joints are merged:
-//! the child's mass, first moment and inertia are added to the link it hangs
-//! from (parallel-axis theorem, in that link's frame), so is every branch
-//! below a fixed joint and everything below the tip (moving joints there
-//! count as locked at 0). Links fixed to the root join the world and drop
-//! out. A `continuous` joint is a revolute joint without limits.
-//!
-//! Motor inertia is not part of URDF proper; it is read, as Drake does, from
-//! `<transmission>` elements: `<joint name="..."/>` and in `<actuator>`
-//! `<drake:rotor_inertia value="Jm"/>` with `<drake:gear_ratio value="G"/>`
-//! (or `<mechanicalReduction>G</mechanicalReduction>`); armature = Jm G².
-//!
-//! Leniency (see [`crate::InertiaChecks`]): by default frame-only links,
-//! point masses, rod and plate inertias load, as in Pinocchio, each with a
-//! note; meshes (`package://` or not) and extension elements (`<gazebo>`,
-//! `<drake:...>`, ...) play no part in the dynamics and are noted too
-//! ([`Model::load_urdf_str`] returns the notes).
+//! What is read, and how, is on [`Model::load_urdf_str`].
 
 mod links;
 mod notes;
@@ -42,6 +26,8 @@ pub struct UrdfOptions {
     /// Which masses and inertias load (default: what robot files have, see
     /// [`InertiaChecks`]); `Strict` is the CLI's `--strict`.
     pub checks: InertiaChecks,
+    /// Gravity acceleration in the world frame (m/s²; URDF has no gravity;
+    /// default `[0, 0, -9.81]`).
     pub gravity: Vector3<f64>,
 }
 
@@ -52,23 +38,48 @@ impl Default for UrdfOptions {
 }
 
 impl Model {
-    /// Model from URDF text with the default (physical) checks; see
-    /// [`Model::from_urdf_str_with`].
+    /// Model from URDF text with the default checks
+    /// ([`InertiaChecks::Lenient`]), the chain ending at `tip_link` (or
+    /// following the only moving branch); see [`Model::load_urdf_str`].
     pub fn from_urdf_str(xml: &str, tip_link: Option<&str>) -> Result<Model, ModelError> {
         Self::from_urdf_str_with(xml, &UrdfOptions { tip_link: tip_link.map(str::to_string), ..UrdfOptions::default() })
     }
 
+    /// [`Model::from_urdf_str`] on the file at `path` (read as it is: for the
+    /// checks and messages of the command-line tool use
+    /// [`load_urdf_file`](crate::load_urdf_file)).
     pub fn from_urdf_file(path: &std::path::Path, tip_link: Option<&str>) -> Result<Model, ModelError> {
         let xml = std::fs::read_to_string(path).map_err(|e| ModelError::UrdfParse(format!("cannot read {}: {e}", path.display())))?;
         Self::from_urdf_str(&xml, tip_link)
     }
 
+    /// Model from URDF text with `opts`, without the notes.
     pub fn from_urdf_str_with(xml: &str, opts: &UrdfOptions) -> Result<Model, ModelError> {
         Self::load_urdf_str(xml, opts).map(|l| l.model)
     }
 
     /// Model from URDF text with the notes of what loaded leniently or was
-    /// ignored (see the module docs).
+    /// ignored.
+    ///
+    /// The file is parsed with `urdf-rs`; the chain runs from the root
+    /// link (the one that is no joint's child) to `tip_link`, or, without a tip,
+    /// down the only branch that holds moving joints. Fixed joints are merged:
+    /// the child's mass, first moment and inertia are added to the link it hangs
+    /// from (parallel-axis theorem, in that link's frame), so is every branch
+    /// below a fixed joint and everything below the tip (moving joints there
+    /// count as locked at 0). Links fixed to the root join the world and drop
+    /// out. A `continuous` joint is a revolute joint without limits.
+    ///
+    /// Motor inertia is not part of URDF proper; it is read, as Drake does, from
+    /// `<transmission>` elements: `<joint name="..."/>` and in `<actuator>`
+    /// `<drake:rotor_inertia value="Jm"/>` with `<drake:gear_ratio value="G"/>`
+    /// (or `<mechanicalReduction>G</mechanicalReduction>`); armature = Jm G².
+    ///
+    /// Leniency (see [`crate::InertiaChecks`]): by default frame-only links,
+    /// point masses, rod and plate inertias load, as in Pinocchio, each with a
+    /// note; meshes (`package://` or not) and extension elements (`<gazebo>`,
+    /// `<drake:...>`, ...) play no part in the dynamics and are noted too
+    /// ([`Model::load_urdf_str`] returns the notes).
     pub fn load_urdf_str(xml: &str, opts: &UrdfOptions) -> Result<LoadedModel, ModelError> {
         let robot = urdf_rs::read_from_string(xml).map_err(|e| ModelError::UrdfParse(e.to_string()))?;
         let arm = transmission::armatures(xml)?;

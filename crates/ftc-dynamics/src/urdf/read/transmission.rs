@@ -1,6 +1,6 @@
 //! Motor inertia from `<transmission>` elements, which `urdf-rs` does not
-//! model: read with quick-xml on the side (see the reader's module docs for
-//! the elements, as Drake names them).
+//! model: read with quick-xml on the side (the elements, as Drake names
+//! them, are listed on `Model::load_urdf_str`).
 
 use std::collections::HashMap;
 
