@@ -71,7 +71,7 @@ impl Model {
     /// on the diagonal, into `data`.
     pub fn mass_matrix<'d>(&self, data: &'d mut Data, q: &DVector<f64>) -> &'d DMatrix<f64> {
         data.check(self);
-        assert_eq!(q.len(), self.dof(), "q has {} entries; model '{}' has {} joints", q.len(), self.name, self.dof());
+        self.check_len("q", q);
         joint_transforms(&self.bodies, q.as_slice(), &mut data.xs);
         crba_core(&self.bodies, &data.xs, &mut data.ic, data.m.as_mut_slice());
         &data.m

@@ -43,13 +43,13 @@ impl<const N: usize> FixedModel<N> {
 impl Model {
     /// See [`FixedModel::potential_energy`].
     pub fn potential_energy(&self, q: &DVector<f64>) -> f64 {
-        assert_eq!(q.len(), self.dof(), "q has {} entries; model '{}' has {} joints", q.len(), self.name, self.dof());
+        self.check_len("q", q);
         potential(&self.bodies, &self.gravity, q.as_slice())
     }
 
     /// See [`FixedModel::kinetic_energy`]; `data` holds M afterwards.
     pub fn kinetic_energy(&self, data: &mut Data, q: &DVector<f64>, qd: &DVector<f64>) -> f64 {
-        assert_eq!(qd.len(), self.dof(), "qd has {} entries; model '{}' has {} joints", qd.len(), self.name, self.dof());
+        self.check_len("qd", qd);
         0.5 * quadratic(self.mass_matrix(data, q).as_slice(), qd.as_slice())
     }
 }

@@ -83,7 +83,7 @@ impl Model {
     pub fn forward_dynamics<'d>(&self, data: &'d mut Data, q: &DVector<f64>, qd: &DVector<f64>, tau: &DVector<f64>) -> &'d DVector<f64> {
         data.check(self);
         for (what, v) in [("q", q), ("qd", qd), ("tau", tau)] {
-            assert_eq!(v.len(), self.dof(), "{what} has {} entries; model '{}' has {} joints", v.len(), self.name, self.dof());
+            self.check_len(what, v);
         }
         joint_transforms(&self.bodies, q.as_slice(), &mut data.xs);
         crba_core(&self.bodies, &data.xs, &mut data.ic, data.m.as_mut_slice());

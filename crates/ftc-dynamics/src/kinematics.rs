@@ -90,33 +90,29 @@ impl<const N: usize> FixedModel<N> {
 }
 
 impl Model {
-    fn check_q(&self, q: &DVector<f64>) {
-        assert_eq!(q.len(), self.dof(), "q has {} entries; model '{}' has {} joints", q.len(), self.name, self.dof());
-    }
-
     /// See [`FixedModel::end_effector_pose`].
     pub fn end_effector_pose(&self, q: &DVector<f64>) -> Matrix4<f64> {
-        self.check_q(q);
+        self.check_len("q", q);
         pose_of_body(&self.bodies, q.as_slice(), self.dof() - 1).compose(&self.ee).to_matrix4()
     }
 
     /// See [`FixedModel::link_pose`].
     pub fn link_pose(&self, q: &DVector<f64>, link: usize) -> Matrix4<f64> {
-        self.check_q(q);
+        self.check_len("q", q);
         check_link(link, self.dof());
         pose_of_body(&self.bodies, q.as_slice(), link).compose(&self.to_link[link]).to_matrix4()
     }
 
     /// See [`FixedModel::point_position`].
     pub fn point_position(&self, q: &DVector<f64>, link: usize, point: &Vector3<f64>) -> Vector3<f64> {
-        self.check_q(q);
+        self.check_len("q", q);
         check_link(link, self.dof());
         pose_of_body(&self.bodies, q.as_slice(), link).compose(&self.to_link[link]).transform_point(point)
     }
 
     /// Geometric Jacobian into `data` (6 x n; see [`FixedModel::jacobian`]).
     pub fn jacobian<'d>(&self, data: &'d mut Data, q: &DVector<f64>, link: usize, point: &Vector3<f64>) -> &'d DMatrix<f64> {
-        self.check_q(q);
+        self.check_len("q", q);
         check_link(link, self.dof());
         data.check(self);
         world_poses(&self.bodies, q.as_slice(), &mut data.xs);

@@ -16,7 +16,7 @@
 //! link frame) is kept as the fixed transform `to_link` from the body frame;
 //! the end-effector frame as `ee` from the last body frame.
 
-use nalgebra::{Matrix3, Rotation3, SVector, Vector3};
+use nalgebra::{DVector, Matrix3, Rotation3, SVector, Vector3};
 use serde::{Deserialize, Serialize};
 
 use crate::error::ModelError;
@@ -66,6 +66,16 @@ impl Body {
             }
             JointKind::Prismatic => Iso { rot: *r, trans: self.tree.trans + r.column(2) * qj },
         }
+    }
+
+    /// The body's pose in its parent at `q = 0`, as the writers put it:
+    /// `tree * Rz(offset)` (or `* Tz(offset)`), the offset folded in.
+    pub(crate) fn pose_at_zero(&self) -> Iso {
+        let offset = match self.kind {
+            JointKind::Revolute => Iso::rot_z(self.offset),
+            JointKind::Prismatic => Iso::translation(0.0, 0.0, self.offset),
+        };
+        self.tree.compose(&offset)
     }
 }
 
@@ -136,6 +146,16 @@ pub(crate) struct RawJoint {
 
 pub(crate) const DEFAULT_GRAVITY: [f64; 3] = [0.0, 0.0, -9.81];
 
+/// While a reader walks a chain: the inertia that what it meets now is welded
+/// to, the last moving joint's child (`raw`'s last), or the world before the
+/// first moving joint.
+pub(crate) fn welded_to<'a>(raw: &'a mut [RawJoint], world: &'a mut Inertia) -> &'a mut Inertia {
+    match raw.last_mut() {
+        Some(r) => &mut r.inertia,
+        None => world,
+    }
+}
+
 fn align_z(axis: &Vector3<f64>) -> Matrix3<f64> {
     let z = Vector3::z();
     if (axis - z).norm() < 1e-15 {
@@ -178,6 +198,12 @@ impl Model {
     /// Number of joints.
     pub fn dof(&self) -> usize {
         self.bodies.len()
+    }
+
+    /// Panics unless `v` (named `what` in the message) has one entry per joint.
+    #[track_caller]
+    pub(crate) fn check_len(&self, what: &str, v: &DVector<f64>) {
+        assert_eq!(v.len(), self.dof(), "{what} has {} entries; model '{}' has {} joints", v.len(), self.name, self.dof());
     }
 
     /// The robot's name (the DH table's, the URDF `<robot name>`, the MJCF `model`).

@@ -120,10 +120,6 @@ impl<const N: usize> FixedModel<N> {
 }
 
 impl Model {
-    fn check_len(&self, what: &str, v: &DVector<f64>) {
-        assert_eq!(v.len(), self.dof(), "{what} has {} entries; model '{}' has {} joints", v.len(), self.name, self.dof());
-    }
-
     pub(crate) fn run<'d, const VEL: bool, const ACC: bool>(&self, data: &'d mut Data, q: &DVector<f64>, qd: &[f64], qdd: &[f64], g: Vector3<f64>) -> &'d DVector<f64> {
         data.check(self);
         self.check_len("q", q);

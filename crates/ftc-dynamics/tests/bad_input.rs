@@ -56,22 +56,25 @@ fn names_file_and_line(message: &str, dir: &Path, fixtures: &[(String, String)])
 }
 
 /// Loads fixture `name` with its text replaced by `text` (MJCF: written into
-/// `dir`, loaded through its entry, then put back), checks an MJCF error
-/// names file and line, and exports what loads. Returns whether it loaded.
+/// `dir`, loaded through its entry, then put back); an MJCF error must name
+/// file and line.
+fn try_load(name: &str, text: &str, dir: &Path, fixtures: &[(String, String)]) -> Result<Model, String> {
+    if name.ends_with(".urdf") {
+        return Model::load_urdf_str(text, &UrdfOptions::default()).map(|l| l.model).map_err(|e| e.to_string());
+    }
+    std::fs::write(dir.join(name), text).unwrap();
+    let r = Model::load_mjcf_file(&dir.join(entry(name, fixtures)), InertiaChecks::Lenient).map(|l| l.model).map_err(|e| e.to_string());
+    let original = &fixtures.iter().find(|(n, _)| n == name).unwrap().1;
+    std::fs::write(dir.join(name), original).unwrap();
+    if let Err(e) = &r {
+        assert!(names_file_and_line(e, dir, fixtures), "{name}: the error does not begin with a fixture's path and line: {e}\n--- text:\n{text}");
+    }
+    r
+}
+
+/// [`try_load`], and what loads is exported to MJCF. Returns whether it loaded.
 fn load(name: &str, text: &str, dir: &Path, fixtures: &[(String, String)]) -> bool {
-    let model = if name.ends_with(".urdf") {
-        Model::load_urdf_str(text, &UrdfOptions::default()).map(|l| l.model).map_err(|e| e.to_string())
-    } else {
-        std::fs::write(dir.join(name), text).unwrap();
-        let r = Model::load_mjcf_file(&dir.join(entry(name, fixtures)), InertiaChecks::Lenient).map(|l| l.model).map_err(|e| e.to_string());
-        let original = &fixtures.iter().find(|(n, _)| n == name).unwrap().1;
-        std::fs::write(dir.join(name), original).unwrap();
-        if let Err(e) = &r {
-            assert!(names_file_and_line(e, dir, fixtures), "{name}: the error does not begin with a fixture's path and line: {e}\n--- text:\n{text}");
-        }
-        r
-    };
-    match model {
+    match try_load(name, text, dir, fixtures) {
         Ok(m) => {
             let _ = to_mjcf(&m, &MjcfOptions::default());
             true
@@ -85,12 +88,9 @@ fn every_fixture_loads_as_it_is() {
     let all = fixtures();
     let dir = mjcf_folder("as_is", &all);
     for (name, text) in &all {
-        let ok = if name.ends_with(".urdf") {
-            Model::load_urdf_str(text, &UrdfOptions::default()).map(|_| ()).map_err(|e| e.to_string())
-        } else {
-            Model::load_mjcf_file(&dir.join(entry(name, &all)), InertiaChecks::Lenient).map(|_| ()).map_err(|e| e.to_string())
-        };
-        assert!(ok.is_ok(), "fixture {name} does not load: {}", ok.unwrap_err());
+        if let Err(e) = try_load(name, text, &dir, &all) {
+            panic!("fixture {name} does not load: {e}");
+        }
     }
 }
 

@@ -39,11 +39,7 @@ pub fn to_urdf(model: &Model) -> String {
         let _ = writeln!(s, "  <link name=\"{}\">", names[i]);
         let _ = writeln!(s, "    <inertial>\n      <origin xyz=\"{:?} {:?} {:?}\" rpy=\"0 0 0\"/>\n      <mass value=\"{:?}\"/>", c.x, c.y, c.z, b.inertia.m);
         let _ = writeln!(s, "      <inertia ixx=\"{:?}\" iyy=\"{:?}\" izz=\"{:?}\" ixy=\"{:?}\" ixz=\"{:?}\" iyz=\"{:?}\"/>\n    </inertial>\n  </link>", ic[(0, 0)], ic[(1, 1)], ic[(2, 2)], ic[(0, 1)], ic[(0, 2)], ic[(1, 2)]);
-        let offset = match b.kind {
-            JointKind::Revolute => Iso::rot_z(b.offset),
-            JointKind::Prismatic => Iso::translation(0.0, 0.0, b.offset),
-        };
-        let origin = b.tree.compose(&offset);
+        let origin = b.pose_at_zero();
         let kind = match (b.kind, info.qlim) {
             (JointKind::Prismatic, _) => "prismatic",
             (JointKind::Revolute, Some(_)) => "revolute",

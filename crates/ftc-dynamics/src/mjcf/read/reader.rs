@@ -10,7 +10,7 @@ use super::orient::{orientation, vec3, Units};
 use super::tree::El;
 use crate::error::ModelError;
 use crate::inertia_check::InertiaChecks;
-use crate::model::{RawJoint, DEFAULT_GRAVITY};
+use crate::model::{welded_to, RawJoint, DEFAULT_GRAVITY};
 use crate::spatial::{Inertia, Iso};
 
 #[derive(Clone, Copy, PartialEq)]
@@ -83,10 +83,7 @@ impl Reader {
     }
 
     pub(super) fn target(&mut self) -> &mut Inertia {
-        match self.raw.last_mut() {
-            Some(r) => &mut r.inertia,
-            None => &mut self.world,
-        }
+        welded_to(&mut self.raw, &mut self.world)
     }
 
     pub(super) fn class<'a>(&self, el: &'a El, inherited: &'a str) -> Result<&'a str, ModelError> {
@@ -121,14 +118,20 @@ impl Reader {
         Ok(())
     }
 
-    /// Everything in the subtree of a welded body, added to the current link.
-    pub fn weld(&mut self, body: &El, x: Iso, class: &str) -> Result<(), ModelError> {
-        let name = body.attr("name").unwrap_or("(unnamed)").to_string();
-        let i = self.inertial(body, &name)?.to_parent(&x);
+    /// Adds `body`'s own inertia (at pose `x` in the current link's frame) to
+    /// the current link; returns the bodies under it.
+    fn take_in<'a>(&mut self, body: &'a El, name: &str, x: &Iso, class: &str) -> Result<Vec<Kid<'a>>, ModelError> {
+        let i = self.inertial(body, name)?.to_parent(x);
         *self.target() = self.target().add(&i);
         let mut kids = vec![];
         self.kids(body, class, Iso::IDENTITY, &mut kids)?;
-        for (k, p, c) in kids {
+        Ok(kids)
+    }
+
+    /// Everything in the subtree of a welded body, added to the current link.
+    pub fn weld(&mut self, body: &El, x: Iso, class: &str) -> Result<(), ModelError> {
+        let name = body.attr("name").unwrap_or("(unnamed)").to_string();
+        for (k, p, c) in self.take_in(body, &name, &x, class)? {
             self.weld(k, x.compose(&p), &c)?;
         }
         Ok(())
@@ -146,10 +149,7 @@ impl Reader {
             [j] => self.joint(j, class, x, &name)?,
             many => return Err(body.err(format!("has {} joints; a serial arm has one per body (split the body)", many.len()))),
         };
-        let i = self.inertial(body, &name)?.to_parent(&x);
-        *self.target() = self.target().add(&i);
-        let mut kids = vec![];
-        self.kids(body, class, Iso::IDENTITY, &mut kids)?;
+        let kids = self.take_in(body, &name, &x, class)?;
         let (moving, welded): (Vec<Kid>, Vec<Kid>) = kids.into_iter().partition(|(k, _, _)| has_joint(k));
         let tail = if moving.is_empty() && welded.len() == 1 { Some(welded[0].1) } else { None };
         for (k, p, c) in welded {

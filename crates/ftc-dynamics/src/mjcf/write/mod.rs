@@ -31,19 +31,17 @@ impl Integrator {
     /// MuJoCo's names of the integrators, in the order of the variants.
     pub const NAMES: [&'static str; 4] = ["Euler", "RK4", "implicit", "implicitfast"];
 
+    /// Every integrator, in the order of [`Integrator::NAMES`].
+    const ALL: [Integrator; 4] = [Self::Euler, Self::Rk4, Self::Implicit, Self::ImplicitFast];
+
     /// The name MJCF's `integrator` attribute takes.
     pub fn mjcf_name(self) -> &'static str {
-        match self {
-            Self::Euler => "Euler",
-            Self::Rk4 => "RK4",
-            Self::Implicit => "implicit",
-            Self::ImplicitFast => "implicitfast",
-        }
+        Self::NAMES[Self::ALL.iter().position(|i| *i == self).expect("ALL holds every integrator")]
     }
 
     /// By MuJoCo's name, any case (`rk4`, `RK4`, ...).
     pub fn parse(s: &str) -> Option<Self> {
-        Self::NAMES.iter().position(|n| n.eq_ignore_ascii_case(s)).map(|i| [Self::Euler, Self::Rk4, Self::Implicit, Self::ImplicitFast][i])
+        Self::NAMES.iter().position(|n| n.eq_ignore_ascii_case(s)).map(|i| Self::ALL[i])
     }
 }
 
@@ -169,11 +167,7 @@ pub fn to_mjcf(model: &Model, opts: &MjcfOptions) -> Result<String, ModelError> 
         let info = &model.joints[i];
         let w = &inertials[i];
         let pad = "  ".repeat(i + 2);
-        let offset = match b.kind {
-            JointKind::Revolute => Iso::rot_z(b.offset),
-            JointKind::Prismatic => Iso::translation(0.0, 0.0, b.offset),
-        };
-        let _ = writeln!(s, "{pad}<body name=\"{}\" {}>", escape(&info.link), pose(&b.tree.compose(&offset)));
+        let _ = writeln!(s, "{pad}<body name=\"{}\" {}>", escape(&info.link), pose(&b.pose_at_zero()));
         if let Some(c) = w.change {
             let _ = writeln!(s, "{pad}  <!-- {c} -->");
         }

@@ -14,7 +14,7 @@ use urdf_rs::JointType;
 use crate::error::ModelError;
 use crate::inertia_check::InertiaChecks;
 use crate::loaded_model::LoadedModel;
-use crate::model::{JointInfo, JointKind, Model, RawJoint, DEFAULT_GRAVITY};
+use crate::model::{welded_to, JointInfo, JointKind, Model, RawJoint, DEFAULT_GRAVITY};
 use crate::spatial::{Inertia, Iso};
 use links::{joint_origin, link_inertia, Tree};
 
@@ -97,11 +97,7 @@ impl Model {
         let mut world = Inertia::ZERO;
         let mut link = root;
         for j in &path {
-            let target = match raw.last_mut() {
-                Some(r) => &mut r.inertia,
-                None => &mut world,
-            };
-            tree.subtree_inertia(link, &acc, Some(&j.child.link), target)?;
+            tree.subtree_inertia(link, &acc, Some(&j.child.link), welded_to(&mut raw, &mut world))?;
             let origin = joint_origin(j)?;
             if j.joint_type == JointType::Fixed {
                 acc = acc.compose(&origin);
