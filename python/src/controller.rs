@@ -9,7 +9,7 @@
 use std::sync::{Arc, Mutex};
 
 use ftc_core::control::{Controller, Reference as CoreReference};
-use ftc_core::plant::JointState;
+use ftc_core::state::JointState;
 use ftc_core::robot::DynamicsTerms;
 use nalgebra::SVector;
 use numpy::{PyArray1, PyArray2, PyArrayMethods};
@@ -67,7 +67,7 @@ pub struct Factory {
     pub error: ErrorSlot,
 }
 
-impl ftc_cli::robots::ControllerFactory for Factory {
+impl ftc_core::run::ControllerFactory for Factory {
     fn make<const N: usize>(&self) -> Box<dyn Controller<N>> {
         let callable = Python::attach(|py| self.callable.clone_ref(py));
         Box::new(PyController::<N> { callable, h: self.sample_period, k: 0, error: self.error.clone() })

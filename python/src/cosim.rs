@@ -6,13 +6,14 @@ use std::cell::RefCell;
 use std::path::PathBuf;
 use std::time::Instant;
 
-use ftc_cli::plant_model;
-use ftc_cli::reproduce;
-use ftc_cli::robots::{self, RunVisitor};
-use ftc_cli::runner::{self, RunOutput};
-use ftc_core::plant::{FaultyPlant, JointState, Plant};
-use ftc_core::robot::RobotModel;
-use ftc_core::scenario::{PreparedRun, RunSpec, Scenario as CoreScenario};
+use ftc_core::plant::{FaultyPlant, Plant};
+use ftc_core::robot::{Arm, ArmVisitorMut, RobotModel};
+use ftc_core::run::{Built, BuiltRun, RecordedRun};
+use ftc_core::scenario::{RunSpec, Scenario as CoreScenario};
+use ftc_core::state::JointState;
+use ftc_run::external_plant;
+use ftc_run::jobs::{self, RunOutput};
+use ftc_run::run_files;
 use nalgebra::{SVector, Vector3};
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1};
@@ -20,7 +21,7 @@ use pyo3::exceptions::{PyOSError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::runs::{result_dict, scenario_arg};
+use crate::runs::{build_run, figure_hook, result_dict, scenario_arg};
 use crate::scenario::core_error;
 
 /// A Python plant object stepped once per sample. ftc's plant of the same scenario supplies
@@ -131,15 +132,16 @@ struct Cosimulate<'py> {
     scenario: CoreScenario,
 }
 
-impl<'py> RunVisitor for Cosimulate<'py> {
+impl<'py> ArmVisitorMut<Built> for Cosimulate<'py> {
     type Output = (RunOutput, Option<(f64, PyErr)>);
-    fn visit<R: RobotModel<N>, const N: usize>(self, run: &mut PreparedRun<R, N>) -> Self::Output {
+    fn visit<R: Arm<N>, const N: usize>(self, run: &mut BuiltRun<R, N>) -> Self::Output {
         let start = Instant::now();
         let error = RefCell::new(None);
         let obj = self.plant;
         let result = run.simulate_on(|ftc| ExternalPlant { obj, ftc, error: &error });
-        let out = runner::output_of(self.spec, self.scenario, result, start.elapsed().as_secs_f64());
-        (out, error.into_inner())
+        let seconds = start.elapsed().as_secs_f64();
+        let record = RecordedRun::new(&self.spec, &self.scenario, result, seconds);
+        (RunOutput { spec: self.spec, scenario: self.scenario, record }, error.into_inner())
     }
 }
 
@@ -148,7 +150,7 @@ impl<'py> RunVisitor for Cosimulate<'py> {
 pub fn plant_mjcf(py: Python<'_>, scenario: &Bound<'_, PyAny>) -> PyResult<String> {
     let s = scenario_arg(py, scenario)?;
     s.inner.validate().map_err(|e| core_error(py, e))?;
-    plant_model::plant_mjcf(&s.inner, &s.base_dir).map_err(PyValueError::new_err)
+    external_plant::plant_mjcf(&s.inner, &s.base_dir).map_err(|e| PyValueError::new_err(e.to_string()))
 }
 
 /// Runs the scenario with `plant` (an object with reset(), advance(...) and acceleration(...),
@@ -160,15 +162,14 @@ pub fn plant_mjcf(py: Python<'_>, scenario: &Bound<'_, PyAny>) -> PyResult<Strin
 pub fn cosimulate<'py>(py: Python<'py>, scenario: &Bound<'py, PyAny>, plant: &Bound<'py, PyAny>, controller: Option<String>, observer: Option<String>, monitors: Option<Vec<String>>, out: Option<PathBuf>, figures: bool) -> PyResult<Bound<'py, pyo3::types::PyTuple>> {
     let start = Instant::now();
     let s = scenario_arg(py, scenario)?;
-    plant_model::check_external(&s.inner).map_err(PyValueError::new_err)?;
-    let mut spec = runner::run_spec(&s.inner, controller, observer, monitors.unwrap_or_default());
+    external_plant::check_external(&s.inner).map_err(|e| PyValueError::new_err(e.to_string()))?;
+    let mut spec = jobs::run_spec(&s.inner, controller, observer, monitors.unwrap_or_default());
     spec.id = format!("{}-mujoco", spec.id);
-    let robot = robots::of_scenario(&s.inner, &s.base_dir).map_err(PyValueError::new_err)?;
-    let mut ready = robots::prepare(&spec, &s.inner, &robot).map_err(|e| core_error(py, e))?;
-    let (run, error) = ready.visit(Cosimulate { plant: plant.clone(), spec, scenario: s.inner.clone() });
+    let mut built = build_run(py, &s, &spec)?;
+    let (run, error) = built.visit_mut(Cosimulate { plant: plant.clone(), spec, scenario: s.inner.clone() });
     let run = match out {
         Some(dir) => {
-            let written = reproduce::write_outputs(vec![run], &dir, figures, start).map_err(|e| PyOSError::new_err(e.to_string()))?;
+            let written = run_files::write_run_files(vec![run], &dir, figure_hook(figures)?, start).map_err(|e| PyOSError::new_err(e.to_string()))?;
             written.runs.into_iter().next().ok_or_else(|| PyOSError::new_err("no run written"))?
         }
         None => run,
@@ -186,9 +187,9 @@ struct PlantTerms {
     qd: Vec<f64>,
 }
 
-impl RunVisitor for PlantTerms {
+impl ArmVisitorMut<Built> for PlantTerms {
     type Output = Result<(Vec<Vec<f64>>, Vec<f64>), String>;
-    fn visit<R: RobotModel<N>, const N: usize>(self, run: &mut PreparedRun<R, N>) -> Self::Output {
+    fn visit<R: Arm<N>, const N: usize>(self, run: &mut BuiltRun<R, N>) -> Self::Output {
         if self.q.len() != N || self.qd.len() != N {
             return Err(format!("q, qd: {} and {} values, expected {N} each", self.q.len(), self.qd.len()));
         }
@@ -203,9 +204,8 @@ impl RunVisitor for PlantTerms {
 pub fn plant_terms<'py>(py: Python<'py>, scenario: &Bound<'py, PyAny>, q: Vec<f64>, qd: Vec<f64>) -> PyResult<Bound<'py, PyDict>> {
     let s = scenario_arg(py, scenario)?;
     let spec = RunSpec::of(&s.inner);
-    let robot = robots::of_scenario(&s.inner, &s.base_dir).map_err(PyValueError::new_err)?;
-    let mut ready = robots::prepare(&spec, &s.inner, &robot).map_err(|e| core_error(py, e))?;
-    let (m, bias) = ready.visit(PlantTerms { q, qd }).map_err(PyValueError::new_err)?;
+    let mut built = build_run(py, &s, &spec)?;
+    let (m, bias) = built.visit_mut(PlantTerms { q, qd }).map_err(PyValueError::new_err)?;
     let d = PyDict::new(py);
     d.set_item("M", m)?;
     d.set_item("bias", bias)?;

@@ -1,21 +1,19 @@
 //! `ftc.OnlineController`: the scenario's online block (ftc_core::online, the same one `ftc
 //! run` and the C ABI drive) for a user's own loop: a MuJoCo model, a robot driver.
 
-use ftc_cli::robots::{self, Ready, RunVisitor};
 use ftc_core::control::Reference;
 use ftc_core::observer::{AlarmKind, IdentifiedKind};
 use ftc_core::online::Role;
-use ftc_core::plant::JointState;
-use ftc_core::robot::RobotModel;
-use ftc_core::scenario::PreparedRun;
+use ftc_core::robot::{Arm, ArmVisitorMut};
+use ftc_core::run::{AnyRun, Built, BuiltRun};
+use ftc_core::state::JointState;
 use nalgebra::SVector;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
 use crate::arrays;
-use crate::runs::scenario_arg;
-use crate::scenario::core_error;
+use crate::runs::{build_run, scenario_arg};
 
 /// One step's inputs, in the caller's slices.
 struct Step<'a> {
@@ -28,9 +26,9 @@ struct Step<'a> {
 /// Torque to apply, status code, and the status message (empty on success).
 type StepOut = (Vec<f64>, i32, String);
 
-impl RunVisitor for Step<'_> {
+impl ArmVisitorMut<Built> for Step<'_> {
     type Output = StepOut;
-    fn visit<R: RobotModel<N>, const N: usize>(self, run: &mut PreparedRun<R, N>) -> StepOut {
+    fn visit<R: Arm<N>, const N: usize>(self, run: &mut BuiltRun<R, N>) -> StepOut {
         let v = |s: &[f64]| SVector::<f64, N>::from_column_slice(s);
         let x = JointState { q: v(self.q), qd: v(self.qd) };
         let result = match self.reference {
@@ -46,9 +44,9 @@ impl RunVisitor for Step<'_> {
 
 struct Reset;
 
-impl RunVisitor for Reset {
+impl ArmVisitorMut<Built> for Reset {
     type Output = ();
-    fn visit<R: RobotModel<N>, const N: usize>(self, run: &mut PreparedRun<R, N>) {
+    fn visit<R: Arm<N>, const N: usize>(self, run: &mut BuiltRun<R, N>) {
         run.online.reset();
     }
 }
@@ -59,9 +57,9 @@ type Diag = (String, &'static str, Vec<f64>, Vec<f64>, Vec<bool>, Vec<Option<&'s
 
 struct Diagnose;
 
-impl RunVisitor for Diagnose {
+impl ArmVisitorMut<Built> for Diagnose {
     type Output = Vec<Diag>;
-    fn visit<R: RobotModel<N>, const N: usize>(self, run: &mut PreparedRun<R, N>) -> Vec<Diag> {
+    fn visit<R: Arm<N>, const N: usize>(self, run: &mut BuiltRun<R, N>) -> Vec<Diag> {
         run.online
             .observers()
             .iter()
@@ -81,9 +79,9 @@ type SensorDiag = (Vec<f64>, Vec<bool>, Vec<Option<f64>>);
 
 struct DiagnoseSensors;
 
-impl RunVisitor for DiagnoseSensors {
+impl ArmVisitorMut<Built> for DiagnoseSensors {
     type Output = SensorDiag;
-    fn visit<R: RobotModel<N>, const N: usize>(self, run: &mut PreparedRun<R, N>) -> SensorDiag {
+    fn visit<R: Arm<N>, const N: usize>(self, run: &mut BuiltRun<R, N>) -> SensorDiag {
         let m = run.online.sensor_monitor();
         (m.residual().as_slice().to_vec(), m.alarm().to_vec(), m.alarm_time().to_vec())
     }
@@ -96,7 +94,7 @@ impl RunVisitor for DiagnoseSensors {
 /// (`[online] bad_measurement`), and sets `status` (0 = ok) and `status_message`.
 #[pyclass(module = "ftc._native", unsendable)]
 pub struct OnlineController {
-    run: Ready,
+    run: AnyRun,
     dof: usize,
     sample_period: f64,
     status: i32,
@@ -109,9 +107,8 @@ impl OnlineController {
     #[pyo3(signature = (scenario, controller=None, observer=None, monitors=None))]
     fn new(py: Python<'_>, scenario: &Bound<'_, PyAny>, controller: Option<String>, observer: Option<String>, monitors: Option<Vec<String>>) -> PyResult<Self> {
         let s = scenario_arg(py, scenario)?;
-        let spec = ftc_cli::runner::run_spec(&s.inner, controller, observer, monitors.unwrap_or_default());
-        let robot = robots::of_scenario(&s.inner, &s.base_dir).map_err(PyValueError::new_err)?;
-        let run = robots::prepare(&spec, &s.inner, &robot).map_err(|e| core_error(py, e))?;
+        let spec = ftc_run::jobs::run_spec(&s.inner, controller, observer, monitors.unwrap_or_default());
+        let run = build_run(py, &s, &spec)?;
         Ok(Self { run, dof: s.inner.dof(), sample_period: s.inner.timing.sample_period, status: 0, message: String::new() })
     }
 
@@ -153,14 +150,14 @@ impl OnlineController {
             return Err(PyValueError::new_err(format!("t = {t}: the sample time must be finite")));
         }
         let step = Step { t, q: &q, qd: &qd, reference: r.as_ref().map(|[a, b, c]| [a.as_slice(), b.as_slice(), c.as_slice()]) };
-        let (tau, status, message) = self.run.visit(step);
+        let (tau, status, message) = self.run.visit_mut(step);
         (self.status, self.message) = (status, message);
         arrays::array(py, vec![self.dof], tau)
     }
 
     /// Back to the initial state; observers restart from the next measured velocity.
     fn reset(&mut self) {
-        self.run.visit(Reset);
+        self.run.visit_mut(Reset);
         (self.status, self.message) = (0, String::new());
     }
 
@@ -169,7 +166,7 @@ impl OnlineController {
     /// ("actuator" / "sensor" / None, see `sensor_diagnosis`), after the last step.
     fn diagnosis<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
         let out = PyList::empty(py);
-        for (name, role, est, gain, alarm, kind, loss, std, label) in self.run.visit(Diagnose) {
+        for (name, role, est, gain, alarm, kind, loss, std, label) in self.run.visit_mut(Diagnose) {
             let d = PyDict::new(py);
             d.set_item("name", name)?;
             d.set_item("role", role)?;
@@ -189,7 +186,7 @@ impl OnlineController {
     /// over the window minus the trapezoid integral of the measured qd), the latched `alarm`
     /// and `alarm_time` (s or None) per joint.
     fn sensor_diagnosis<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let (residual, alarm, time) = self.run.visit(DiagnoseSensors);
+        let (residual, alarm, time) = self.run.visit_mut(DiagnoseSensors);
         let d = PyDict::new(py);
         d.set_item("residual", arrays::array(py, vec![self.dof], residual)?)?;
         d.set_item("alarm", alarm)?;

@@ -5,9 +5,9 @@
 use std::path::PathBuf;
 use std::sync::Arc;
 
-use ftc_cli::robots;
-use ftc_core::robot::{Puma560Akb, RobotModel};
-use ftc_dynamics::{FixedModel, Model};
+use ftc_core::robot::{visit_joint_count, JointCountVisitor, Puma560Akb, Robot as CoreRobot, RobotModel, MAX_JOINTS};
+use ftc_core::run::{lock, RobotSource};
+use ftc_dynamics::{FixedModel, InertiaChecks, Model};
 use nalgebra::{SMatrix, SVector, Vector3};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -120,23 +120,32 @@ impl Kernel for Akb {
     }
 }
 
-macro_rules! fixed_kernel {
-    ($m:expr, $($n:literal),*) => {
-        match $m.dof() {
-            $($n => Ok(Arc::new(Fixed::<$n>::new($m)?) as Arc<dyn Kernel>),)*
-            n => Err(format!("robot '{}' has {n} joints; ftc handles 1..={} joints", $m.name(), robots::MAX_DOF)),
-        }
-    };
+/// The engine's fixed-size kernel for a model of N joints.
+struct FixedKernel<'a>(&'a Model);
+
+impl JointCountVisitor for FixedKernel<'_> {
+    type Output = Result<Arc<dyn Kernel>, String>;
+    fn visit<const N: usize>(self) -> Self::Output {
+        Ok(Arc::new(Fixed::<N>::new(self.0)?))
+    }
 }
 
-fn kernel_of(robot: &robots::Robot) -> Result<Arc<dyn Kernel>, String> {
+fn kernel_of(robot: &CoreRobot) -> Result<Arc<dyn Kernel>, String> {
     match robot {
-        robots::Robot::Akb => {
+        CoreRobot::ClosedFormAkb => {
             let links = ftc_dynamics::builtin("puma560-akb").ok_or("built-in puma560-akb links missing")?;
             let wrist_locked = links.lock(&[(3, 0.0), (4, 0.0), (5, 0.0)]).map_err(|e| e.to_string())?;
             Ok(Arc::new(Akb { r: Puma560Akb::new(), kin: Fixed::<3>::new(&wrist_locked)? }))
         }
-        robots::Robot::Engine(m) => fixed_kernel!(m, 1, 2, 3, 4, 5, 6, 7),
+        CoreRobot::RigidBody(m) => visit_joint_count(m.dof(), FixedKernel(m)).unwrap_or_else(|| Err(format!("robot '{}' has {} joints; ftc handles 1..={MAX_JOINTS} joints", m.name(), m.dof()))),
+    }
+}
+
+fn checks(strict: bool) -> InertiaChecks {
+    if strict {
+        InertiaChecks::Strict
+    } else {
+        InertiaChecks::Lenient
     }
 }
 
@@ -158,11 +167,11 @@ fn value_err(e: String) -> PyErr {
 }
 
 impl Robot {
-    fn make(robot: robots::Robot) -> PyResult<Self> {
+    fn make(robot: CoreRobot) -> PyResult<Self> {
         let kernel = kernel_of(&robot).map_err(value_err)?;
         Ok(match robot {
-            robots::Robot::Akb => Robot { name: "puma560-akb".into(), model: None, kernel },
-            robots::Robot::Engine(m) => Robot { name: m.name().to_string(), model: Some(m), kernel },
+            CoreRobot::ClosedFormAkb => Robot { name: "puma560-akb".into(), model: None, kernel },
+            CoreRobot::RigidBody(m) => Robot { name: m.name().to_string(), model: Some(m), kernel },
         })
     }
 
@@ -214,8 +223,8 @@ impl Robot {
     /// (Robotics Toolbox, 6), "puma560-akb-links" (AKB's link table, 6), "panda" (7).
     #[staticmethod]
     fn builtin(name: &str) -> PyResult<Self> {
-        let src = robots::Source { builtin: Some(name), ..Default::default() };
-        Self::make(robots::resolve(&src, &[]).map_err(value_err)?.0)
+        let src = RobotSource { builtin: Some(name.to_string()), ..Default::default() };
+        Self::make(src.resolve(&[]).map_err(|e| value_err(e.to_string()))?.0)
     }
 
     /// A serial chain from a URDF file; `tip` names the link that ends it (default: the only
@@ -223,20 +232,20 @@ impl Robot {
     #[staticmethod]
     #[pyo3(signature = (path, tip=None, strict=false))]
     fn from_urdf(path: PathBuf, tip: Option<&str>, strict: bool) -> PyResult<Self> {
-        Self::make(robots::Robot::Engine(robots::urdf_file(&path, tip, strict).map_err(value_err)?.model))
+        Self::make(CoreRobot::RigidBody(ftc_dynamics::load_urdf_file(&path, tip, checks(strict)).map_err(|e| value_err(e.to_string()))?.model))
     }
 
     /// A serial arm from a MuJoCo MJCF file (`<include>` and default classes resolved).
     #[staticmethod]
     #[pyo3(signature = (path, strict=false))]
     fn from_mjcf(path: PathBuf, strict: bool) -> PyResult<Self> {
-        Self::make(robots::Robot::Engine(robots::mjcf_file(&path, strict).map_err(value_err)?.model))
+        Self::make(CoreRobot::RigidBody(ftc_dynamics::load_mjcf_file(&path, checks(strict)).map_err(|e| value_err(e.to_string()))?.model))
     }
 
     /// A DH table (TOML, Robotics Toolbox conventions; see `ftc robot show puma560`).
     #[staticmethod]
     fn from_dh(path: PathBuf) -> PyResult<Self> {
-        Self::make(robots::Robot::Engine(robots::dh_file(&path).map_err(value_err)?))
+        Self::make(CoreRobot::RigidBody(ftc_dynamics::load_dh_file(&path).map_err(|e| value_err(e.to_string()))?))
     }
 
     /// A new Robot with joints held fixed: `{joint (1-based): angle rad}`, e.g. `{4: 0.0, 5: 0.0, 6: 0.0}`.
@@ -251,11 +260,11 @@ impl Robot {
             }
             locks.push((j as usize, v));
         }
-        let locked = ftc_core::scenario::lock(model, &locks).map_err(|e| value_err(format!("lock: {e}")))?;
+        let locked = lock(model, &locks).map_err(|e| value_err(format!("lock: {e}")))?;
         if locked.dof() == 0 {
             return Err(value_err("lock: no joint would be left to move".into()));
         }
-        Self::make(robots::Robot::Engine(locked))
+        Self::make(CoreRobot::RigidBody(locked))
     }
 
     /// Number of moving joints.

@@ -4,7 +4,7 @@
 
 use std::path::{Path, PathBuf};
 
-use ftc_core::scenario::{FileError, PlantMismatch, Scenario as CoreScenario, ScenarioError as CoreError};
+use ftc_core::scenario::{PlantMismatch, Scenario as CoreScenario, ScenarioError as CoreError, ScenarioTextError};
 use pyo3::exceptions::{PyKeyError, PyTypeError};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString};
@@ -54,7 +54,7 @@ fn one(py: Python<'_>, key: &str, value: Option<String>, allowed: String) -> PyE
 }
 
 /// The loader's diagnostics; a validation message `key = value: allowed` is split into its parts.
-fn file_error(py: Python<'_>, e: FileError) -> PyErr {
+fn file_error(py: Python<'_>, e: ScenarioTextError) -> PyErr {
     let problems = e
         .diagnostics
         .iter()
@@ -100,13 +100,13 @@ impl Scenario {
     }
 
     pub fn load_path(py: Python<'_>, path: &Path) -> PyResult<Self> {
-        let text = ftc_cli::scenario_file::read_text(path, "scenario").map_err(|m| one(py, "file", Some(path.display().to_string()), m))?;
+        let text = ftc_dynamics::read_text(path, "scenario").map_err(|e| one(py, "file", Some(path.display().to_string()), e.to_string()))?;
         let dir = path.parent().map_or_else(|| PathBuf::from("."), Path::to_path_buf);
         Self::from_text(py, &text, &path.display().to_string(), dir)
     }
 
     pub fn builtin_named(py: Python<'_>, name: &str) -> PyResult<Self> {
-        let inner = ftc_cli::runner::builtin_scenario(name).map_err(|e| core_error(py, e))?;
+        let inner = ftc_run::jobs::builtin_scenario(name).map_err(|e| core_error(py, e))?;
         Ok(Scenario { inner, base_dir: PathBuf::from(".") })
     }
 
@@ -216,7 +216,7 @@ impl Scenario {
 
     fn __getitem__(&self, py: Python<'_>, key: &str) -> PyResult<Py<PyAny>> {
         let mut tree = self.tree()?;
-        let v = value_at(&mut tree, key).map_err(PyKeyError::new_err)?;
+        let v = value_at(&mut tree, key).map_err(|e| PyKeyError::new_err(e.to_string()))?;
         to_py(py, v)
     }
 
@@ -230,7 +230,7 @@ impl Scenario {
                 t.insert("plant".into(), toml::Value::try_from(PlantMismatch::default()).map_err(|e| PyTypeError::new_err(e.to_string()))?);
             }
         }
-        let slot = value_at(&mut tree, key).map_err(PyKeyError::new_err)?;
+        let slot = value_at(&mut tree, key).map_err(|e| PyKeyError::new_err(e.to_string()))?;
         let new = from_py(value, Some(slot), key).map_err(|m| one(py, key, value.repr().ok().map(|r| r.to_string()), m))?;
         *slot = new;
         let inner: CoreScenario = tree.try_into().map_err(|e: toml::de::Error| one(py, key, value.repr().ok().map(|r| r.to_string()), e.message().to_string()))?;

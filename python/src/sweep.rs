@@ -1,4 +1,4 @@
-//! Sweeps: the CLI's sweep (`ftc_cli::sweep`) with the table as Python rows, and the per-case
+//! Sweeps: the CLI's sweep (`ftc_run::sweep`) with the table as Python rows, and the per-case
 //! runner on its own (`sweep_cases`) for executors that hand cases out elsewhere. A distributed
 //! sweep (ftc/_dask.py) goes through the CLI's own steps: `sweep_begin` prepares the output
 //! folder, `sweep_case_lines` runs a chunk on a worker and gives its partial-file lines,
@@ -6,13 +6,22 @@
 
 use std::path::PathBuf;
 
-use ftc_cli::sweep::{self, column_name, Layout, Row};
+use ftc_run::sweep::{self, column_name, Layout, Row};
+use ftc_run::NoProgress;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
-fn err(e: String) -> PyErr {
-    PyValueError::new_err(e)
+fn err(e: ftc_run::Error) -> PyErr {
+    PyValueError::new_err(e.to_string())
+}
+
+/// The sweep's figure with the files, when this build has figures.
+fn figures() -> &'static dyn ftc_run::Figures {
+    #[cfg(feature = "figures")]
+    return &ftc_figures::Plotters;
+    #[cfg(not(feature = "figures"))]
+    &ftc_run::NoFigures
 }
 
 /// Column names of results.parquet (the CSV's, with characters outside [A-Za-z0-9_] as `_`).
@@ -42,7 +51,7 @@ fn row_dict<'py>(py: Python<'py>, names: &[String], r: &Row) -> PyResult<Bound<'
     Ok(d)
 }
 
-fn loaded(spec_text: &str, label: &str, base_dir: &std::path::Path) -> PyResult<sweep::Loaded> {
+fn loaded(spec_text: &str, label: &str, base_dir: &std::path::Path) -> PyResult<sweep::SweepPlan> {
     sweep::load_text(spec_text, label, base_dir).map_err(err)
 }
 
@@ -51,7 +60,7 @@ fn loaded(spec_text: &str, label: &str, base_dir: &std::path::Path) -> PyResult<
 #[pyo3(signature = (spec_text, base_dir=PathBuf::from(".")))]
 pub fn sweep_layout(spec_text: &str, base_dir: PathBuf) -> PyResult<(Vec<String>, usize)> {
     let l = loaded(spec_text, "<sweep>", &base_dir)?;
-    let n = l.spec.cases().map_err(|e| err(e.to_string()))?.len();
+    let n = l.cases().map_err(err)?.len();
     Ok((columns(&l.layout), n))
 }
 
@@ -71,7 +80,7 @@ pub fn sweep_cases<'py>(py: Python<'py>, spec_text: &str, base_dir: PathBuf, ind
 #[pyfunction]
 #[pyo3(signature = (file, out, resume=false))]
 pub fn sweep_to_dir(py: Python<'_>, file: PathBuf, out: PathBuf, resume: bool) -> PyResult<String> {
-    py.detach(|| sweep::run(sweep::Options { file: &file, out: &out, resume, shard: None, metric: None })).map(|o| o.summary).map_err(err)
+    py.detach(|| sweep::run(sweep::Options { file: &file, out: &out, resume, shard: None, metric: None }, &NoProgress, figures())).map(|o| o.summary).map_err(err)
 }
 
 /// Prepares `out` as `ftc sweep --out OUT [--resume]` does; the indices of the cases still to
@@ -80,7 +89,7 @@ pub fn sweep_to_dir(py: Python<'_>, file: PathBuf, out: PathBuf, resume: bool) -
 #[pyo3(signature = (spec_text, base_dir, out, resume=false))]
 pub fn sweep_begin(spec_text: &str, base_dir: PathBuf, out: PathBuf, resume: bool) -> PyResult<Option<Vec<usize>>> {
     let l = loaded(spec_text, "<sweep>", &base_dir)?;
-    let n = l.spec.cases().map_err(|e| err(e.to_string()))?.len();
+    let n = l.cases().map_err(err)?.len();
     Ok(match sweep::begin(&l, &out, resume).map_err(err)? {
         sweep::Begun::Complete(_) => None,
         sweep::Begun::Partial(done) => Some((0..n).filter(|i| !done.contains_key(i)).collect()),
@@ -105,7 +114,7 @@ pub fn sweep_finish(py: Python<'_>, spec_text: &str, base_dir: PathBuf, out: Pat
     let l = loaded(spec_text, "<sweep>", &base_dir)?;
     py.detach(|| {
         let rows = sweep::partial_rows(&l, &out)?;
-        sweep::complete(&l, &out, rows, None, sweep::Timing { cases_run, seconds, threads })
+        sweep::complete(&l, &out, rows, None, sweep::Timing { cases_run, seconds, threads }, figures())
     })
     .map(|o| o.summary)
     .map_err(err)

@@ -3,8 +3,9 @@
 use std::hint::black_box;
 
 use criterion::{criterion_group, criterion_main, Criterion};
+use ftc_core::run::BuiltRun;
 use ftc_core::control::{Controller, Reference};
-use ftc_core::plant::JointState;
+use ftc_core::state::JointState;
 use ftc_core::robot::RobotModel;
 use ftc_core::scenario::{RunSpec, Scenario};
 use ftc_core::trajectory::Trajectory;
@@ -19,15 +20,15 @@ fn plant_rhs(c: &mut Criterion) {
     let tau = Vector3::new(3.0, -20.0, 7.0);
     for (name, id) in [("paper-fault", "fault-gfxtsmc"), ("paper-lumped", "lumped-gfxtsmc")] {
         let s = Scenario::builtin(name).unwrap();
-        let run = s.build(&spec(id)).unwrap();
+        let run = BuiltRun::akb(&s, &spec(id)).unwrap();
         // t = 25 s: every fault of the scenario is active.
         c.bench_function(&format!("plant_rhs/{name}"), |b| b.iter(|| run.plant.acceleration(black_box(25.0), black_box(&x), black_box(&tau))));
     }
     // One 1 ms sample of the plant: 10 RK4 substeps, 40 model evaluations.
-    let run = Scenario::paper_fault().build(&spec("fault-gfxtsmc")).unwrap();
+    let run = BuiltRun::akb(&Scenario::paper_fault(), &spec("fault-gfxtsmc")).unwrap();
     c.bench_function("plant_sample/paper-fault", |b| b.iter(|| run.plant.integrate_sample(black_box(25.0), black_box(&x), black_box(&tau), 1e-4, 10)));
     // Four plants (four sweep cases) in lockstep over one sample, in SIMD lanes.
-    let four: Vec<_> = (0..4).map(|_| Scenario::paper_fault().build(&spec("fault-gfxtsmc")).unwrap().plant).collect();
+    let four: Vec<_> = (0..4).map(|_| BuiltRun::akb(&Scenario::paper_fault(), &spec("fault-gfxtsmc")).unwrap().plant).collect();
     let refs: Vec<_> = four.iter().collect();
     let xs: Vec<JointState<3>> = (0..4).map(|l| JointState { q: x.q.add_scalar(0.01 * l as f64), qd: x.qd }).collect();
     let taus = [tau; 4];
@@ -38,7 +39,7 @@ fn plant_rhs(c: &mut Criterion) {
 
 fn control_sample(c: &mut Criterion) {
     let s = Scenario::paper_fault();
-    let mut run = s.build(&RunSpec { monitors: vec![], ..spec("fault-gfxtsmc") }).unwrap();
+    let mut run = BuiltRun::akb(&s, &RunSpec { monitors: vec![], ..spec("fault-gfxtsmc") }).unwrap();
     let x = JointState { q: Vector3::new(0.3, -0.7, 1.1), qd: Vector3::new(0.4, -0.2, 0.9) };
     run.online.reset_with(&x.qd);
     // The online block's whole step: reference, model, observer, detector, identification, law.
@@ -63,7 +64,7 @@ fn full_run(c: &mut Criterion) {
         let s = Scenario::builtin(&sp.scenario).unwrap();
         g.bench_function(id, |b| {
             b.iter(|| {
-                let mut p = s.build(&sp).unwrap();
+                let mut p = BuiltRun::akb(&s, &sp).unwrap();
                 p.simulate().recording.rows()
             })
         });

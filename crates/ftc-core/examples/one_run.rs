@@ -1,5 +1,6 @@
 //! One paper run, timed: `cargo run --release --example one_run -- fault-gfxtsmc`.
 
+use ftc_core::run::BuiltRun;
 use ftc_core::scenario::{RunSpec, Scenario};
 
 fn main() {
@@ -9,7 +10,7 @@ fn main() {
         std::process::exit(2);
     };
     let s = Scenario::builtin(&spec.scenario).expect("built-in scenario");
-    let mut p = s.build(&spec).expect("valid built-in");
+    let mut p = BuiltRun::akb(&s, &spec).expect("valid built-in");
     let t0 = std::time::Instant::now();
     let r = p.simulate();
     println!("{id}: {} samples in {:.1} ms", r.recording.rows(), t0.elapsed().as_secs_f64() * 1e3);

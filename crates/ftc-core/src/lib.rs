@@ -1,6 +1,9 @@
 //! ftc-core: the blocks of the paper's Fig. 1 — plant (robot dynamics with faults and
-//! uncertainty), fault-diagnosis observers, controllers — and the sampled closed loop that
-//! joins them. No files, no printing: I/O lives in the `ftc` binary.
+//! uncertainty), fault-diagnosis observers, controllers, the online block that joins them —
+//! and the sampled closed loop that drives a plant with it; scenarios and sweeps as data, and
+//! the runs built from them. No printing and no files of its own: the robot files a scenario
+//! names are read by ftc-dynamics' loaders; everything else with I/O lives in `ftc-run` and the
+//! `ftc` binary.
 
 pub mod bounds;
 pub mod control;
@@ -12,7 +15,9 @@ pub mod observer;
 pub mod online;
 pub mod plant;
 pub mod robot;
+pub mod run;
 pub mod scenario;
-pub mod sweep;
 pub mod sim;
+pub mod state;
+pub mod sweep;
 pub mod trajectory;

@@ -138,47 +138,109 @@ impl SweepSpec {
     }
 }
 
+/// Why a key path does not lead to a number of the scenario.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum KeyPathError {
+    /// `faults[x]`: the index is not a number.
+    #[error("'{segment}' has a bad index")]
+    BadIndex {
+        /// The path segment.
+        segment: String,
+    },
+    /// A key below something that is not a table.
+    #[error("'{at}' is not a table")]
+    NotTable {
+        /// The path so far.
+        at: String,
+    },
+    /// No such key.
+    #[error("no key '{key}' at '{at}'; keys there: {}", .keys.join(", "))]
+    NoKey {
+        /// The missing key.
+        key: String,
+        /// The path so far.
+        at: String,
+        /// The keys there are.
+        keys: Vec<String>,
+    },
+    /// An index into something that is not a list.
+    #[error("'{at}' is not a list")]
+    NotList {
+        /// The path so far.
+        at: String,
+    },
+    /// An index past the end.
+    #[error("'{at}' has {len} entries; index {index} is out of range")]
+    OutOfRange {
+        /// The path so far.
+        at: String,
+        /// Entries there.
+        len: usize,
+        /// The index given.
+        index: usize,
+    },
+    /// A fractional value for an integer field.
+    #[error("'{path}' holds an integer; {value} is not one")]
+    NotInteger {
+        /// The key path.
+        path: String,
+        /// The value given.
+        value: f64,
+    },
+    /// The path leads to something other than a number.
+    #[error("'{path}' holds {found}, not a number")]
+    NotNumber {
+        /// The key path.
+        path: String,
+        /// What it holds (`string`, `table`, ...).
+        found: &'static str,
+    },
+    /// The scenario with the values set is not a scenario any more.
+    #[error("{0}")]
+    Toml(String),
+}
+
 /// The value at a sweep key path (`controllers.gfxtsmc.k1`, `faults[1].onset`) of a
 /// scenario's TOML tree, or what is missing there (also used by the Python `Scenario[key]`).
-pub fn value_at<'v>(root: &'v mut toml::Value, path: &str) -> Result<&'v mut toml::Value, String> {
+pub fn value_at<'v>(root: &'v mut toml::Value, path: &str) -> Result<&'v mut toml::Value, KeyPathError> {
     let mut cur = root;
     let mut walked = String::new();
     for seg in path.split('.') {
         let (key, idx) = match seg.split_once('[') {
-            Some((k, rest)) => (k, Some(rest.trim_end_matches(']').parse::<usize>().map_err(|_| format!("'{seg}' has a bad index"))?)),
+            Some((k, rest)) => (k, Some(rest.trim_end_matches(']').parse::<usize>().map_err(|_| KeyPathError::BadIndex { segment: seg.to_string() })?)),
             None => (seg, None),
         };
-        let table = cur.as_table_mut().ok_or_else(|| format!("'{walked}' is not a table"))?;
+        let table = cur.as_table_mut().ok_or_else(|| KeyPathError::NotTable { at: walked.clone() })?;
         let keys: Vec<String> = table.keys().cloned().collect();
-        cur = table.get_mut(key).ok_or_else(|| format!("no key '{key}' at '{walked}'; keys there: {}", keys.join(", ")))?;
+        cur = table.get_mut(key).ok_or_else(|| KeyPathError::NoKey { key: key.to_string(), at: walked.clone(), keys })?;
         walked = if walked.is_empty() { key.to_string() } else { format!("{walked}.{key}") };
         if let Some(i) = idx {
-            let arr = cur.as_array_mut().ok_or_else(|| format!("'{walked}' is not a list"))?;
+            let arr = cur.as_array_mut().ok_or_else(|| KeyPathError::NotList { at: walked.clone() })?;
             let n = arr.len();
-            cur = arr.get_mut(i).ok_or_else(|| format!("'{walked}' has {n} entries; index {i} is out of range"))?;
+            cur = arr.get_mut(i).ok_or_else(|| KeyPathError::OutOfRange { at: walked.clone(), len: n, index: i })?;
             walked = format!("{walked}[{i}]");
         }
     }
     Ok(cur)
 }
 
-fn set_path(root: &mut toml::Value, path: &str, value: f64) -> Result<(), String> {
+fn set_path(root: &mut toml::Value, path: &str, value: f64) -> Result<(), KeyPathError> {
     match value_at(root, path)? {
         toml::Value::Float(f) => *f = value,
         toml::Value::Integer(n) if value.fract() == 0.0 && value.abs() < 9e15 => *n = value as i64,
-        toml::Value::Integer(_) => return Err(format!("'{path}' holds an integer; {value} is not one")),
-        other => return Err(format!("'{path}' holds {}, not a number", other.type_str())),
+        toml::Value::Integer(_) => return Err(KeyPathError::NotInteger { path: path.to_string(), value }),
+        other => return Err(KeyPathError::NotNumber { path: path.to_string(), found: other.type_str() }),
     }
     Ok(())
 }
 
 /// The base scenario with each axis set to its value of this case.
-pub fn apply(base: &Scenario, axes: &[Axis], case: &Case) -> Result<Scenario, String> {
-    let mut v = toml::Value::try_from(base).map_err(|e| e.to_string())?;
+pub fn apply(base: &Scenario, axes: &[Axis], case: &Case) -> Result<Scenario, KeyPathError> {
+    let mut v = toml::Value::try_from(base).map_err(|e| KeyPathError::Toml(e.to_string()))?;
     for (a, x) in axes.iter().zip(&case.values) {
         set_path(&mut v, &a.path, *x)?;
     }
-    let mut s: Scenario = v.try_into().map_err(|e: toml::de::Error| e.to_string())?;
+    let mut s: Scenario = v.try_into().map_err(|e: toml::de::Error| KeyPathError::Toml(e.to_string()))?;
     s.name = format!("{}#{}", base.name, case.index);
     Ok(s)
 }
@@ -221,11 +283,11 @@ mod tests {
         assert_eq!(s.controllers.gfxtsmc.k1, 2.5);
         assert_eq!(s.observers.fxtsosmo.substeps, 20);
         let bad = vec![axis("controllers.gfxtsmc.kk", Some(vec![1.0]), None, None)];
-        let e = apply(&base, &bad, &Case { index: 0, values: vec![1.0] }).unwrap_err();
+        let e = apply(&base, &bad, &Case { index: 0, values: vec![1.0] }).unwrap_err().to_string();
         assert!(e.contains("no key 'kk'") && e.contains("k1"), "{e}");
         let bad = vec![axis("observers.fxtsosmo.substeps", Some(vec![2.5]), None, None)];
-        assert!(apply(&base, &bad, &Case { index: 0, values: vec![2.5] }).unwrap_err().contains("integer"));
+        assert!(apply(&base, &bad, &Case { index: 0, values: vec![2.5] }).unwrap_err().to_string().contains("integer"));
         let bad = vec![axis("faults[9].onset", Some(vec![1.0]), None, None)];
-        assert!(apply(&base, &bad, &Case { index: 0, values: vec![1.0] }).unwrap_err().contains("out of range"));
+        assert!(apply(&base, &bad, &Case { index: 0, values: vec![1.0] }).unwrap_err().to_string().contains("out of range"));
     }
 }

@@ -1,5 +1,6 @@
 //! The sampled closed loop: determinism, the recorded Omega, clean stops with partial output.
 
+use ftc_core::run::BuiltRun;
 use ftc_core::metrics;
 use ftc_core::robot::RobotModel;
 use ftc_core::scenario::{RunSpec, Scenario};
@@ -13,7 +14,7 @@ fn paper_run(id: &str) -> (RunSpec, Scenario) {
 }
 
 fn run(spec: &RunSpec, s: &Scenario) -> SimResult<3> {
-    let mut p = s.build(spec).unwrap();
+    let mut p = BuiltRun::akb(&s, spec).unwrap();
     p.simulate()
 }
 
@@ -77,7 +78,7 @@ fn literal_fault_reading_stops_cleanly_and_keeps_what_it_computed() {
 #[test]
 fn a_state_bound_stops_a_run_with_the_signal_named() {
     let (spec, mut s) = paper_run("fault-ctc");
-    s.limits.max_abs_velocity = 0.05; // the initial transient exceeds this at once
+    s.guard.max_abs_velocity = 0.05; // the initial transient exceeds this at once
     let r = run(&spec, &s);
     let stop = r.stop.expect("bound must stop the run");
     assert!(stop.signal.starts_with("qd"), "{stop:?}");

@@ -1,9 +1,10 @@
 //! Each control law against finite differences of its sliding variable, at states taken from
 //! simulated closed-loop trajectories; torque finiteness for random states (property test).
 
+use ftc_core::run::BuiltRun;
 use ftc_core::control::{ComputedTorque, Controller, CtcParams, GfxtsmcParams, NftsmcParams, NonsingularFastTerminalSmc, NonsingularFixedTimeSmc, Reference};
 use ftc_core::math::{sat, Power};
-use ftc_core::plant::JointState;
+use ftc_core::state::JointState;
 use ftc_core::robot::{Puma560Akb, RobotModel};
 use ftc_core::scenario::{RunSpec, Scenario};
 use ftc_core::trajectory::Trajectory;
@@ -14,7 +15,7 @@ use proptest::prelude::*;
 fn states(controller: &str, observer: Option<&str>) -> Vec<(f64, JointState<3>)> {
     let s = Scenario::paper_fault();
     let spec = RunSpec { id: "t".into(), scenario: s.name.clone(), controller: controller.into(), observer: observer.map(Into::into), monitors: vec![] };
-    let mut p = s.build(&spec).unwrap();
+    let mut p = BuiltRun::akb(&s, &spec).unwrap();
     let res = p.simulate();
     assert!(res.stop.is_none());
     let rec = &res.recording;
@@ -31,7 +32,7 @@ fn states(controller: &str, observer: Option<&str>) -> Vec<(f64, JointState<3>)>
 
 /// q_d(t) of the scenario, as the closed loop builds it.
 fn paper_trajectory(s: &Scenario) -> ftc_core::trajectory::AnyTrajectory<3> {
-    s.build(&RunSpec::paper_runs()[0]).unwrap().online.trajectory().clone()
+    BuiltRun::akb(&s, &RunSpec::paper_runs()[0]).unwrap().online.trajectory().clone()
 }
 
 /// Error acceleration the torque actually produces on the exact, fault-free model.

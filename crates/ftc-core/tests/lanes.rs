@@ -1,7 +1,9 @@
 //! Plants integrated together in SIMD lanes give, lane by lane, the bits of each plant alone.
 
+use ftc_core::run::BuiltRun;
 use ftc_core::fault::FaultKind;
-use ftc_core::plant::{FaultyPlant, JointState};
+use ftc_core::plant::FaultyPlant;
+use ftc_core::state::JointState;
 use ftc_core::robot::Puma560Akb;
 use ftc_core::scenario::{RunSpec, Scenario};
 use nalgebra::Vector3;
@@ -14,7 +16,7 @@ fn plant(base: fn() -> Scenario, id: &str, c: f64, onset: f64, rate: f64) -> Fau
         *cc = c;
     }
     let spec = RunSpec::paper_runs().into_iter().find(|r| r.id == id).unwrap();
-    s.build(&spec).unwrap().plant
+    BuiltRun::akb(&s, &spec).unwrap().plant
 }
 
 fn bits(r: &(JointState<3>, Vector3<f64>)) -> Vec<u64> {

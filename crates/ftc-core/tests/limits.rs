@@ -4,6 +4,7 @@
 
 use std::sync::OnceLock;
 
+use ftc_core::run::BuiltRun;
 use ftc_core::metrics::{self, RunMetrics};
 use ftc_core::online::{AntiWindup, ObserverTorque};
 use ftc_core::robot::PUMA560_QLIM_AKB;
@@ -16,7 +17,7 @@ fn gfxtsmc() -> RunSpec {
 
 fn run(s: &Scenario) -> (RunMetrics, SimResult<3>) {
     let spec = gfxtsmc();
-    let r = s.build(&spec).unwrap().simulate();
+    let r = BuiltRun::akb(&s, &spec).unwrap().simulate();
     (metrics::compute(&spec, s, &r), r)
 }
 
@@ -119,7 +120,7 @@ fn the_rate_limit_bounds_every_torque_step() {
 fn a_reference_outside_qlim_is_refused_before_the_run() {
     let mut s = Scenario::paper_fault();
     s.joint_limits.reference = ReferenceCheck::Error;
-    let msg = s.build(&gfxtsmc()).err().expect("refused").to_string();
+    let msg = BuiltRun::akb(&s, &gfxtsmc()).err().expect("refused").to_string();
     assert!(msg.contains("trajectory (joint 2) = 1.0000 rad (q_d2 at t = 7.500 s): must stay in the robot model's qlim [-3.9270, 0.7854] rad (worst excess 0.2146 rad)"), "{msg}");
     assert!(msg.contains("trajectory (joint 3) = -2.0000 rad (q_d3 at t = 5.000 s): must stay in the robot model's qlim [-0.7854, 3.9270] rad (worst excess 1.2146 rad)"), "{msg}");
     assert!(msg.contains("joint_limits.reference = \"allow\""), "{msg}");
@@ -130,7 +131,7 @@ fn a_reference_outside_qlim_is_refused_before_the_run() {
             (j.cos_amp, j.sin_amp, j.offset) = (0.5 * j.cos_amp, 0.5 * j.sin_amp, 0.0);
         }
     }
-    assert!(s.build(&gfxtsmc()).is_ok());
+    assert!(BuiltRun::akb(&s, &gfxtsmc()).is_ok());
 }
 
 /// `limit_violations` on the true state against the reference's own count: over one period of

@@ -3,13 +3,14 @@
 //! full recording: compared through `{:?}`, which prints every f64 in its shortest round-trip
 //! form, so one differing bit (or a None against a Some) fails.
 
+use ftc_core::run::BuiltRun;
 use ftc_core::metrics::{self, RunMetrics};
 use ftc_core::scenario::{RunSpec, Scenario, SensorNoise};
 use ftc_core::sweep::{apply, SweepSpec};
 
 fn both(run: &RunSpec, s: &Scenario) -> (RunMetrics, RunMetrics) {
-    let full = metrics::compute(run, s, &s.build(run).unwrap().simulate());
-    let streamed = s.build(run).unwrap().simulate_metrics(run, s);
+    let full = metrics::compute(run, s, &BuiltRun::akb(&s, run).unwrap().simulate());
+    let streamed = BuiltRun::akb(&s, run).unwrap().simulate_metrics(run, s);
     (full, streamed)
 }
 
@@ -35,12 +36,12 @@ fn sweep_cases_match_the_recording_path() {
     let samples = scenarios[0].timing.samples_before(until);
     assert_eq!(samples, 9_999);
     let run0 = RunSpec { scenario: scenarios[0].name.clone(), ..RunSpec::of(&base) };
-    let prefix = scenarios[0].build(&run0).unwrap().into_prefix(&scenarios[0], samples).unwrap();
+    let prefix = BuiltRun::akb(&scenarios[0], &run0).unwrap().into_prefix(&scenarios[0], samples).unwrap();
     for (k, s) in scenarios.iter().enumerate() {
         let run = RunSpec { scenario: s.name.clone(), ..RunSpec::of(&base) };
         let m = assert_same(&run, s);
         assert!(m.identification.values().any(|id| id.settled.iter().any(Option::is_some)), "case {k}: a loss is identified and settles");
-        let continued = s.build(&run).unwrap().metrics_from(prefix.fork().unwrap(), &run, s);
+        let continued = BuiltRun::akb(&s, &run).unwrap().metrics_from(prefix.fork().unwrap(), &run, s);
         assert_eq!(format!("{continued:?}"), format!("{m:?}"), "case {k}: continued from the shared start, metrics differ");
     }
 }
@@ -70,9 +71,9 @@ fn a_noisy_run_continues_exactly() {
     let run = paper("fault-gfxtsmc");
     let mut s = Scenario::paper_fault();
     s.noise = Some(SensorNoise { seed: 3, position_std: vec![1e-4; 3], velocity_std: vec![1e-3; 3] });
-    let full = metrics::compute(&run, &s, &s.build(&run).unwrap().simulate());
-    let prefix = s.build(&run).unwrap().into_prefix(&s, 5_000).unwrap();
-    let continued = s.build(&run).unwrap().metrics_from(prefix.fork().unwrap(), &run, &s);
+    let full = metrics::compute(&run, &s, &BuiltRun::akb(&s, &run).unwrap().simulate());
+    let prefix = BuiltRun::akb(&s, &run).unwrap().into_prefix(&s, 5_000).unwrap();
+    let continued = BuiltRun::akb(&s, &run).unwrap().metrics_from(prefix.fork().unwrap(), &run, &s);
     assert_eq!(format!("{continued:?}"), format!("{full:?}"));
 }
 
@@ -119,10 +120,10 @@ fn limited_delayed_runs_match_the_recording_path() {
     s.torque_rate_limit = Some(vec![5e3; 3]);
     let m = assert_same(&run, &s);
     assert!(m.limit_violations.iter().any(|v| v.samples > 0), "the reference leaves qlim: {:?}", m.limit_violations);
-    assert!(s.build(&run).unwrap().into_prefix(&s, 5_000).is_some());
+    assert!(BuiltRun::akb(&s, &run).unwrap().into_prefix(&s, 5_000).is_some());
     s.plant = Some(ftc_core::scenario::PlantMismatch { actuation_delay: 1, ..Default::default() });
     assert_same(&run, &s);
-    assert!(s.build(&run).unwrap().into_prefix(&s, 5_000).is_none());
+    assert!(BuiltRun::akb(&s, &run).unwrap().into_prefix(&s, 5_000).is_none());
 }
 
 /// Sensor faults (a velocity-noise burst with its own generator, a dropout holding values)
@@ -140,12 +141,12 @@ fn sensor_faults_match_the_recording_path() {
     let m = assert_same(&run, &s);
     assert!(m.sensor_detection.time[1].is_some() && m.sensor_detection.time[2].is_some(), "{:?}", m.sensor_detection);
     assert!(m.detection["fxtsosmo"].kind.iter().any(Option::is_some), "some alarm is labelled: {:?}", m.detection);
-    let prefix = s.build(&run).unwrap().into_prefix(&s, 4_600).unwrap();
-    let continued = s.build(&run).unwrap().metrics_from(prefix.fork().unwrap(), &run, &s);
+    let prefix = BuiltRun::akb(&s, &run).unwrap().into_prefix(&s, 4_600).unwrap();
+    let continued = BuiltRun::akb(&s, &run).unwrap().metrics_from(prefix.fork().unwrap(), &run, &s);
     assert_eq!(format!("{continued:?}"), format!("{m:?}"));
 }
 
-/// Cases in lockstep (`PreparedRun::metrics_lanes`, plants in SIMD lanes) get, case by case,
+/// Cases in lockstep (`BuiltRun::metrics_lockstep`, plants in SIMD lanes) get, case by case,
 /// the metrics each gets alone: six sweep cases continued from their shared start (a group
 /// of four and one of two), and from t = 0 a group where two runs diverge mid-run (literal
 /// faults, near 20 s) while the others go on, one of them with measurement noise.
@@ -155,11 +156,11 @@ fn cases_in_lockstep_match_each_alone() {
     let base = Scenario::builtin(spec.base.as_deref().unwrap()).unwrap();
     let scenarios: Vec<Scenario> = spec.cases().unwrap()[..6].iter().map(|c| apply(&base, &spec.axes, c).unwrap()).collect();
     let runs: Vec<RunSpec> = scenarios.iter().map(|s| RunSpec { scenario: s.name.clone(), ..RunSpec::of(&base) }).collect();
-    let prefix = scenarios[0].build(&runs[0]).unwrap().into_prefix(&scenarios[0], scenarios[0].timing.samples_before(10.0)).unwrap();
-    let jobs = scenarios.iter().zip(&runs).map(|(s, r)| (s.build(r).unwrap(), Some(prefix.fork().unwrap()), r, s)).collect();
-    let together = ftc_core::scenario::PreparedRun::metrics_lanes(jobs);
+    let prefix = BuiltRun::akb(&scenarios[0], &runs[0]).unwrap().into_prefix(&scenarios[0], scenarios[0].timing.samples_before(10.0)).unwrap();
+    let jobs = scenarios.iter().zip(&runs).map(|(s, r)| (BuiltRun::akb(&s, r).unwrap(), Some(prefix.fork().unwrap()), r, s)).collect();
+    let together = BuiltRun::metrics_lockstep(jobs);
     for (k, (s, r)) in scenarios.iter().zip(&runs).enumerate() {
-        let alone = s.build(r).unwrap().simulate_metrics(r, s);
+        let alone = BuiltRun::akb(&s, r).unwrap().simulate_metrics(r, s);
         assert_eq!(format!("{:?}", together[k]), format!("{alone:?}"), "sweep case {k} in lockstep");
     }
 
@@ -170,10 +171,10 @@ fn cases_in_lockstep_match_each_alone() {
     noisy.noise = Some(SensorNoise { seed: 7, position_std: vec![1e-5; 3], velocity_std: vec![1e-4; 3] });
     let mixed = [literal, Scenario::paper_fault(), late, noisy];
     let runs: Vec<RunSpec> = mixed.iter().map(RunSpec::of).collect();
-    let jobs = mixed.iter().zip(&runs).map(|(s, r)| (s.build(r).unwrap(), None, r, s)).collect();
-    let together = ftc_core::scenario::PreparedRun::metrics_lanes(jobs);
+    let jobs = mixed.iter().zip(&runs).map(|(s, r)| (BuiltRun::akb(&s, r).unwrap(), None, r, s)).collect();
+    let together = BuiltRun::metrics_lockstep(jobs);
     for (k, (s, r)) in mixed.iter().zip(&runs).enumerate() {
-        let alone = s.build(r).unwrap().simulate_metrics(r, s);
+        let alone = BuiltRun::akb(&s, r).unwrap().simulate_metrics(r, s);
         assert_eq!(format!("{:?}", together[k]), format!("{alone:?}"), "mixed run {k} ({}) in lockstep", s.name);
     }
     assert!(together[0].stop.is_some() && together[2].stop.is_some() && together[1].stop.is_none(), "the literal runs stop, the others complete");

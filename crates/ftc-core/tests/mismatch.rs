@@ -1,6 +1,8 @@
 //! The scenario's `[plant]`: a plant that differs from the controllers' model.
 
-use ftc_core::plant::{JointState, Plant};
+use ftc_core::run::BuiltRun;
+use ftc_core::plant::Plant;
+use ftc_core::state::JointState;
 use ftc_core::robot::RobotModel;
 use ftc_core::scenario::{PlantMismatch, RunSpec, Scenario};
 use nalgebra::SVector;
@@ -20,7 +22,7 @@ fn with_plant(p: PlantMismatch) -> Scenario {
 }
 
 fn column(s: &Scenario, name: &str) -> Vec<f64> {
-    s.build(&ctc_run())
+    BuiltRun::akb(&s, &ctc_run())
         .unwrap()
         .simulate()
         .recording
@@ -55,7 +57,7 @@ fn joint_friction_enters_the_plant_acceleration() {
         ..Default::default()
     };
     let s = with_plant(p);
-    let mut run = s.build(&ctc_run()).unwrap();
+    let mut run = BuiltRun::akb(&s, &ctc_run()).unwrap();
     let x = JointState {
         q: SVector::<f64, 3>::new(0.2, -0.4, 0.7),
         qd: SVector::<f64, 3>::new(0.3, -0.02, 0.001),
@@ -64,8 +66,7 @@ fn joint_friction_enters_the_plant_acceleration() {
     let with = Plant::acceleration(&run.plant, 0.0, &x, &tau);
     let m = run.plant.robot.dynamics(&x.q, &x.qd).m;
     let f = SVector::<f64, 3>::from_fn(|i, _| 2.0 * x.qd[i] + 5.0 * (x.qd[i] / 0.01).tanh());
-    let without = Scenario::paper_fault()
-        .build(&ctc_run())
+    let without = BuiltRun::akb(&Scenario::paper_fault(), &ctc_run())
         .unwrap()
         .plant
         .acceleration(0.0, &x, &tau);
@@ -120,7 +121,7 @@ fn payload_needs_a_link_table_robot_and_bad_values_are_named() {
         coulomb_velocity: 0.01,
         ..Default::default()
     });
-    let msg = s.build(&ctc_run()).err().unwrap().to_string();
+    let msg = BuiltRun::akb(&s, &ctc_run()).err().unwrap().to_string();
     assert!(
         msg.contains("plant.payload = 2") && msg.contains("puma560-akb-links"),
         "{msg}"
@@ -154,7 +155,7 @@ fn armature_error_scales_the_closed_form_motor_inertia() {
         coulomb_velocity: 0.01,
         ..Default::default()
     });
-    let run = s.build(&ctc_run()).unwrap();
+    let run = BuiltRun::akb(&s, &ctc_run()).unwrap();
     let q = SVector::<f64, 3>::new(0.2, -0.4, 0.7);
     let dm = run.plant.robot.dynamics(&q, &SVector::zeros()).m
         - run.online.nominal().dynamics(&q, &SVector::zeros()).m;

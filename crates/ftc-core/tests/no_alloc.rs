@@ -4,6 +4,7 @@
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
+use ftc_core::run::BuiltRun;
 use ftc_core::scenario::{RunSpec, Scenario};
 
 struct Counting;
@@ -56,7 +57,7 @@ fn allocations_for(id: &str, duration: f64, limited: bool, sensor: bool) -> usiz
         let kinds = [K::Bias { value: 1e-3 }, K::Stuck, K::Drift { rate: 1e-3 }, K::Scale { factor: 0.01 }, K::Dropout { duration: 0.2 }, K::VelocityNoise { std: 0.01, duration: 0.3, seed: 1 }];
         s.sensor_faults = kinds.iter().enumerate().map(|(i, &kind)| SensorFault { joint: 1 + i % 3, onset: 0.1, kind }).collect();
     }
-    let mut p = s.build(&spec).unwrap();
+    let mut p = BuiltRun::akb(&s, &spec).unwrap();
     let before = allocs();
     let r = p.simulate();
     let n = allocs() - before;
@@ -84,13 +85,13 @@ fn an_online_step_does_not_allocate() {
     let spec = RunSpec::paper_runs().into_iter().find(|r| r.id == "fault-gfxtsmc").unwrap();
     let mut s = Scenario::paper_fault();
     s.timing.duration = 14.0;
-    let mut p = s.build(&spec).unwrap();
+    let mut p = BuiltRun::akb(&s, &spec).unwrap();
     let rec = p.simulate().recording;
     let (q, qd): (Vec<Vec<f64>>, Vec<Vec<f64>>) = ((1..=3).map(|i| rec.column(&format!("q{i}")).unwrap()).collect(), (1..=3).map(|i| rec.column(&format!("qd{i}")).unwrap()).collect());
     p.online.reset();
     let before = allocs();
     for k in 9_000..14_000 {
-        let x = ftc_core::plant::JointState { q: nalgebra::Vector3::new(q[0][k], q[1][k], q[2][k]), qd: nalgebra::Vector3::new(qd[0][k], qd[1][k], qd[2][k]) };
+        let x = ftc_core::state::JointState { q: nalgebra::Vector3::new(q[0][k], q[1][k], q[2][k]), qd: nalgebra::Vector3::new(qd[0][k], qd[1][k], qd[2][k]) };
         std::hint::black_box(p.online.step(k as f64 * 1e-3, &x).ok());
     }
     assert_eq!(allocs() - before, 0, "allocations in 5000 online steps");
@@ -106,8 +107,8 @@ fn the_metrics_only_loops_do_not_allocate() {
     let count = |duration: f64, shared: bool| {
         let mut s = Scenario::paper_fault();
         s.timing.duration = duration;
-        let prefix = shared.then(|| s.build(&spec).unwrap().into_prefix(&s, 200).unwrap());
-        let mut p = s.build(&spec).unwrap();
+        let prefix = shared.then(|| BuiltRun::akb(&s, &spec).unwrap().into_prefix(&s, 200).unwrap());
+        let mut p = BuiltRun::akb(&s, &spec).unwrap();
         let before = allocs();
         let m = match &prefix {
             Some(start) => p.metrics_from(start.fork().unwrap(), &spec, &s),
@@ -136,9 +137,9 @@ fn the_lockstep_loop_does_not_allocate() {
                 s
             })
             .collect();
-        let jobs = scenarios.iter().map(|s| (s.build(&spec).unwrap(), None, &spec, s)).collect();
+        let jobs = scenarios.iter().map(|s| (BuiltRun::akb(&s, &spec).unwrap(), None, &spec, s)).collect();
         let before = allocs();
-        let m = ftc_core::scenario::PreparedRun::metrics_lanes(jobs);
+        let m = BuiltRun::metrics_lockstep(jobs);
         let n = allocs() - before;
         assert!(m.iter().all(|m| m.stop.is_none()));
         n

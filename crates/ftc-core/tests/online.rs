@@ -1,9 +1,10 @@
 //! The online block on its own and as the simulator's only controller.
 
+use ftc_core::run::BuiltRun;
 use ftc_core::metrics;
 use ftc_core::observer::IdentifiedKind;
 use ftc_core::online::Status;
-use ftc_core::plant::JointState;
+use ftc_core::state::JointState;
 use ftc_core::scenario::{RunSpec, Scenario};
 use nalgebra::Vector3;
 use proptest::prelude::*;
@@ -24,7 +25,7 @@ fn paper_metrics_are_bit_identical_to_those_before_the_online_block() {
     assert_eq!(before.len(), runs.len());
     for (old, run) in before.iter().zip(&runs) {
         let s = Scenario::builtin(&run.scenario).unwrap();
-        let result = s.build(run).unwrap().simulate();
+        let result = BuiltRun::akb(&s, run).unwrap().simulate();
         let mut now = serde_json::to_value(metrics::compute(run, &s, &result)).unwrap();
         for added in ["identification", "limit_violations", "sensor_detection"] {
             assert!(now.as_object_mut().unwrap().remove(added).is_some(), "{}: {added} is new in the metrics", run.id);
@@ -42,8 +43,8 @@ fn paper_metrics_are_bit_identical_to_those_before_the_online_block() {
 fn a_hand_written_loop_through_the_block_equals_the_simulator() {
     let s = Scenario::paper_fault();
     let run = spec("fault-gfxtsmc");
-    let rec = s.build(&run).unwrap().simulate().recording;
-    let mut p = s.build(&run).unwrap();
+    let rec = BuiltRun::akb(&s, &run).unwrap().simulate().recording;
+    let mut p = BuiltRun::akb(&s, &run).unwrap();
     let (h, sub) = (p.timing.sample_period, p.timing.plant_substeps);
     let mut x = p.x0;
     p.online.reset();
@@ -65,7 +66,7 @@ fn a_hand_written_loop_through_the_block_equals_the_simulator() {
 fn identification_names_the_paper_faults_and_sizes_the_losses() {
     let s = Scenario::paper_fault();
     let run = spec("fault-gfxtsmc");
-    let result = s.build(&run).unwrap().simulate();
+    let result = BuiltRun::akb(&s, &run).unwrap().simulate();
     let m = metrics::compute(&run, &s, &result);
     let rec = &result.recording;
     for obs in ["fxtsosmo", "fxtsmo"] {
@@ -85,7 +86,7 @@ fn identification_names_the_paper_faults_and_sizes_the_losses() {
 }
 
 fn block() -> ftc_core::online::FaultTolerantController<ftc_core::robot::Puma560Akb, 3> {
-    Scenario::paper_fault().build(&spec("fault-gfxtsmc")).unwrap().online
+    BuiltRun::akb(&Scenario::paper_fault(), &spec("fault-gfxtsmc")).unwrap().online
 }
 
 #[test]
@@ -107,7 +108,7 @@ fn a_non_finite_measurement_gets_a_status_and_the_held_torque() {
 fn the_safe_output_can_be_zero() {
     let mut s = Scenario::paper_fault();
     s.online.bad_measurement = ftc_core::online::SafeOutput::Zero;
-    let mut c = s.build(&spec("fault-gfxtsmc")).unwrap().online;
+    let mut c = BuiltRun::akb(&s, &spec("fault-gfxtsmc")).unwrap().online;
     let x = JointState { q: Vector3::new(-0.1, 1.0, 0.1), qd: Vector3::zeros() };
     assert!(c.step(0.0, &x).unwrap().norm() > 0.0);
     let e = c.step(0.001, &JointState { qd: Vector3::new(f64::INFINITY, 0.0, 0.0), ..x }).unwrap_err();
@@ -132,7 +133,7 @@ proptest! {
     #[test]
     fn random_measurements_never_give_a_non_finite_torque(seq in prop::collection::vec(prop::array::uniform6(value()), 1..60), ctl in 0usize..3) {
         let run = RunSpec { controller: ["ctc", "nftsmc", "gfxtsmc"][ctl].into(), observer: (ctl == 2).then(|| "fxtsosmo".into()), monitors: vec!["fxtsmo".into()], ..spec("fault-gfxtsmc") };
-        let mut c = Scenario::paper_fault().build(&run).unwrap().online;
+        let mut c = BuiltRun::akb(&Scenario::paper_fault(), &run).unwrap().online;
         for (k, v) in seq.iter().enumerate() {
             let x = JointState { q: Vector3::new(v[0], v[1], v[2]), qd: Vector3::new(v[3], v[4], v[5]) };
             let tau = match c.step(k as f64 * 1e-3, &x) { Ok(t) => t, Err(e) => e.tau };

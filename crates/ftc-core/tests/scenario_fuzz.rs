@@ -1,6 +1,7 @@
 //! A scenario that validates never panics in the simulation, and the loader never panics on
 //! random or mutated files (property tests).
 
+use ftc_core::run::BuiltRun;
 use ftc_core::scenario::{RunSpec, Scenario, SCENARIOS};
 use proptest::prelude::*;
 
@@ -61,7 +62,7 @@ proptest! {
         if let Ok(s) = Scenario::from_toml(&t, "mutated.toml") {
             let s = short(s);
             let run = RunSpec { controller: ["ctc", "nftsmc", "gfxtsmc"][ctl].into(), observer: (ctl == 2).then(|| "fxtsosmo".into()), ..RunSpec::of(&s) };
-            if let Ok(mut p) = s.build(&run) {
+            if let Ok(mut p) = BuiltRun::akb(&s, &run) {
                 let r = p.simulate();
                 for k in 0..r.recording.rows() {
                     prop_assert!(r.recording.row(k).iter().all(|v| v.is_finite()), "a recorded row holds a non-finite value");

@@ -2,6 +2,7 @@
 //! residual alarms on its joint, and alarms are labelled `sensor`; the paper's actuator faults
 //! stay `actuator`.
 
+use ftc_core::run::BuiltRun;
 use ftc_core::fault::{SensorFault, SensorFaultKind};
 use ftc_core::metrics::{self, RunMetrics};
 use ftc_core::observer::AlarmKind;
@@ -36,7 +37,7 @@ fn run(s: &Scenario, controller: &str) -> (SimResult<3>, RunMetrics) {
     if controller != "gfxtsmc" {
         spec.observer = None;
     }
-    let r = s.build(&spec).unwrap().simulate();
+    let r = BuiltRun::akb(&s, &spec).unwrap().simulate();
     let m = metrics::compute(&spec, s, &r);
     (r, m)
 }
@@ -100,7 +101,7 @@ fn a_biased_run_records_and_scores_the_true_state() {
     use ftc_core::plant::Plant;
     let s = sensor_scenario(Some(SensorFaultKind::Bias { value: 0.01 }), 20.0);
     let spec = RunSpec::of(&s);
-    let mut p = s.build(&spec).unwrap();
+    let mut p = BuiltRun::akb(&s, &spec).unwrap();
     let result = p.simulate();
     let rec = &result.recording;
     let col = |n: &str| rec.column(n).unwrap();
@@ -170,7 +171,7 @@ fn bad_sensor_faults_and_settings_are_all_reported_at_once() {
 
 mod corruption {
     use ftc_core::fault::{SensorFault, SensorFaultKind as K, SensorFaults};
-    use ftc_core::plant::JointState;
+    use ftc_core::state::JointState;
     use nalgebra::Vector1;
 
     /// Measured (q, q') of one joint under `kind` at onset 1 s, for a true q = t, q' = 1.

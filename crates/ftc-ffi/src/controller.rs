@@ -4,19 +4,14 @@
 use std::ffi::{c_char, c_int};
 
 use ftc_core::online::FaultTolerantController;
-use ftc_core::plant::JointState;
 use ftc_core::robot::RobotModel;
+use ftc_core::state::JointState;
+use ftc_core::{map_arm, with_arm};
 use nalgebra::SVector;
 
-use crate::dispatch::{dispatch, from_ready, run_types};
+use crate::dispatch::Online;
 use crate::error::*;
 use crate::handle::{build, free, get, get_mut, Handle};
-
-run_types!(
-    /// The online block for each run type.
-    Online,
-    FaultTolerantController
-);
 
 /// An online fault-tolerant controller built from a scenario (opaque to C).
 pub struct FtcController {
@@ -47,7 +42,7 @@ impl Handle for FtcController {
 #[no_mangle]
 pub unsafe extern "C" fn ftc_controller_new(scenario_toml: *const c_char, err: *mut c_char, err_len: usize) -> *mut FtcController {
     // SAFETY: forwarded caller contract.
-    unsafe { build(scenario_toml, err, err_len, "controller", |ready| FtcController { mark: FtcController::MARK, online: from_ready!(ready, Online, p => p.online) }) }
+    unsafe { build(scenario_toml, err, err_len, "controller", |run| FtcController { mark: FtcController::MARK, online: map_arm!(run, p => p.online) }) }
 }
 
 /// Frees a controller (NULL is ignored). The handle must not be used afterwards.
@@ -67,7 +62,7 @@ pub unsafe extern "C" fn ftc_controller_free(h: *mut FtcController) {
 #[no_mangle]
 pub unsafe extern "C" fn ftc_controller_dof(h: *const FtcController) -> usize {
     // SAFETY: forwarded caller contract.
-    guard(0, || unsafe { get(h) }.map_or(0, |c| dispatch!(&c.online, Online, o => o.dof())))
+    guard(0, || unsafe { get(h) }.map_or(0, |c| with_arm!(&c.online, o => o.dof())))
 }
 
 /// Control period h of the scenario, s (the caller steps at t = k h); NaN for an invalid handle.
@@ -77,7 +72,7 @@ pub unsafe extern "C" fn ftc_controller_dof(h: *const FtcController) -> usize {
 #[no_mangle]
 pub unsafe extern "C" fn ftc_controller_sample_period(h: *const FtcController) -> f64 {
     // SAFETY: forwarded caller contract.
-    guard(f64::NAN, || unsafe { get(h) }.map_or(f64::NAN, |c| dispatch!(&c.online, Online, o => o.sample_period())))
+    guard(f64::NAN, || unsafe { get(h) }.map_or(f64::NAN, |c| with_arm!(&c.online, o => o.sample_period())))
 }
 
 /// Back to the initial state: detector, identification and held torque cleared; observers
@@ -91,7 +86,7 @@ pub unsafe extern "C" fn ftc_controller_reset(h: *mut FtcController) -> c_int {
         // SAFETY: forwarded caller contract.
         match unsafe { get_mut(h) } {
             Ok(c) => {
-                dispatch!(&mut c.online, Online, o => o.reset());
+                with_arm!(&mut c.online, o => o.reset());
                 FTC_OK
             }
             Err(e) => e,
@@ -112,7 +107,7 @@ pub unsafe extern "C" fn ftc_controller_reset_with(h: *mut FtcController, qd0: *
             Ok(_) if qd0.is_null() => FTC_ERR_NULL,
             Ok(c) => {
                 // SAFETY: `qd0` is non-NULL, so valid for N reads per the contract.
-                dispatch!(&mut c.online, Online, o => o.reset_with(&unsafe { read(qd0) }));
+                with_arm!(&mut c.online, o => o.reset_with(&unsafe { read(qd0) }));
                 FTC_OK
             }
             Err(e) => e,
@@ -172,7 +167,7 @@ pub unsafe extern "C" fn ftc_controller_step(h: *mut FtcController, t: f64, q: *
         // SAFETY: forwarded caller contract.
         match unsafe { get_mut(h) } {
             // SAFETY: forwarded caller contract on the arrays.
-            Ok(c) => dispatch!(&mut c.online, Online, o => unsafe { step(o, t, q, qd, tau_out) }),
+            Ok(c) => with_arm!(&mut c.online, o => unsafe { step(o, t, q, qd, tau_out) }),
             Err(e) => e,
         }
     });

@@ -8,8 +8,9 @@ use ftc_core::observer::{AlarmKind, IdentifiedKind};
 use ftc_core::online::FaultTolerantController;
 use ftc_core::robot::RobotModel;
 
-use crate::controller::{FtcController, Online};
-use crate::dispatch::dispatch;
+use ftc_core::with_arm;
+
+use crate::controller::FtcController;
 use crate::error::*;
 use crate::handle::get;
 
@@ -21,7 +22,7 @@ use crate::handle::get;
 #[no_mangle]
 pub unsafe extern "C" fn ftc_controller_observer_count(h: *const FtcController) -> usize {
     // SAFETY: forwarded caller contract.
-    guard(0, || unsafe { get(h) }.map_or(0, |c| dispatch!(&c.online, Online, o => o.observers().len())))
+    guard(0, || unsafe { get(h) }.map_or(0, |c| with_arm!(&c.online, o => o.observers().len())))
 }
 
 /// The name of observer slot `i` (e.g. "fxtsosmo"), NUL-terminated into `buf` of `len`
@@ -37,7 +38,7 @@ pub unsafe extern "C" fn ftc_controller_observer_name(h: *const FtcController, i
             Ok(c) => c,
             Err(e) => return e,
         };
-        let Some(name) = dispatch!(&c.online, Online, o => o.observers().get(i).map(|s| s.name())) else { return FTC_ERR_ARGUMENT };
+        let Some(name) = with_arm!(&c.online, o => o.observers().get(i).map(|s| s.name())) else { return FTC_ERR_ARGUMENT };
         if buf.is_null() {
             return FTC_ERR_NULL;
         }
@@ -112,7 +113,7 @@ pub unsafe extern "C" fn ftc_controller_diagnosis(
         // SAFETY: forwarded caller contract.
         match unsafe { get(h) } {
             // SAFETY: forwarded caller contract on the outputs.
-            Ok(c) => dispatch!(&c.online, Online, o => unsafe { diagnosis(o, observer, &out) }),
+            Ok(c) => with_arm!(&c.online, o => unsafe { diagnosis(o, observer, &out) }),
             Err(e) => e,
         }
     })
@@ -147,7 +148,7 @@ pub unsafe extern "C" fn ftc_controller_sensor_diagnosis(h: *const FtcController
         // SAFETY: forwarded caller contract.
         match unsafe { get(h) } {
             // SAFETY: forwarded caller contract on the outputs.
-            Ok(c) => dispatch!(&c.online, Online, o => unsafe { sensor_diagnosis(o, observer, residual, alarm, label) }),
+            Ok(c) => with_arm!(&c.online, o => unsafe { sensor_diagnosis(o, observer, residual, alarm, label) }),
             Err(e) => e,
         }
     })

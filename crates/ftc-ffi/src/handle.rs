@@ -4,7 +4,7 @@
 
 use std::ffi::{c_char, c_int};
 
-use ftc_cli::robots::Ready;
+use ftc_core::run::AnyRun;
 
 use crate::error::*;
 
@@ -44,7 +44,7 @@ pub(crate) unsafe fn get_mut<'a, H: Handle>(h: *mut H) -> Result<&'a mut H, c_in
 ///
 /// # Safety
 /// `text` is NULL or NUL-terminated; `err` is NULL or valid for `err_len` bytes.
-pub(crate) unsafe fn build<H: Handle>(text: *const c_char, err: *mut c_char, err_len: usize, what: &str, make: impl FnOnce(Ready) -> H) -> *mut H {
+pub(crate) unsafe fn build<H: Handle>(text: *const c_char, err: *mut c_char, err_len: usize, what: &str, make: impl FnOnce(AnyRun) -> H) -> *mut H {
     let built = guard(Err(format!("internal error: ftc panicked while building the {what}")), || {
         // SAFETY: forwarded caller contract.
         unsafe { crate::scenario::prepare(text) }.map(make)

@@ -4,12 +4,14 @@
 
 use std::ffi::{c_char, c_int};
 
-use ftc_core::plant::{FaultyPlant, JointState};
+use ftc_core::plant::FaultyPlant;
 use ftc_core::robot::RobotModel;
-use ftc_core::scenario::PreparedRun;
+use ftc_core::run::BuiltRun;
+use ftc_core::state::JointState;
+use ftc_core::{map_arm, with_arm};
 use nalgebra::SVector;
 
-use crate::dispatch::{dispatch, from_ready, run_types};
+use crate::dispatch::Plant;
 use crate::error::*;
 use crate::handle::{build, free, get, get_mut, Handle};
 
@@ -25,7 +27,7 @@ pub(crate) struct PlantRun<R, const N: usize> {
 }
 
 impl<R: RobotModel<N>, const N: usize> PlantRun<R, N> {
-    fn new(p: PreparedRun<R, N>) -> Self {
+    fn new(p: BuiltRun<R, N>) -> Self {
         Self { plant: p.plant, x: p.x0, k: 0, h: p.timing.sample_period, substeps: p.timing.plant_substeps, intervals: p.timing.intervals() }
     }
 
@@ -65,12 +67,6 @@ impl<R: RobotModel<N>, const N: usize> PlantRun<R, N> {
     }
 }
 
-run_types!(
-    /// The plant for each run type.
-    Plant,
-    PlantRun
-);
-
 /// A scenario's true plant with its state (opaque to C).
 pub struct FtcPlant {
     mark: u64,
@@ -96,7 +92,7 @@ impl Handle for FtcPlant {
 #[no_mangle]
 pub unsafe extern "C" fn ftc_plant_new(scenario_toml: *const c_char, err: *mut c_char, err_len: usize) -> *mut FtcPlant {
     // SAFETY: forwarded caller contract.
-    unsafe { build(scenario_toml, err, err_len, "plant", |ready| FtcPlant { mark: FtcPlant::MARK, plant: from_ready!(ready, Plant, p => PlantRun::new(p)) }) }
+    unsafe { build(scenario_toml, err, err_len, "plant", |run| FtcPlant { mark: FtcPlant::MARK, plant: map_arm!(run, p => PlantRun::new(p)) }) }
 }
 
 /// Frees a plant (NULL is ignored). The handle must not be used afterwards.
@@ -116,7 +112,7 @@ pub unsafe extern "C" fn ftc_plant_free(h: *mut FtcPlant) {
 #[no_mangle]
 pub unsafe extern "C" fn ftc_plant_dof(h: *const FtcPlant) -> usize {
     // SAFETY: forwarded caller contract.
-    guard(0, || unsafe { get(h) }.map_or(0, |p| dispatch!(&p.plant, Plant, r => r.dof())))
+    guard(0, || unsafe { get(h) }.map_or(0, |p| with_arm!(&p.plant, r => r.dof())))
 }
 
 /// Current time k h, s; NaN for an invalid handle.
@@ -126,7 +122,7 @@ pub unsafe extern "C" fn ftc_plant_dof(h: *const FtcPlant) -> usize {
 #[no_mangle]
 pub unsafe extern "C" fn ftc_plant_time(h: *const FtcPlant) -> f64 {
     // SAFETY: forwarded caller contract.
-    guard(f64::NAN, || unsafe { get(h) }.map_or(f64::NAN, |p| dispatch!(&p.plant, Plant, r => r.time())))
+    guard(f64::NAN, || unsafe { get(h) }.map_or(f64::NAN, |p| with_arm!(&p.plant, r => r.time())))
 }
 
 /// Sample intervals of the scenario's duration: a run samples at t = k h for k = 0..=this.
@@ -137,7 +133,7 @@ pub unsafe extern "C" fn ftc_plant_time(h: *const FtcPlant) -> f64 {
 #[no_mangle]
 pub unsafe extern "C" fn ftc_plant_intervals(h: *const FtcPlant) -> usize {
     // SAFETY: forwarded caller contract.
-    guard(0, || unsafe { get(h) }.map_or(0, |p| dispatch!(&p.plant, Plant, r => r.intervals)))
+    guard(0, || unsafe { get(h) }.map_or(0, |p| with_arm!(&p.plant, r => r.intervals)))
 }
 
 /// The true state: positions into `q_out`, velocities into `qd_out` (N doubles each; either
@@ -153,7 +149,7 @@ pub unsafe extern "C" fn ftc_plant_state(h: *const FtcPlant, q_out: *mut f64, qd
         match unsafe { get(h) } {
             Ok(p) => {
                 // SAFETY: forwarded caller contract on the outputs.
-                dispatch!(&p.plant, Plant, r => unsafe { r.state(q_out, qd_out) });
+                with_arm!(&p.plant, r => unsafe { r.state(q_out, qd_out) });
                 FTC_OK
             }
             Err(e) => e,
@@ -175,7 +171,7 @@ pub unsafe extern "C" fn ftc_plant_step(h: *mut FtcPlant, tau: *const f64, q_out
         match unsafe { get_mut(h) } {
             Ok(_) if tau.is_null() => FTC_ERR_NULL,
             // SAFETY: `tau` is non-NULL here; forwarded caller contract on the arrays.
-            Ok(p) => dispatch!(&mut p.plant, Plant, r => unsafe { r.step(tau, q_out, qd_out) }),
+            Ok(p) => with_arm!(&mut p.plant, r => unsafe { r.step(tau, q_out, qd_out) }),
             Err(e) => e,
         }
     })

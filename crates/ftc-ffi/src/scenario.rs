@@ -4,7 +4,7 @@
 use std::ffi::{c_char, CStr};
 use std::path::Path;
 
-use ftc_cli::robots::{self, Ready};
+use ftc_core::run::{resolve_robot, AnyRun};
 use ftc_core::scenario::{RunSpec, Scenario};
 
 /// How the scenario text is named in diagnostics (`scenario:12: timing.duration: ...`).
@@ -16,7 +16,7 @@ pub(crate) const SOURCE_NAME: &str = "scenario";
 ///
 /// # Safety
 /// `text` is NULL or a NUL-terminated string.
-pub(crate) unsafe fn prepare(text: *const c_char) -> Result<Ready, String> {
+pub(crate) unsafe fn prepare(text: *const c_char) -> Result<AnyRun, String> {
     if text.is_null() {
         return Err("the scenario text is NULL".into());
     }
@@ -24,6 +24,6 @@ pub(crate) unsafe fn prepare(text: *const c_char) -> Result<Ready, String> {
     let text = unsafe { CStr::from_ptr(text) }.to_str().map_err(|e| format!("the scenario text is not UTF-8 (byte {})", e.valid_up_to()))?;
     let scenario = Scenario::from_toml(text, SOURCE_NAME).map_err(|e| e.to_string())?;
     let spec = RunSpec::of(&scenario);
-    let robot = robots::of_scenario(&scenario, Path::new("."))?;
-    robots::prepare(&spec, &scenario, &robot).map_err(|e| e.to_string())
+    let robot = resolve_robot(&scenario, Path::new(".")).map_err(|e| e.to_string())?;
+    AnyRun::build(&scenario, &spec, &robot).map_err(|e| e.to_string())
 }

@@ -154,7 +154,7 @@ fn every_status_code_has_a_message() {
 fn the_diagnosis_is_the_simulators() {
     let text = paper_fault().replacen("duration = 40.0", "duration = 21.0", 1);
     let scenario = Scenario::from_toml(&text, "x").unwrap();
-    let rec = scenario.build(&RunSpec::of(&scenario)).unwrap().simulate().recording;
+    let rec = ftc_core::run::BuiltRun::akb(&scenario, &RunSpec::of(&scenario)).unwrap().simulate().recording;
     let c = new_controller(&text).unwrap();
     let p = new_plant(&text);
     let (mut q, mut qd, mut tau) = ([0.0; 3], [0.0; 3], [0.0; 3]);
@@ -202,11 +202,11 @@ fn the_diagnosis_is_the_simulators() {
 #[test]
 fn the_sensor_diagnosis_is_the_simulators() {
     use ftc_core::fault::{SensorFault, SensorFaultKind, SensorFaults};
-    use ftc_core::plant::JointState;
+    use ftc_core::state::JointState;
     use nalgebra::Vector3;
     let text = paper_fault().replacen("duration = 40.0", "duration = 3.0", 1) + "\n[[sensor_faults]]\nkind = \"stuck\"\njoint = 2\nonset = 1.0\n";
     let scenario = Scenario::from_toml(&text, "x").unwrap();
-    let rec = scenario.build(&RunSpec::of(&scenario)).unwrap().simulate().recording;
+    let rec = ftc_core::run::BuiltRun::akb(&scenario, &RunSpec::of(&scenario)).unwrap().simulate().recording;
     let mut sensors = SensorFaults::<3>::new(&[SensorFault { joint: 1, onset: 1.0, kind: SensorFaultKind::Stuck }]);
     let c = new_controller(&text).unwrap();
     let p = new_plant(&text);
@@ -243,8 +243,8 @@ fn an_engine_robot_runs_through_the_abi() {
     let text = text.replacen("duration = 40.0", "duration = 0.5", 1);
     let scenario = Scenario::from_toml(&text, "x").unwrap();
     let spec = RunSpec::of(&scenario);
-    let robot = ftc_cli::robots::of_scenario(&scenario, std::path::Path::new(".")).unwrap();
-    let ftc_cli::robots::Ready::R6(mut run) = ftc_cli::robots::prepare(&spec, &scenario, &robot).unwrap() else { panic!("puma560 has 6 joints") };
+    let robot = ftc_core::run::resolve_robot(&scenario, std::path::Path::new(".")).unwrap();
+    let ftc_core::robot::ByArm::RigidBody6(mut run) = ftc_core::run::AnyRun::build(&scenario, &spec, &robot).unwrap() else { panic!("puma560 has 6 joints") };
     let rec = run.simulate().recording;
     let c = new_controller(&text).unwrap();
     let p = new_plant(&text);

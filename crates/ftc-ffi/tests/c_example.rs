@@ -62,7 +62,7 @@ fn the_c_loop_reproduces_the_simulator() {
     let csv = String::from_utf8(out.stdout).unwrap();
 
     let scenario = Scenario::from_toml(&text, "paper-fault.toml").unwrap();
-    let rec = scenario.build(&RunSpec::of(&scenario)).unwrap().simulate().recording;
+    let rec = ftc_core::run::BuiltRun::akb(&scenario, &RunSpec::of(&scenario)).unwrap().simulate().recording;
     let names = ["t", "q1", "q2", "q3", "tau1", "tau2", "tau3"];
     let cols: Vec<Vec<f64>> = names.iter().map(|n| rec.column(n).unwrap()).collect();
 

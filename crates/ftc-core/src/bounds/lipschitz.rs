@@ -11,7 +11,7 @@
 use serde::Serialize;
 
 use crate::fault::{FaultKind, TimeProfile, TrigSeries};
-use crate::scenario::{Scenario, N};
+use crate::scenario::{Scenario, PAPER_JOINTS};
 
 /// A term of Omega_i whose rate depends on the state or the torque.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -100,7 +100,7 @@ fn state_terms(s: &Scenario, joint: usize) -> Vec<StateTerm> {
 /// Per joint, what the scenario's data say about L (joints 1-based, as in the scenario).
 pub fn joint_rates(s: &Scenario) -> Vec<JointRate> {
     let t = grid(s);
-    (1..=N)
+    (1..=PAPER_JOINTS)
         .map(|joint| {
             let additive: Vec<(&TimeProfile, &TrigSeries)> = s
                 .faults

@@ -8,7 +8,7 @@ use super::comparison::reaching_g_error;
 use super::lipschitz::{joint_rates, JointRate};
 use super::phases::{fxtsmo_observer, fxtsosmo_best_k, fxtsosmo_observer, fxtsosmo_rate_limit, reaching_g_threshold, reaching_phase, sliding_phase, total};
 use super::{secs, Bound, Condition, GainError};
-use crate::scenario::{RunSpec, Scenario, ScenarioError, N};
+use crate::scenario::{RunSpec, Scenario, ScenarioError, PAPER_JOINTS};
 
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum BoundsError {
@@ -36,10 +36,10 @@ pub struct ScenarioBounds {
 
 /// Omega at t = 0 from the plant's first acceleration (every fault profile is 0 at t = 0, so
 /// the torque does not enter and 0 serves).
-fn omega_at_start(s: &Scenario) -> Result<SVector<f64, N>, ScenarioError> {
+fn omega_at_start(s: &Scenario) -> Result<SVector<f64, PAPER_JOINTS>, ScenarioError> {
     let run = RunSpec { id: "bounds".into(), scenario: s.name.clone(), controller: "ctc".into(), observer: None, monitors: vec![] };
-    let p = s.build(&run)?;
-    let tau = SVector::<f64, N>::zeros();
+    let p = crate::run::BuiltRun::akb(s, &run)?;
+    let tau = SVector::<f64, PAPER_JOINTS>::zeros();
     let a = p.plant.acceleration(0.0, &p.x0, &tau);
     let nominal = crate::robot::RobotModel::dynamics(p.online.nominal(), &p.x0.q, &p.x0.qd).nominal_acceleration(&tau);
     Ok(nominal.map_or(SVector::repeat(f64::NAN), |n| a - n))
@@ -74,7 +74,7 @@ impl ScenarioBounds {
             format!(
                 "needs |T_i| >= (gam k2^(1/gam))^(gam/(1-gam)) = {threshold:.1} rad/s; near s_i = 0, |T_i| = k2 |e_i|^gam, below that unless |e_i| >= {:.1} rad there, so g_i < 1 just before s_i reaches 0 in any run with smaller errors (the paper's have g ~ 0.07-0.3). Not a proven bound; the comparison system's value is {}",
                 reaching_g_error(g),
-                secs(reaching_phase(g, N)?.value.unwrap_or(f64::NAN)),
+                secs(reaching_phase(g, PAPER_JOINTS)?.value.unwrap_or(f64::NAN)),
             ),
         );
         let sat = Condition::new(
@@ -82,14 +82,14 @@ impl ScenarioBounds {
             false,
             format!("the controller uses sat_cs(s), c_s = {} (58): s converges only to |s| of about c_s |eps| / (Gamma + a - |eps|), not to 0", g.c_s),
         );
-        let t_r = reaching_phase(g, N)?.with(g_cond).with(sat);
+        let t_r = reaching_phase(g, PAPER_JOINTS)?.with(g_cond).with(sat);
         let t_s = sliding_phase(g)?;
         let t_max = total(&t_o_fxtsosmo, &t_r, &t_s);
         Ok(Self { scenario: s.name.clone(), rates, omega0: omega0.iter().copied().collect(), t_o_fxtsmo, t_o_fxtsosmo, t_r, t_s, t_max })
     }
 
     /// The FxTSMO's premise `k + eps >= |Omega|` at start-up: known to hold while Omega = 0.
-    fn fxtsmo(s: &Scenario, quiet: f64, omega0: &SVector<f64, N>) -> Result<Bound, GainError> {
+    fn fxtsmo(s: &Scenario, quiet: f64, omega0: &SVector<f64, PAPER_JOINTS>) -> Result<Bound, GainError> {
         let o = &s.observers.fxtsmo;
         let b = fxtsmo_observer(o)?;
         let k0 = o.adaptive.k0 + o.eps;
@@ -111,7 +111,7 @@ impl ScenarioBounds {
     }
 
     /// (23) per joint at the constant gain that minimises it; the worst joint decides.
-    fn fxtsosmo(s: &Scenario, rates: &[JointRate], omega0: &SVector<f64, N>) -> Result<Bound, GainError> {
+    fn fxtsosmo(s: &Scenario, rates: &[JointRate], omega0: &SVector<f64, PAPER_JOINTS>) -> Result<Bound, GainError> {
         let o = &s.observers.fxtsosmo;
         let l_max = fxtsosmo_rate_limit(o);
         let mut conditions = Vec::new();

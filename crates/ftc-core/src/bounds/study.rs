@@ -1,7 +1,7 @@
 //! Pieces of the closed-loop settling study that need no I/O: seeded initial errors and the
 //! "enter and stay" settling time of a sampled error signal.
 
-use crate::scenario::N;
+use crate::scenario::PAPER_JOINTS;
 
 /// SplitMix64 (Steele, Lea, Flood 2014): tiny, fast, and good enough to scatter initial
 /// errors; each case seeds its own stream, so results do not depend on the thread count.
@@ -37,11 +37,11 @@ impl SplitMix64 {
 /// Case i of `cases`: its largest joint error `|e0|_inf` is log-stratified over [lo, hi]
 /// (one random point in each of `cases` equal log-slices, so every decade gets its share),
 /// its direction uniform on the sphere. Deterministic in (seed, i).
-pub fn initial_error(seed: u64, i: usize, cases: usize, lo: f64, hi: f64) -> [f64; N] {
+pub fn initial_error(seed: u64, i: usize, cases: usize, lo: f64, hi: f64) -> [f64; PAPER_JOINTS] {
     let mut rng = SplitMix64::new(seed ^ (i as u64).wrapping_mul(0xD1B5_4A32_D192_ED03));
     let u = (i as f64 + rng.next_f64()) / cases.max(1) as f64;
     let magnitude = lo * (hi / lo).powf(u);
-    let dir: [f64; N] = std::array::from_fn(|_| rng.normal());
+    let dir: [f64; PAPER_JOINTS] = std::array::from_fn(|_| rng.normal());
     let largest = dir.iter().fold(0.0f64, |m, v| m.max(v.abs())).max(f64::MIN_POSITIVE);
     dir.map(|d| magnitude * d / largest)
 }

@@ -4,7 +4,7 @@ use nalgebra::SVector;
 use serde::{Deserialize, Serialize};
 
 use super::{Controller, Reference};
-use crate::plant::JointState;
+use crate::state::JointState;
 use crate::robot::DynamicsTerms;
 
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]

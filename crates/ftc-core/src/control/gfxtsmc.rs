@@ -6,7 +6,7 @@ use serde::{Deserialize, Serialize};
 
 use super::{Controller, Reference};
 use crate::math::{sat, Power};
-use crate::plant::JointState;
+use crate::state::JointState;
 use crate::robot::DynamicsTerms;
 
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]

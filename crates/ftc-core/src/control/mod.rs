@@ -10,7 +10,7 @@ pub use ctc::{ComputedTorque, CtcParams};
 pub use gfxtsmc::{GfxtsmcParams, NonsingularFixedTimeSmc};
 pub use nftsmc::{NftsmcParams, NonsingularFastTerminalSmc};
 
-use crate::plant::JointState;
+use crate::state::JointState;
 use crate::robot::DynamicsTerms;
 
 /// Desired joint trajectory at one instant.

@@ -6,7 +6,7 @@ use rand::SeedableRng;
 use rand_distr::{Distribution, StandardNormal};
 use serde::{Deserialize, Serialize};
 
-use crate::plant::JointState;
+use crate::state::JointState;
 
 /// What a sensor fault does to its joint's measurement from its onset.
 #[derive(Clone, Copy, Debug, PartialEq)]

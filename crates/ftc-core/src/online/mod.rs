@@ -12,20 +12,19 @@
 //! otherwise), ready for the next step at t + h.
 //! Fixed N, no allocation, no lock, no print, no panic; never a non-finite torque.
 
-mod limits;
+mod input_limits;
 mod status;
 
 use nalgebra::SVector;
 use serde::{Deserialize, Serialize};
 
-pub use limits::{AntiWindup, InputLimits, ObserverTorque};
+pub use input_limits::{AntiWindup, InputLimits, ObserverTorque};
 pub use status::{SafeOutput, Status, StepError};
 
 use crate::control::{Controller, Reference};
 use crate::observer::{classify, AlarmKind, FaultDetector, FaultIdentifier, JointIdentification, Observer, SensorConsistencyMonitor};
-use crate::plant::JointState;
 use crate::robot::RobotModel;
-use crate::sim::Limits;
+use crate::state::{DivergenceGuard, JointState};
 use crate::trajectory::{AnyTrajectory, Trajectory};
 
 /// Whether an observer's compensation drives the controller or it only watches.
@@ -112,7 +111,7 @@ pub struct FaultTolerantController<M, const N: usize> {
     input_limits: InputLimits<N>,
     observer_torque: ObserverTorque,
     anti_windup: AntiWindup,
-    limits: Limits,
+    guard: DivergenceGuard,
     sample_period: f64,
     safe_output: SafeOutput,
     /// Observers start from the first measured q' after a reset.
@@ -133,7 +132,8 @@ pub struct OnlineParts<M, const N: usize> {
     pub input_limits: InputLimits<N>,
     pub observer_torque: ObserverTorque,
     pub anti_windup: AntiWindup,
-    pub limits: Limits,
+    /// Measurements outside these bounds are refused (status 2).
+    pub guard: DivergenceGuard,
     pub sample_period: f64,
     pub safe_output: SafeOutput,
 }
@@ -152,7 +152,7 @@ impl<M: RobotModel<N>, const N: usize> FaultTolerantController<M, N> {
             input_limits: p.input_limits,
             observer_torque: p.observer_torque,
             anti_windup: p.anti_windup,
-            limits: p.limits,
+            guard: p.guard,
             sample_period: p.sample_period,
             safe_output: p.safe_output,
             fresh: true,
@@ -178,7 +178,7 @@ impl<M: RobotModel<N>, const N: usize> FaultTolerantController<M, N> {
             input_limits: self.input_limits,
             observer_torque: self.observer_torque,
             anti_windup: self.anti_windup,
-            limits: self.limits,
+            guard: self.guard,
             sample_period: self.sample_period,
             safe_output: self.safe_output,
             fresh: self.fresh,
@@ -265,7 +265,7 @@ impl<M: RobotModel<N>, const N: usize> FaultTolerantController<M, N> {
 
     fn check(&self, x: &JointState<N>) -> Option<(Status, usize, f64)> {
         for i in 0..N {
-            for (v, bound) in [(x.q[i], self.limits.max_abs_position), (x.qd[i], self.limits.max_abs_velocity)] {
+            for (v, bound) in [(x.q[i], self.guard.max_abs_position), (x.qd[i], self.guard.max_abs_velocity)] {
                 if !v.is_finite() {
                     return Some((Status::NonFiniteMeasurement, i, v));
                 }

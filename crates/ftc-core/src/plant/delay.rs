@@ -5,7 +5,8 @@ use std::collections::VecDeque;
 
 use nalgebra::{SVector, Vector3};
 
-use super::{JointState, Plant};
+use super::Plant;
+use crate::state::JointState;
 
 /// `tau_applied(k) = tau(k - d)`; zero torque before the first command arrives (the drives
 /// have received nothing yet). With `d = 0` every call passes straight through.

@@ -5,7 +5,8 @@ use std::cell::Cell;
 use nalgebra::{SMatrix, SVector, Vector3};
 
 use super::rk4::{rk4_sample, LaneState, Rk4System};
-use super::{JointState, Plant};
+use super::Plant;
+use crate::state::JointState;
 use crate::fault::{FaultKind, TimeInputs, TrigSeries, Uncertainty};
 use crate::lanes::{inverse_times_3, lane, pack, F64x4, LANES};
 use crate::robot::{DynamicsTerms, RobotModel};

@@ -9,16 +9,10 @@ mod rk4;
 use nalgebra::{SVector, Vector3};
 
 use crate::lanes::LANES;
+use crate::state::JointState;
 
 pub use delay::ActuationDelay;
 pub use faulty::FaultyPlant;
-
-/// Joint positions and velocities.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct JointState<const N: usize> {
-    pub q: SVector<f64, N>,
-    pub qd: SVector<f64, N>,
-}
 
 /// A plant driven with zero-order hold (SPEC section 3).
 pub trait Plant<const N: usize> {

@@ -1,6 +1,6 @@
 //! The plant's one classical RK4 (SPEC section 3), on a lone state or on states in lanes.
 
-use super::JointState;
+use crate::state::JointState;
 use crate::lanes::F64x4;
 
 /// A state RK4 can step: its derivative has the same shape.

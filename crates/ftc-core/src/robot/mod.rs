@@ -1,11 +1,13 @@
 //! The manipulator's rigid-body model: `M(q) q'' + C(q, q') q' + G(q) = tau`.
 
+pub mod arm;
 pub mod puma560_akb;
 pub mod rigid_body;
 
 use crate::lanes::{lane, pack, F64x4, LANES};
 use nalgebra::{SMatrix, SVector, Vector3};
 
+pub use arm::{visit_joint_count, Arm, ArmError, ArmFamily, ArmMap, ArmVisitor, ArmVisitorMut, ArmVisitorRef, ByArm, JointCountVisitor, Models, Robot, Several, MAX_JOINTS};
 pub use puma560_akb::{AkbConstants, Puma560Akb, PUMA560_QLIM_AKB};
 pub use rigid_body::RigidBodyArm;
 
@@ -46,7 +48,19 @@ impl<const N: usize> DynamicsTerms<N> {
 pub trait MismatchedModel: Sized {
     /// This arm with `1 + armature_error` times each motor's reflected inertia, carrying a
     /// point mass of `payload` kg at the tool point. Errs if the model cannot hold the change.
-    fn mismatched(&self, armature_error: f64, payload: f64) -> Result<Self, String>;
+    fn mismatched(&self, armature_error: f64, payload: f64) -> Result<Self, MismatchError>;
+}
+
+/// A `[plant]` change a model cannot hold.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{field} = {value}: {allowed}")]
+pub struct MismatchError {
+    /// The scenario field, e.g. `plant.payload`.
+    pub field: &'static str,
+    /// Its value.
+    pub value: f64,
+    /// Why it cannot be, and what to do instead.
+    pub allowed: String,
 }
 
 /// How far q lies outside the range `[lower, upper]` (0 inside it), in q's unit.

@@ -278,14 +278,16 @@ mod tests {
 impl super::MismatchedModel for Puma560Akb {
     /// Motor inertia scales exactly (Im1..Im3 enter only M's diagonal); a payload has no place
     /// in AKB's closed-form constants.
-    fn mismatched(&self, armature_error: f64, payload: f64) -> Result<Self, String> {
+    fn mismatched(&self, armature_error: f64, payload: f64) -> Result<Self, super::MismatchError> {
         if payload != 0.0 {
-            return Err(format!(
-                "plant.payload = {payload}: the closed-form puma560-akb cannot carry a payload (its constants are AKB's fit); use robot.builtin = \"puma560-akb-links\" with the wrist locked, the same arm from AKB's link table"
-            ));
+            return Err(super::MismatchError {
+                field: "plant.payload",
+                value: payload,
+                allowed: "the closed-form puma560-akb cannot carry a payload (its constants are AKB's fit); use robot.builtin = \"puma560-akb-links\" with the wrist locked, the same arm from AKB's link table".into(),
+            });
         }
         if armature_error != 0.0 && !self.motor_inertia {
-            return Err(format!("plant.armature_error = {armature_error}: this puma560-akb has no motor inertia to scale"));
+            return Err(super::MismatchError { field: "plant.armature_error", value: armature_error, allowed: "this puma560-akb has no motor inertia to scale".into() });
         }
         let mut k = self.constants.clone();
         let f = 1.0 + armature_error;

@@ -45,7 +45,7 @@ impl<const N: usize> RobotModel<N> for RigidBodyArm<N> {
 }
 
 impl<const N: usize> MismatchedModel for RigidBodyArm<N> {
-    fn mismatched(&self, armature_error: f64, payload: f64) -> Result<Self, String> {
+    fn mismatched(&self, armature_error: f64, payload: f64) -> Result<Self, super::MismatchError> {
         Ok(Self { model: self.model.with_armature_error(armature_error).with_payload(payload), qlim: self.qlim })
     }
 }

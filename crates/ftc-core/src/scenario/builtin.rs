@@ -49,9 +49,9 @@ impl Scenario {
                     HarmonicJoint { cos_amp: 0.0, sin_amp: 1.0, phase: FRAC_PI_2, offset: -1.0 },
                 ],
             },
-            initial: InitialState { position_offset: vec![0.1, -0.1, 0.1], velocity: vec![0.0; N] },
+            initial: InitialState { position_offset: vec![0.1, -0.1, 0.1], velocity: vec![0.0; PAPER_JOINTS] },
             timing: Timing::default(),
-            limits: Limits::default(),
+            guard: DivergenceGuard::default(),
             faults,
             sensor_faults: vec![],
             friction: None,
@@ -60,7 +60,7 @@ impl Scenario {
             plant: None,
             observers: ObserverConfig::default(),
             controllers: ControllerConfig { ctc: CtcParams::default(), nftsmc: NftsmcParams::default(), gfxtsmc: GfxtsmcParams::default() },
-            detection: DetectionConfig { threshold: vec![threshold; N], dwell: 0.02, identification_window: default_identification_window(), sensor_window: default_sensor_window(), sensor_threshold: default_sensor_threshold() },
+            detection: DetectionConfig { threshold: vec![threshold; PAPER_JOINTS], dwell: 0.02, identification_window: default_identification_window(), sensor_window: default_sensor_window(), sensor_threshold: default_sensor_threshold() },
             online: OnlineConfig::default(),
             // (60) leaves the PUMA 560's joint ranges on joints 2 and 3 (q2_d up to 1 rad
             // against 0.785, q3_d down to -2 rad against -0.785, AKB angles); the paper does not
@@ -126,7 +126,7 @@ impl Scenario {
 
     /// (61)-(63): friction, disturbance and 70 % loss of effectiveness on every joint.
     pub fn paper_lumped() -> Self {
-        let faults = (1..=N).map(|j| fault(j, if j == 1 { 10.0 } else { 20.0 }, FaultKind::LossOfEffectiveness { c: 0.7 })).collect();
+        let faults = (1..=PAPER_JOINTS).map(|j| fault(j, if j == 1 { 10.0 } else { 20.0 }, FaultKind::LossOfEffectiveness { c: 0.7 })).collect();
         let mut s = Self::paper_base("paper-lumped", "Friction (61), disturbance (62), faults (63) (paper Figs. 9-10)", faults, 5.0);
         let fr = |viscous, position_amplitude, position_frequency, position_joint, velocity_sine| FrictionTerm { viscous, position_amplitude, position_frequency, position_joint, velocity_sine };
         s.friction = Some(vec![fr(1.5, 1.0, 3.0, 1, 1.5), fr(1.5, -2.0, 2.0, 1, 1.3), fr(-1.2, -2.0, 1.0, 3, 1.13)]);

@@ -19,7 +19,7 @@ pub struct ScenarioDiagnostic {
 
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("{} problem(s) in {file}:\n{}", .diagnostics.len(), .diagnostics.iter().map(|d| format!("  {file}:{}: {}: {}", d.line.map_or("-".to_string(), |l| l.to_string()), d.key, d.message)).collect::<Vec<_>>().join("\n"))]
-pub struct FileError {
+pub struct ScenarioTextError {
     pub file: String,
     pub diagnostics: Vec<ScenarioDiagnostic>,
 }
@@ -149,8 +149,8 @@ impl Scenario {
     }
 
     /// Parses and validates a scenario file; `file` names it in messages.
-    pub fn from_toml(text: &str, file: &str) -> Result<Scenario, FileError> {
-        let err = |diagnostics| FileError { file: file.into(), diagnostics };
+    pub fn from_toml(text: &str, file: &str) -> Result<Scenario, ScenarioTextError> {
+        let err = |diagnostics| ScenarioTextError { file: file.into(), diagnostics };
         let doc = match Document::parse(text.to_string()) {
             Ok(d) => d,
             Err(e) => {

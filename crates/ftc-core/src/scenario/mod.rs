@@ -1,12 +1,11 @@
 //! Scenarios as plain data (section 5 of the paper, SPEC section 2): every default of the spec
-//! is a named field, a scenario reads from and writes to TOML, and `build` turns one into the
+//! is a named field, and a scenario reads from and writes to TOML with line-accurate errors and
+//! is validated all at once. Scenarios build nothing and run nothing: `run` turns one into the
 //! blocks of a run.
 
-mod build;
 mod builtin;
 mod file;
 mod joint_limits;
-mod prefix;
 mod validate;
 
 use serde::{Deserialize, Serialize};
@@ -15,17 +14,14 @@ use crate::control::{CtcParams, GfxtsmcParams, NftsmcParams};
 use crate::fault::{Fault, FrictionTerm, SensorFault, TrigSeries};
 use crate::observer::{FxtsmoParams, FxtsosmoParams};
 use crate::online::{AntiWindup, ObserverTorque, SafeOutput};
-use crate::sim::{Limits, Timing};
-use crate::trajectory::{HarmonicJoint, SineSumJoint};
+use crate::state::{DivergenceGuard, Timing};
+use crate::trajectory::{AnyTrajectory, HarmonicJoint, HarmonicTrajectory, QuinticTrajectory, SineSumJoint, SineSumTrajectory};
 
-pub use build::PreparedRun;
-pub use validate::MAX_ACTUATION_DELAY;
-pub use file::{FileError, ScenarioDiagnostic};
-pub use prefix::Prefix;
-pub use validate::FieldError;
+pub use file::{ScenarioDiagnostic, ScenarioTextError};
+pub use validate::{FieldError, MAX_ACTUATION_DELAY};
 
-/// Joints of the paper's arm.
-pub const N: usize = 3;
+/// Joints of the paper's arm (the closed-form PUMA 560).
+pub const PAPER_JOINTS: usize = 3;
 
 /// Names accepted by `--controller`.
 pub const CONTROLLERS: [&str; 3] = ["ctc", "nftsmc", "gfxtsmc"];
@@ -285,7 +281,9 @@ pub struct Scenario {
     pub trajectory: TrajectorySpec,
     pub initial: InitialState,
     pub timing: Timing,
-    pub limits: Limits,
+    /// The divergence guard (TOML `[limits]`).
+    #[serde(rename = "limits")]
+    pub guard: DivergenceGuard,
     #[serde(default)]
     pub faults: Vec<Fault>,
     /// Faults of the position and velocity sensors: they corrupt the measurement, not the plant.
@@ -311,15 +309,6 @@ pub struct Scenario {
     pub joint_limits: JointLimitsConfig,
     #[serde(default)]
     pub outputs: Outputs,
-}
-
-/// `model` with 1-based `[joint, angle]` locks applied.
-pub fn lock(model: &ftc_dynamics::Model, locks: &[(usize, f64)]) -> Result<ftc_dynamics::Model, ftc_dynamics::ModelError> {
-    if locks.is_empty() {
-        return Ok(model.clone());
-    }
-    let zero_based: Vec<(usize, f64)> = locks.iter().map(|&(j, v)| (j.saturating_sub(1), v)).collect();
-    model.lock(&zero_based)
 }
 
 /// What one run drives and watches: a controller, optionally a driving observer, monitors.
@@ -393,5 +382,31 @@ impl Scenario {
             }
         }
         t
+    }
+}
+
+impl Scenario {
+    /// Time before which a run of `self` and one of `other` (same run choice) compute the
+    /// same samples: they may differ only in faults, and a fault acts from its onset on
+    /// (gamma = 0 before it). Infinite if the two are the same run; None if anything but
+    /// faults differs.
+    pub fn shared_until(&self, other: &Scenario) -> Option<f64> {
+        let strip = |s: &Scenario| Scenario { name: String::new(), description: String::new(), faults: Vec::new(), ..s.clone() };
+        if self.faults.len() != other.faults.len() || strip(self) != strip(other) {
+            return None;
+        }
+        let differing = self.faults.iter().zip(&other.faults).filter(|(a, b)| a != b);
+        Some(differing.map(|(a, b)| a.profile.onset.min(b.profile.onset)).fold(f64::INFINITY, f64::min))
+    }
+
+    /// The reference q_d(t) of `[trajectory]` for M joints (validated first: M is the
+    /// scenario's joint count).
+    pub fn trajectory<const M: usize>(&self) -> AnyTrajectory<M> {
+        let vector = |v: &[f64]| nalgebra::SVector::<f64, M>::from_fn(|i, _| v[i]);
+        match &self.trajectory {
+            TrajectorySpec::Harmonic { omega, joints } => AnyTrajectory::Harmonic(HarmonicTrajectory { omega: *omega, joints: std::array::from_fn(|i| joints[i]) }),
+            TrajectorySpec::Sines { joints } => AnyTrajectory::SineSum(SineSumTrajectory { joints: std::array::from_fn(|i| joints[i].clone()) }),
+            TrajectorySpec::Quintic { start, goal, t0, duration } => AnyTrajectory::Quintic(QuinticTrajectory { start: vector(start), goal: vector(goal), t0: *t0, duration: *duration }),
+        }
     }
 }

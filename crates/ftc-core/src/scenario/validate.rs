@@ -114,8 +114,8 @@ impl Scenario {
         if t.sample_period > 0.0 && t.duration > 0.0 {
             c.check(t.duration / t.sample_period <= 1e7, "timing.duration", t.duration, "duration / sample_period must be at most 1e7 samples");
         }
-        c.positive("limits.max_abs_position", self.limits.max_abs_position);
-        c.positive("limits.max_abs_velocity", self.limits.max_abs_velocity);
+        c.positive("limits.max_abs_position", self.guard.max_abs_position);
+        c.positive("limits.max_abs_velocity", self.guard.max_abs_velocity);
         for (field, lim) in [("torque_limit", &self.torque_limit), ("torque_rate_limit", &self.torque_rate_limit)] {
             if let Some(lim) = lim {
                 if c.joints(field, lim.len()) {

@@ -6,54 +6,14 @@ use rand_distr::{Distribution, StandardNormal};
 use serde::{Deserialize, Serialize};
 
 use super::recording::Recording;
-use super::sink::{Recorder, Sample};
+use super::recorder::{Recorder, Sample};
 use crate::fault::SensorFaults;
 use crate::observer::{DetectionScore, DetectionSummary};
 use crate::lanes::LANES;
 use crate::online::{FaultTolerantController, Status, StepError, StepOutput};
-use crate::plant::{JointState, Plant};
+use crate::plant::Plant;
+use crate::state::{DivergenceGuard, JointState, Timing};
 use crate::robot::RobotModel;
-
-/// Rates and duration of a run.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Timing {
-    /// Controller and observer period h, s.
-    pub sample_period: f64,
-    /// RK4 steps of the plant per sample.
-    pub plant_substeps: usize,
-    /// Simulated time, s.
-    pub duration: f64,
-}
-
-impl Default for Timing {
-    fn default() -> Self {
-        Self { sample_period: 1e-3, plant_substeps: 10, duration: 40.0 }
-    }
-}
-
-impl Timing {
-    /// Number of sample intervals; samples are taken at k h for k = 0..=intervals.
-    pub fn intervals(&self) -> usize {
-        (self.duration / self.sample_period).round() as usize
-    }
-}
-
-/// Divergence guard: a run stops when the state leaves these bounds.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Limits {
-    /// rad.
-    pub max_abs_position: f64,
-    /// rad/s.
-    pub max_abs_velocity: f64,
-}
-
-impl Default for Limits {
-    fn default() -> Self {
-        Self { max_abs_position: 100.0, max_abs_velocity: 1000.0 }
-    }
-}
 
 /// Seeded Gaussian noise on the measured q and q' that the controller and observers see
 /// (the plant and the recorded errors use the true state). Each run restarts the generator
@@ -110,9 +70,9 @@ pub struct Outcome<const N: usize> {
     pub joint_limits: [Option<[f64; 2]>; N],
 }
 
-fn check_state<const N: usize>(t: f64, x: &JointState<N>, lim: &Limits) -> Option<StopReason> {
+fn check_state<const N: usize>(t: f64, x: &JointState<N>, guard: &DivergenceGuard) -> Option<StopReason> {
     for i in 0..N {
-        for (name, v, bound) in [("q", x.q[i], lim.max_abs_position), ("qd", x.qd[i], lim.max_abs_velocity)] {
+        for (name, v, bound) in [("q", x.q[i], guard.max_abs_position), ("qd", x.qd[i], guard.max_abs_velocity)] {
             if !v.is_finite() || v.abs() > bound {
                 let signal = format!("{name}{}", i + 1);
                 let what = if v.is_finite() { format!("left the bound |{signal}| <= {bound}") } else { "is not finite".into() };
@@ -208,7 +168,7 @@ struct Command<const N: usize> {
 }
 
 /// One run of a loop that drives several: its blocks, borrowed for a stretch of samples.
-pub struct Run<'a, P, M, S, const N: usize> {
+pub struct LockstepRun<'a, P, M, S, const N: usize> {
     pub plant: &'a mut P,
     pub online: &'a mut FaultTolerantController<M, N>,
     pub noise: Option<&'a MeasurementNoise<N>>,
@@ -225,12 +185,12 @@ enum Flow {
     End,
 }
 
-impl<P: Plant<N>, M: RobotModel<N>, S: Recorder<N>, const N: usize> Run<'_, P, M, S, N> {
+impl<P: Plant<N>, M: RobotModel<N>, S: Recorder<N>, const N: usize> LockstepRun<'_, P, M, S, N> {
     /// Sample t_k up to the plant: the measurement (noise, sensor faults) and the online
     /// block's step, which computes tau_k and advances its observers over [t_k, t_k + h].
-    fn command(&mut self, k: usize, h: f64, limits: &Limits) -> Result<Command<N>, StopReason> {
+    fn command(&mut self, k: usize, h: f64, guard: &DivergenceGuard) -> Result<Command<N>, StopReason> {
         let (t, x) = (k as f64 * h, self.at.x);
-        if let Some(s) = check_state(t, &x, limits) {
+        if let Some(s) = check_state(t, &x, guard) {
             return Err(s);
         }
         let meas = match self.noise {
@@ -284,14 +244,14 @@ pub fn advance<P: Plant<N>, M: RobotModel<N>, S: Recorder<N>, const N: usize>(
     plant: &mut P,
     online: &mut FaultTolerantController<M, N>,
     timing: &Timing,
-    limits: &Limits,
+    guard: &DivergenceGuard,
     noise: Option<&MeasurementNoise<N>>,
     at: &mut Checkpoint<N>,
     until: usize,
     recorder: &mut S,
 ) -> Option<StopReason> {
-    let mut run = [Run { plant, online, noise, at, recorder, stop: None }];
-    advance_lanes(&mut run, timing, limits, until);
+    let mut run = [LockstepRun { plant, online, noise, at, recorder, stop: None }];
+    advance_lockstep(&mut run, timing, guard, until);
     let [run] = run;
     run.stop
 }
@@ -300,11 +260,11 @@ pub fn advance<P: Plant<N>, M: RobotModel<N>, S: Recorder<N>, const N: usize>(
 /// by run, as each alone, but plants that integrate in SIMD lanes ([`Plant::advance_lanes`])
 /// move together (sweep cases). Runs not at the same sample, or more than LANES of them, go
 /// one after the other. Each run's `stop` says why it stopped.
-pub fn advance_lanes<P: Plant<N>, M: RobotModel<N>, S: Recorder<N>, const N: usize>(runs: &mut [Run<'_, P, M, S, N>], timing: &Timing, limits: &Limits, until: usize) {
+pub fn advance_lockstep<P: Plant<N>, M: RobotModel<N>, S: Recorder<N>, const N: usize>(runs: &mut [LockstepRun<'_, P, M, S, N>], timing: &Timing, guard: &DivergenceGuard, until: usize) {
     let Some(first) = runs.first().map(|r| r.at.next) else { return };
     if runs.len() > LANES || runs.iter().any(|r| r.at.next != first) {
         for r in runs.chunks_mut(1) {
-            advance_lanes(r, timing, limits, until);
+            advance_lockstep(r, timing, guard, until);
         }
         return;
     }
@@ -316,7 +276,7 @@ pub fn advance_lanes<P: Plant<N>, M: RobotModel<N>, S: Recorder<N>, const N: usi
             if !active[i] {
                 continue;
             }
-            match r.command(k, h, limits) {
+            match r.command(k, h, guard) {
                 Ok(c) => commands[i] = Some(c),
                 Err(s) => {
                     r.stop = Some(s);
@@ -374,7 +334,7 @@ pub fn simulate<P: Plant<N>, M: RobotModel<N>, S: Recorder<N>, const N: usize>(
     plant: &mut P,
     online: &mut FaultTolerantController<M, N>,
     timing: &Timing,
-    limits: &Limits,
+    guard: &DivergenceGuard,
     x0: JointState<N>,
     noise: Option<&MeasurementNoise<N>>,
     sensor_faults: &SensorFaults<N>,
@@ -383,6 +343,6 @@ pub fn simulate<P: Plant<N>, M: RobotModel<N>, S: Recorder<N>, const N: usize>(
 ) -> Outcome<N> {
     plant.reset();
     let mut at = Checkpoint::start(online, x0, noise, sensor_faults, fault_times);
-    let stop = advance(plant, online, timing, limits, noise, &mut at, timing.intervals() + 1, recorder);
+    let stop = advance(plant, online, timing, guard, noise, &mut at, timing.intervals() + 1, recorder);
     at.outcome(online, stop)
 }

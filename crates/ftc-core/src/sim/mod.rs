@@ -1,9 +1,9 @@
 //! The sampled closed loop of Fig. 1 (SPEC section 3) and what it records.
 
 pub mod closed_loop;
+pub mod recorder;
 pub mod recording;
-pub mod sink;
 
-pub use closed_loop::{advance, advance_lanes, simulate, Checkpoint, Run, Limits, MeasurementNoise, Outcome, SimResult, StopReason, Timing};
+pub use closed_loop::{advance, advance_lockstep, simulate, Checkpoint, LockstepRun, MeasurementNoise, Outcome, SimResult, StopReason};
+pub use recorder::{Recorder, RecordingSink, Sample};
 pub use recording::{ColumnSpec, Recording};
-pub use sink::{Recorder, RecordingSink, Sample};

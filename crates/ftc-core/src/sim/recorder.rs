@@ -1,0 +1,134 @@
+//! What the closed loop hands out at each control sample, and the full-table recorder of it.
+//!
+//! The loop knows its output only through [`Recorder`]: `ftc run` keeps every signal in a
+//! [`Recording`] ([`RecordingSink`]); a sweep keeps only its metrics, accumulated as the
+//! samples go by (`metrics::MetricsAccumulator`), which spares it the 76-column table.
+
+use nalgebra::{SVector, Vector3};
+
+use super::recording::{ColumnSpec, Recording};
+use crate::observer::{AlarmKind, IdentifiedKind, SensorConsistencyMonitor};
+use crate::online::ObserverSlot;
+use crate::state::JointState;
+
+/// The signals of one control sample t_k, true state and true Omega (not the measurement).
+pub struct Sample<'a, const N: usize> {
+    pub t: f64,
+    pub x: &'a JointState<N>,
+    /// q_d(t_k).
+    pub reference: &'a SVector<f64, N>,
+    /// tau_k, held over [t_k, t_k + h].
+    pub tau: &'a SVector<f64, N>,
+    /// Omega(t_k) = q''(t_k) - a_nom on the true state.
+    pub omega: &'a SVector<f64, N>,
+    /// Wrist centre p(q) and p(q_d), m.
+    pub tool: &'a Vector3<f64>,
+    pub tool_reference: &'a Vector3<f64>,
+    /// The observers after the step, in slot order (driver first).
+    pub observers: &'a [ObserverSlot<N>],
+    /// The sensor-consistency residual after the step.
+    pub sensor: &'a SensorConsistencyMonitor<N>,
+}
+
+/// Receives every sample of a run, in time order. Called inside the sample loop: an
+/// implementation must not allocate, lock or print (its buffers are sized before the run).
+pub trait Recorder<const N: usize> {
+    fn record(&mut self, s: &Sample<'_, N>);
+}
+
+const JOINT_GROUPS: [(&str, &str); 6] =
+    [("q", "rad"), ("q_d", "rad"), ("e", "rad"), ("qd", "rad/s"), ("tau", "N m"), ("omega", "rad/s^2")];
+
+/// Per observer: omega_hat, k, alarm, then the identification (kind code, loss, its std).
+const OBSERVER_GROUPS: usize = 6;
+
+const CARTESIAN: [&str; 6] = ["x", "y", "z", "x_d", "y_d", "z_d"];
+
+/// Every signal of every sample, as `ftc run` writes it.
+pub struct RecordingSink {
+    pub recording: Recording,
+    obs_base: usize,
+    cart_base: usize,
+    sensor_base: usize,
+}
+
+impl RecordingSink {
+    /// Columns for these observers, room for `rows` samples.
+    pub fn new<const N: usize>(observers: &[ObserverSlot<N>], rows: usize) -> Self {
+        let mut cols = vec![ColumnSpec { name: "t".into(), unit: "s" }];
+        let joint = |cols: &mut Vec<ColumnSpec>, prefix: &str, unit: &'static str| {
+            for i in 1..=N {
+                cols.push(ColumnSpec { name: format!("{prefix}{i}"), unit });
+            }
+        };
+        for (p, u) in JOINT_GROUPS {
+            joint(&mut cols, p, u);
+        }
+        let obs_base = cols.len();
+        for slot in observers {
+            let n = slot.name();
+            joint(&mut cols, &format!("{n}.omega_hat"), "rad/s^2");
+            joint(&mut cols, &format!("{n}.k"), slot_gain_unit(n));
+            joint(&mut cols, &format!("{n}.alarm"), "1");
+            joint(&mut cols, &format!("{n}.kind"), "code");
+            joint(&mut cols, &format!("{n}.loss"), "1");
+            joint(&mut cols, &format!("{n}.loss_std"), "1");
+        }
+        let cart_base = cols.len();
+        for c in CARTESIAN {
+            cols.push(ColumnSpec { name: c.into(), unit: "m" });
+        }
+        let sensor_base = cols.len();
+        joint(&mut cols, "sensor.residual", "rad");
+        joint(&mut cols, "sensor.alarm", "1");
+        for slot in observers {
+            joint(&mut cols, &format!("{}.alarm_kind", slot.name()), "code");
+        }
+        Self { recording: Recording::with_capacity(cols, rows), obs_base, cart_base, sensor_base }
+    }
+}
+
+/// k multiplies sign(e_o) in v' for the FxTSMO (acceleration) and in xi' for the FxTSOSMO.
+fn slot_gain_unit(name: &str) -> &'static str {
+    if name == "fxtsosmo" {
+        "rad/s^3"
+    } else {
+        "rad/s^2"
+    }
+}
+
+impl<const N: usize> Recorder<N> for RecordingSink {
+    fn record(&mut self, s: &Sample<'_, N>) {
+        let (x, r) = (s.x, s.reference);
+        let row = self.recording.push_row();
+        row[0] = s.t;
+        for i in 0..N {
+            let vals = [x.q[i], r[i], x.q[i] - r[i], x.qd[i], s.tau[i], s.omega[i]];
+            for (g, v) in vals.iter().enumerate() {
+                row[1 + g * N + i] = *v;
+            }
+        }
+        for (j, slot) in s.observers.iter().enumerate() {
+            let d = slot.diagnosis();
+            let base = self.obs_base + j * OBSERVER_GROUPS * N;
+            for i in 0..N {
+                let id = &d.identification[i];
+                let vals = [d.estimate[i], d.gain[i], if d.alarm[i] { 1.0 } else { 0.0 }, IdentifiedKind::code(id.kind), id.loss, id.loss_std];
+                for (g, v) in vals.iter().enumerate() {
+                    row[base + g * N + i] = *v;
+                }
+            }
+        }
+        let c = self.cart_base;
+        row[c..c + 3].copy_from_slice(s.tool.as_slice());
+        row[c + 3..c + 6].copy_from_slice(s.tool_reference.as_slice());
+        let b = self.sensor_base;
+        for i in 0..N {
+            row[b + i] = s.sensor.residual()[i];
+            row[b + N + i] = if s.sensor.alarm()[i] { 1.0 } else { 0.0 };
+            for (j, slot) in s.observers.iter().enumerate() {
+                row[b + (2 + j) * N + i] = AlarmKind::code(slot.diagnosis().kind[i]);
+            }
+        }
+    }
+}

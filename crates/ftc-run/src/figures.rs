@@ -1,0 +1,28 @@
+//! The figures ftc-run's writers draw in passing, so that every front writes the same files in
+//! the same order: ftc-run draws nothing itself (no plotting dependency); `ftc-figures`
+//! implements this trait, [`NoFigures`] draws none.
+
+use std::path::Path;
+
+use crate::jobs::RunOutput;
+use crate::sweep::{Layout, Row};
+
+/// Draws figures into a folder; errors are messages for the user.
+pub trait Figures: Sync {
+    /// The figures of finished runs (`ftc paper`, `ftc run`).
+    fn runs(&self, runs: &[RunOutput], dir: &Path) -> Result<(), String>;
+    /// The summary figure of a sweep: `metric` against its axes (`grid`: a grid sweep).
+    fn sweep(&self, layout: &Layout, rows: &[Row], metric: &str, grid: bool, dir: &Path) -> Result<(), String>;
+}
+
+/// Draws no figures.
+pub struct NoFigures;
+
+impl Figures for NoFigures {
+    fn runs(&self, _runs: &[RunOutput], _dir: &Path) -> Result<(), String> {
+        Ok(())
+    }
+    fn sweep(&self, _layout: &Layout, _rows: &[Row], _metric: &str, _grid: bool, _dir: &Path) -> Result<(), String> {
+        Ok(())
+    }
+}

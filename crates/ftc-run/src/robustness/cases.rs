@@ -1,0 +1,123 @@
+//! The cases of the study, each a `paper-fault` scenario changed in one respect.
+
+use ftc_core::online::ObserverTorque;
+use ftc_core::scenario::{RunSpec, Scenario};
+
+use crate::jobs::Job;
+use crate::Error;
+
+/// Torque limits as fractions of GFxTSMC's peak demand on paper-fault.
+pub const LIMIT_FRACTIONS: [f64; 3] = [1.0, 0.5, 0.25];
+
+/// Sensor faults on joint 2 from 15 s: name and the `[[sensor_faults]]` table that makes it.
+/// Sizes are those an encoder or its interface plausibly gets wrong, each well above the
+/// consistency threshold, none so large that a healthy controller could not ride it out.
+pub const SENSOR_FAULTS: [(&str, &str); 6] = [
+    ("bias", "kind = \"bias\"\nvalue = 0.01"),
+    ("stuck", "kind = \"stuck\""),
+    ("drift", "kind = \"drift\"\nrate = 0.005"),
+    ("scale", "kind = \"scale\"\nfactor = 0.05"),
+    ("dropout", "kind = \"dropout\"\nduration = 0.5"),
+    ("velocity_noise", "kind = \"velocity_noise\"\nstd = 0.5\nduration = 1.0\nseed = 7"),
+];
+
+const SENSOR_JOINT: usize = 2;
+const SENSOR_ONSET: f64 = 15.0;
+
+/// The laws compared, in the study's order.
+pub const CONTROLLERS: [&str; 3] = ["ctc", "nftsmc", "gfxtsmc"];
+
+/// One run of the study.
+#[derive(Clone, Debug)]
+pub struct Case {
+    /// The control law.
+    pub controller: &'static str,
+    /// The case's name (also its scenario's).
+    pub name: String,
+    /// `limits` or `sensor`.
+    pub group: &'static str,
+    /// Torque limit as a fraction of the peak (None: unlimited).
+    pub limit_fraction: Option<f64>,
+    /// `applied` or `commanded`.
+    pub observer_torque: &'static str,
+    /// The sensor fault kind on joint 2, if any.
+    pub sensor_fault: Option<&'static str>,
+    /// Whether the paper's actuator faults are present.
+    pub actuator_faults: bool,
+    /// The scenario the case runs.
+    pub scenario: Scenario,
+}
+
+/// GFxTSMC drives with the FxTSOSMO; CTC and NFTSMC carry both observers as monitors, so every
+/// controller reports detection from the same FxTSOSMO residual.
+fn spec(controller: &str, scenario: &Scenario) -> RunSpec {
+    let (observer, monitors) = match controller {
+        "gfxtsmc" => (Some("fxtsosmo".to_string()), vec!["fxtsmo".to_string()]),
+        _ => (None, vec!["fxtsosmo".to_string(), "fxtsmo".to_string()]),
+    };
+    RunSpec { id: format!("{}-{controller}", scenario.name), scenario: scenario.name.clone(), controller: controller.into(), observer, monitors }
+}
+
+fn observer_torque(name: &str) -> ObserverTorque {
+    if name == "commanded" { ObserverTorque::Commanded } else { ObserverTorque::Applied }
+}
+
+impl Case {
+    /// The job of this case.
+    pub fn job(&self) -> Job {
+        Job::builtin(spec(self.controller, &self.scenario), self.scenario.clone())
+    }
+
+    /// `base` without torque limits, the observers fed `torque`.
+    pub fn unlimited(base: &Scenario, controller: &'static str, torque: &'static str) -> Self {
+        let mut s = base.clone();
+        s.name = format!("unlimited-{torque}");
+        s.online.observer_torque = observer_torque(torque);
+        Case { controller, name: s.name.clone(), group: "limits", limit_fraction: None, observer_torque: torque, sensor_fault: None, actuator_faults: true, scenario: s }
+    }
+
+    fn limited(base: &Scenario, controller: &'static str, fraction: f64, torque: &'static str, peak: &[f64]) -> Self {
+        let mut c = Self::unlimited(base, controller, torque);
+        c.scenario.torque_limit = Some(peak.iter().map(|p| fraction * p).collect());
+        c.scenario.name = format!("limit-{:.0}-{torque}", 100.0 * fraction);
+        c.name = c.scenario.name.clone();
+        c.limit_fraction = Some(fraction);
+        c
+    }
+
+    fn sensor(base: &Scenario, controller: &'static str, (kind, table): (&'static str, &str), actuator_faults: bool) -> Result<Self, Error> {
+        let mut s = base.clone();
+        if !actuator_faults {
+            s.faults.clear();
+        }
+        let name = format!("sensor-{kind}{}", if actuator_faults { "+actuator" } else { "" });
+        s.name = name.clone();
+        let text = format!("{}\n[[sensor_faults]]\njoint = {SENSOR_JOINT}\nonset = {SENSOR_ONSET:?}\n{table}\n", s.to_toml());
+        let scenario = Scenario::from_toml(&text, &name).map_err(|e| Error::Input(format!("study case {name}: {e}")))?;
+        Ok(Case { controller, name, group: "sensor", limit_fraction: None, observer_torque: "applied", sensor_fault: Some(kind), actuator_faults, scenario })
+    }
+}
+
+/// The cases of `groups` (all if empty) in the study's order: per controller the unlimited
+/// run, the limits, then the sensor faults alone and with the actuator faults.
+pub fn all(base: &Scenario, peak: &[f64], groups: &[String]) -> Result<Vec<Case>, Error> {
+    let want = |g: &str| groups.is_empty() || groups.iter().any(|x| x == g);
+    let mut cases = Vec::new();
+    for controller in CONTROLLERS {
+        if want("limits") {
+            // Without a limit the applied torque is the commanded one: one unlimited run.
+            cases.push(Case::unlimited(base, controller, "applied"));
+            for torque in ["applied", "commanded"] {
+                for f in LIMIT_FRACTIONS {
+                    cases.push(Case::limited(base, controller, f, torque, peak));
+                }
+            }
+        }
+        for actuator_faults in [false, true].into_iter().filter(|_| want("sensor")) {
+            for fault in SENSOR_FAULTS {
+                cases.push(Case::sensor(base, controller, fault, actuator_faults)?);
+            }
+        }
+    }
+    Ok(cases)
+}
