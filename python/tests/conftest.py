@@ -15,7 +15,7 @@ ROOT = Path(__file__).resolve().parents[2]
 def ftc_bin() -> str:
     path = os.environ.get("FTC_BIN", str(ROOT / "target" / "release" / "ftc"))
     if not Path(path).is_file():
-        pytest.fail(f"the ftc CLI is needed at {path} (cargo build --release -p ftc-cli, or set FTC_BIN)")
+        pytest.fail(f"the ftc CLI is needed at {path} (cargo build --release -p ftc, or set FTC_BIN)")
     return path
 
 

@@ -5,6 +5,7 @@
 //! names are read by ftc-dynamics' loaders; everything else with I/O lives in `ftc-run` and the
 //! `ftc` binary.
 
+
 pub mod bounds;
 pub mod control;
 pub mod fault;

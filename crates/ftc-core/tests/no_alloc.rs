@@ -1,46 +1,12 @@
 //! The sample loop does not allocate: a counting global allocator sees the same number of
 //! allocations for a 0.5 s run as for a 5 s run (10x the samples).
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
-
 use ftc_core::run::BuiltRun;
 use ftc_core::scenario::{RunSpec, Scenario};
-
-struct Counting;
-
-thread_local! {
-    // Per thread: the harness allocates on other threads, and tests run in parallel.
-    static COUNTING: Cell<bool> = const { Cell::new(false) };
-    static ALLOCS: Cell<usize> = const { Cell::new(0) };
-}
-
-fn count() {
-    if COUNTING.with(Cell::get) {
-        ALLOCS.with(|a| a.set(a.get() + 1));
-    }
-}
-
-fn allocs() -> usize {
-    ALLOCS.with(Cell::get)
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, l: Layout) -> *mut u8 {
-        count();
-        unsafe { System.alloc(l) }
-    }
-    unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
-        unsafe { System.dealloc(p, l) }
-    }
-    unsafe fn realloc(&self, p: *mut u8, l: Layout, n: usize) -> *mut u8 {
-        count();
-        unsafe { System.realloc(p, l, n) }
-    }
-}
+use ftc_test_support::alloc::{allocations as allocs, start_counting, CountingAllocator};
 
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static GLOBAL: CountingAllocator = CountingAllocator;
 
 fn allocations_for(id: &str, duration: f64, limited: bool, sensor: bool) -> usize {
     let spec = RunSpec::paper_runs().into_iter().find(|r| r.id == id).unwrap();
@@ -67,7 +33,7 @@ fn allocations_for(id: &str, duration: f64, limited: bool, sensor: bool) -> usiz
 
 #[test]
 fn the_sample_loop_does_not_allocate() {
-    COUNTING.with(|c| c.set(true));
+    start_counting();
     let cases = [("fault-gfxtsmc", false, false), ("lumped-gfxtsmc", false, false), ("fault-nftsmc", false, false), ("fault-ctc", false, false), ("fault-gfxtsmc", true, false), ("fault-gfxtsmc", false, true)];
     for (id, limited, sensor) in cases {
         let short = allocations_for(id, 0.5, limited, sensor);
@@ -81,7 +47,7 @@ fn the_sample_loop_does_not_allocate() {
 /// with alarms and identification active (t from 9 s to 14 s crosses joint 1's fault).
 #[test]
 fn an_online_step_does_not_allocate() {
-    COUNTING.with(|c| c.set(true));
+    start_counting();
     let spec = RunSpec::paper_runs().into_iter().find(|r| r.id == "fault-gfxtsmc").unwrap();
     let mut s = Scenario::paper_fault();
     s.timing.duration = 14.0;
@@ -102,7 +68,7 @@ fn an_online_step_does_not_allocate() {
 /// the start reserves the identification buffers for the whole run).
 #[test]
 fn the_metrics_only_loops_do_not_allocate() {
-    COUNTING.with(|c| c.set(true));
+    start_counting();
     let spec = RunSpec::paper_runs().into_iter().find(|r| r.id == "fault-gfxtsmc").unwrap();
     let count = |duration: f64, shared: bool| {
         let mut s = Scenario::paper_fault();
@@ -126,7 +92,7 @@ fn the_metrics_only_loops_do_not_allocate() {
 /// Four runs in lockstep (a sweep's group, plants in SIMD lanes): no allocation per sample.
 #[test]
 fn the_lockstep_loop_does_not_allocate() {
-    COUNTING.with(|c| c.set(true));
+    start_counting();
     let lockstep = |duration: f64| {
         let spec = RunSpec::paper_runs().into_iter().find(|r| r.id == "fault-gfxtsmc").unwrap();
         let scenarios: Vec<Scenario> = (0..4)

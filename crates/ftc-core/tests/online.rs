@@ -13,28 +13,27 @@ fn spec(id: &str) -> RunSpec {
     RunSpec::paper_runs().into_iter().find(|r| r.id == id).unwrap()
 }
 
-/// Every metric of `ftc paper` as it was before the loop went through the online block
-/// (metrics.json of commit 8b5d26a); the refactor must not move a single bit (serde_json parses
-/// with `float_roundtrip`, so the comparison is exact).
+/// Every metric of `ftc paper`, byte for byte as the golden file `golden/paper_metrics.json`
+/// holds them (the metrics.json `ftc paper` writes). A change meant to move them regenerates
+/// the file with `FTC_BLESS=1 cargo test -p ftc-core --test online`, and the diff shows what
+/// moved.
 #[test]
-fn paper_metrics_are_bit_identical_to_those_before_the_online_block() {
-    let text = include_str!("fixtures/paper_metrics_before_online.json");
-    let before: serde_json::Value = serde_json::from_str(text).unwrap();
-    let before = before["runs"].as_array().unwrap();
-    let runs = RunSpec::paper_runs();
-    assert_eq!(before.len(), runs.len());
-    for (old, run) in before.iter().zip(&runs) {
-        let s = Scenario::builtin(&run.scenario).unwrap();
-        let result = BuiltRun::akb(&s, run).unwrap().simulate();
-        let mut now = serde_json::to_value(metrics::compute(run, &s, &result)).unwrap();
-        for added in ["identification", "limit_violations", "sensor_detection"] {
-            assert!(now.as_object_mut().unwrap().remove(added).is_some(), "{}: {added} is new in the metrics", run.id);
-        }
-        for (_, d) in now["detection"].as_object_mut().unwrap() {
-            assert!(d.as_object_mut().unwrap().remove("kind").is_some(), "{}: detection kind is new", run.id);
-        }
-        assert_eq!(&now, old, "{}: metrics moved", run.id);
+fn paper_metrics_equal_the_golden_file() {
+    #[derive(serde::Serialize)]
+    struct MetricsFile {
+        schema: u32,
+        runs: Vec<metrics::RunMetrics>,
     }
+    let runs = RunSpec::paper_runs()
+        .iter()
+        .map(|run| {
+            let s = Scenario::builtin(&run.scenario).unwrap();
+            let result = BuiltRun::akb(&s, run).unwrap().simulate();
+            metrics::compute(run, &s, &result)
+        })
+        .collect();
+    let text = serde_json::to_string_pretty(&MetricsFile { schema: 1, runs }).unwrap() + "\n";
+    ftc_test_support::golden::assert_golden(&std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden/paper_metrics.json"), &text);
 }
 
 /// A loop written by hand against the online block (what a robot thread or the C example

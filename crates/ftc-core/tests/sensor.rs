@@ -281,22 +281,3 @@ fn assert_online_labels_are_the_metrics(r: &SimResult<3>, m: &RunMetrics) {
         }
     }
 }
-
-/// The README's table: `cargo test --release -p ftc-core --test sensor readme_table -- --ignored --nocapture`.
-#[test]
-#[ignore]
-fn readme_table() {
-    println!("| kind (joint 2, 15 s) | sensor alarm - onset (ms) | label of joint 2 (fxtsosmo / fxtsmo) | other joints' labels | RMS e2, 15-20 s (mrad) |");
-    println!("| --- | --- | --- | --- | --- |");
-    let label = |k: Option<AlarmKind>| k.map_or("-", AlarmKind::name);
-    let (_, base) = run(&sensor_scenario(None, 20.0), "gfxtsmc");
-    println!("| none | - | - | - | {:.4} |", base.tracking_rms[1][2].unwrap() * 1e3);
-    for kind in kinds() {
-        let (_, m) = run(&sensor_scenario(Some(kind), 20.0), "gfxtsmc");
-        let dt = m.sensor_detection.time[1].map_or("-".to_string(), |t| format!("{:.0}", (t - 15.0) * 1e3));
-        let (a, b) = (&m.detection["fxtsosmo"], &m.detection["fxtsmo"]);
-        let others: Vec<String> = [0, 2].iter().map(|&i| format!("{}/{}", label(a.kind[i]), label(b.kind[i]))).collect();
-        let name = SensorFault { joint: 2, onset: 15.0, kind }.kind_name();
-        println!("| {name} | {dt} | {} / {} | j1 {}, j3 {} | {:.4} |", label(a.kind[1]), label(b.kind[1]), others[0], others[1], m.tracking_rms[1][2].unwrap() * 1e3);
-    }
-}

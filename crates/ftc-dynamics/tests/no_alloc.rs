@@ -3,55 +3,23 @@
 //! thousands of calls. This file is its own test binary, so the allocator
 //! counts only this thread's allocations between the two readings.
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
-use std::sync::atomic::{AtomicUsize, Ordering};
-
 use ftc_dynamics::{builtin, Data};
+use ftc_test_support::alloc::{allocations, start_counting, CountingAllocator};
 use nalgebra::{DVector, SVector, Vector3};
 
-struct Counting;
-
-static ALLOCS: AtomicUsize = AtomicUsize::new(0);
-
-thread_local! {
-    // Only the test's own thread counts: the test harness allocates on other threads.
-    static COUNTING: Cell<bool> = const { Cell::new(false) };
-}
-
-fn count() {
-    if COUNTING.with(Cell::get) {
-        ALLOCS.fetch_add(1, Ordering::SeqCst);
-    }
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        count();
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        count();
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static GLOBAL: CountingAllocator = CountingAllocator;
 
 #[test]
 fn no_allocation_per_call() {
-    COUNTING.with(|c| c.set(true));
+    start_counting();
     let model = builtin("puma560").unwrap();
     let f = model.to_fixed::<6>().unwrap();
     let mut data = Data::new(&model);
     let p = Vector3::new(0.0, 0.0, 0.1);
     let mut sink = 0.0;
     let (dq, dqd) = (DVector::from_element(6, 0.3), DVector::from_element(6, -0.2));
-    let before = ALLOCS.load(Ordering::SeqCst);
+    let before = allocations();
     for k in 0..2000 {
         let x = k as f64 * 1e-3;
         let q = SVector::<f64, 6>::from_fn(|i, _| x + i as f64 * 0.1);
@@ -67,10 +35,10 @@ fn no_allocation_per_call() {
         let tau_d = model.rnea(&mut data, &dq, &dqd, &dqd)[0];
         sink += tau_d + model.end_effector_pose(&dq)[(2, 3)] + model.kinetic_energy(&mut data, &dq, &dqd);
     }
-    let after = ALLOCS.load(Ordering::SeqCst);
+    let after = allocations();
     assert!(sink.is_finite());
     assert_eq!(after - before, 0, "{} allocations in the loop", after - before);
     // The counter does see allocations.
     let v = std::hint::black_box(vec![1u8; 16]);
-    assert!(ALLOCS.load(Ordering::SeqCst) > after && v.len() == 16);
+    assert!(allocations() > after && v.len() == 16);
 }

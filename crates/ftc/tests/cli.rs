@@ -89,6 +89,9 @@ fn paper_metrics_are_byte_identical_whatever_the_thread_count() {
     let one = paper_metrics("1", &a);
     let two = paper_metrics("2", &b);
     assert!(one == two, "metrics.json differs between 1 and 2 threads");
+    // The same bytes as the golden file the core's own test holds the metrics to.
+    let golden = ftc_test_support::repo_root().join("crates/ftc-core/tests/golden/paper_metrics.json");
+    assert!(one == std::fs::read(&golden).unwrap(), "ftc paper's metrics.json differs from {}", golden.display());
     let m: serde_json::Value = serde_json::from_slice(&one).unwrap();
     assert_eq!(m["schema"], 1);
     let ids: Vec<&str> = m["runs"].as_array().unwrap().iter().map(|r| r["id"].as_str().unwrap()).collect();

@@ -52,8 +52,7 @@ fn six_joint_and_locked_wrist_runs_complete() {
 
 #[test]
 fn dynamics_of_the_engine_model_matches_the_toolbox_reference() {
-    let dir = std::env::var("FTC_REFERENCE_DIR").map(PathBuf::from).unwrap_or_else(|_| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/reference"));
-    let data: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("puma560_rtb.json")).expect("reference file")).unwrap();
+    let data = ftc_test_support::reference::load("puma560_rtb.json");
     let s = &data["samples"][0];
     let mut child = Command::new(env!("CARGO_BIN_EXE_ftc")).args(["dynamics", "--robot", "puma560"]).stdin(Stdio::piped()).stdout(Stdio::piped()).spawn().unwrap();
     let line = serde_json::json!({"q": s["q"], "qd": s["qd"], "qdd": s["qdd"]}).to_string() + "\n";
