@@ -16,9 +16,11 @@ pub type F64x4 = wide::f64x4;
 
 /// What the plant's arithmetic needs of a number: f64 itself, or four of them in lanes.
 pub trait Real: Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Div<Output = Self> {
+    /// `x` in every lane.
     fn splat(x: f64) -> Self;
     /// `-x`, the sign bit flipped (so -0 stays distinct from 0, as in scalar code).
     fn neg(self) -> Self;
+    /// `(sin x, cos x)`, lane by lane by the scalar libm, so that lanes round as scalar code.
     fn sin_cos(self) -> (Self, Self);
 }
 

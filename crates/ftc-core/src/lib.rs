@@ -5,6 +5,7 @@
 //! names are read by ftc-dynamics' loaders; everything else with I/O lives in `ftc-run` and the
 //! `ftc` binary.
 
+#![warn(missing_docs)]
 
 pub mod bounds;
 pub mod control;

@@ -46,6 +46,7 @@ enum PowerKind {
 }
 
 impl Power {
+    /// `p` classified once; an exponent within a few ulp of a tabled one takes its fast path.
     pub fn new(p: f64) -> Self {
         use PowerKind::*;
         let table: [(f64, PowerKind); 13] = [
@@ -72,6 +73,7 @@ impl Power {
         Self { p, kind }
     }
 
+    /// The exponent `p` as given.
     pub fn exponent(&self) -> f64 {
         self.p
     }

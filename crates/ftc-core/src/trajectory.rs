@@ -7,6 +7,7 @@ use crate::control::Reference;
 
 /// q_d(t) with its first two derivatives.
 pub trait Trajectory<const N: usize>: Send + Sync {
+    /// q_d (rad), q_d' (rad/s) and q_d'' (rad/s^2) at time t, s.
     fn at(&self, t: f64) -> Reference<N>;
 }
 
@@ -15,12 +16,16 @@ pub trait Trajectory<const N: usize>: Send + Sync {
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct HarmonicJoint {
+    /// Amplitude of the cosine, rad.
     #[serde(default)]
     pub cos_amp: f64,
+    /// Amplitude of the sine, rad.
     #[serde(default)]
     pub sin_amp: f64,
+    /// Phase added to omega t, rad (pi/2 on joints 2 and 3 of (60)).
     #[serde(default)]
     pub phase: f64,
+    /// Constant offset, rad (-1 on joints 1 and 3 of (60)).
     #[serde(default)]
     pub offset: f64,
 }
@@ -28,7 +33,9 @@ pub struct HarmonicJoint {
 /// All joints share the frequency omega (rad/s), as in (60).
 #[derive(Clone, Debug, PartialEq)]
 pub struct HarmonicTrajectory<const N: usize> {
+    /// The common frequency, rad/s (pi/5 for (60), SPEC section 2).
     pub omega: f64,
+    /// One harmonic per joint.
     pub joints: [HarmonicJoint; N],
 }
 
@@ -52,9 +59,11 @@ impl<const N: usize> Trajectory<N> for HarmonicTrajectory<N> {
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SineTerm {
+    /// rad.
     pub amplitude: f64,
     /// rad/s.
     pub omega: f64,
+    /// rad.
     #[serde(default)]
     pub phase: f64,
 }
@@ -63,8 +72,10 @@ pub struct SineTerm {
 #[derive(Clone, Debug, PartialEq, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SineSumJoint {
+    /// rad.
     #[serde(default)]
     pub offset: f64,
+    /// The sines added to the offset.
     #[serde(default)]
     pub terms: Vec<SineTerm>,
 }
@@ -72,6 +83,7 @@ pub struct SineSumJoint {
 /// Per joint `offset + sum_k a_k sin(w_k t + p_k)`, rich in frequencies for excitation.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SineSumTrajectory<const N: usize> {
+    /// One sum per joint.
     pub joints: [SineSumJoint; N],
 }
 
@@ -96,9 +108,13 @@ impl<const N: usize> Trajectory<N> for SineSumTrajectory<N> {
 /// then holds `goal`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct QuinticTrajectory<const N: usize> {
+    /// Position held until `t0`, rad.
     pub start: SVector<f64, N>,
+    /// Position held from `t0 + duration` on, rad.
     pub goal: SVector<f64, N>,
+    /// Start of the motion, s.
     pub t0: f64,
+    /// Length of the motion, s (> 0).
     pub duration: f64,
 }
 
@@ -119,8 +135,11 @@ impl<const N: usize> Trajectory<N> for QuinticTrajectory<N> {
 /// The trajectory kinds a scenario can name, dispatched once per sample.
 #[derive(Clone, Debug, PartialEq)]
 pub enum AnyTrajectory<const N: usize> {
+    /// Scenario kind `harmonic`, e.g. (60).
     Harmonic(HarmonicTrajectory<N>),
+    /// Scenario kind `sines`.
     SineSum(SineSumTrajectory<N>),
+    /// Scenario kind `quintic`.
     Quintic(QuinticTrajectory<N>),
 }
 

@@ -1,5 +1,5 @@
 //! Explicit PUMA 560 model of Armstrong, Khatib & Burdick (1986), joints 1-3, wrist locked at 0
-//! (the paper's ref. [49]); angles in the AKB convention (SPEC section 1).
+//! (the paper's ref. \[49\]); angles in the AKB convention (SPEC section 1).
 
 use nalgebra::{Matrix3, Matrix4, SVector, Vector3};
 use serde::{Deserialize, Serialize};
@@ -12,12 +12,74 @@ use crate::lanes::{F64x4, Real};
 #[serde(deny_unknown_fields)]
 #[allow(non_snake_case)]
 pub struct AkbConstants {
-    pub I1: f64, pub I2: f64, pub I3: f64, pub I4: f64, pub I5: f64, pub I6: f64,
-    pub I7: f64, pub I8: f64, pub I9: f64, pub I10: f64, pub I11: f64, pub I12: f64,
-    pub I13: f64, pub I14: f64, pub I15: f64, pub I16: f64, pub I17: f64, pub I18: f64,
-    pub I19: f64, pub I20: f64, pub I21: f64, pub I22: f64, pub I23: f64,
-    pub Im1: f64, pub Im2: f64, pub Im3: f64, pub Im4: f64, pub Im5: f64, pub Im6: f64,
-    pub g1: f64, pub g2: f64, pub g3: f64, pub g4: f64, pub g5: f64,
+    /// Inertial constant I1, kg m^2; enters M11.
+    pub I1: f64,
+    /// Inertial constant I2, kg m^2; enters M22.
+    pub I2: f64,
+    /// Inertial constant I3, kg m^2; enters M11 and C q'.
+    pub I3: f64,
+    /// Inertial constant I4, kg m^2; enters M12 and C q'.
+    pub I4: f64,
+    /// Inertial constant I5, kg m^2; enters M11, M22, M23 and C q' (with I16).
+    pub I5: f64,
+    /// Inertial constant I6, kg m^2; enters M22, M23, M33.
+    pub I6: f64,
+    /// Inertial constant I7, kg m^2; enters M11 and C q' (with I15, I21).
+    pub I7: f64,
+    /// Inertial constant I8, kg m^2; enters M12, M13 and C q' (with I18).
+    pub I8: f64,
+    /// Inertial constant I9, kg m^2; enters M12 and C q'.
+    pub I9: f64,
+    /// Inertial constant I10, kg m^2; enters M11 and C q' (with I22).
+    pub I10: f64,
+    /// Inertial constant I11, kg m^2; enters M11 and C q'.
+    pub I11: f64,
+    /// Inertial constant I12, kg m^2; enters M11, M22, M23 and C q'.
+    pub I12: f64,
+    /// Inertial constant I13, kg m^2; enters M12, M13 and C q'.
+    pub I13: f64,
+    /// Inertial constant I14, kg m^2; not used by the 3-joint model (wrist locked).
+    pub I14: f64,
+    /// Inertial constant I15, kg m^2; enters M11, M22, M23, M33 and C q'.
+    pub I15: f64,
+    /// Inertial constant I16, kg m^2; enters M11, M22, M23 and C q' (with I5).
+    pub I16: f64,
+    /// Inertial constant I17, kg m^2; not used by the 3-joint model (wrist locked).
+    pub I17: f64,
+    /// Inertial constant I18, kg m^2; enters M12, M13 and C q' (with I8).
+    pub I18: f64,
+    /// Inertial constant I19, kg m^2; not used by the 3-joint model (wrist locked).
+    pub I19: f64,
+    /// Inertial constant I20, kg m^2; not used by the 3-joint model (wrist locked).
+    pub I20: f64,
+    /// Inertial constant I21, kg m^2; enters M11 and C q' (with I7, I15).
+    pub I21: f64,
+    /// Inertial constant I22, kg m^2; enters M11 and C q' (with I10).
+    pub I22: f64,
+    /// Inertial constant I23, kg m^2; not used by the 3-joint model (wrist locked).
+    pub I23: f64,
+    /// Motor (armature) inertia of joint 1 reflected to the joint, kg m^2; added to M11.
+    pub Im1: f64,
+    /// Motor (armature) inertia of joint 2 reflected to the joint, kg m^2; added to M22.
+    pub Im2: f64,
+    /// Motor (armature) inertia of joint 3 reflected to the joint, kg m^2; added to M33.
+    pub Im3: f64,
+    /// Motor (armature) inertia of joint 4, kg m^2; not used by the 3-joint model (wrist locked).
+    pub Im4: f64,
+    /// Motor (armature) inertia of joint 5, kg m^2; not used by the 3-joint model (wrist locked).
+    pub Im5: f64,
+    /// Motor (armature) inertia of joint 6, kg m^2; not used by the 3-joint model (wrist locked).
+    pub Im6: f64,
+    /// Gravitational constant g1, N m; enters G2 (times cos q2).
+    pub g1: f64,
+    /// Gravitational constant g2, N m; enters G2 and G3 (times sin(q2 + q3), with g5).
+    pub g2: f64,
+    /// Gravitational constant g3, N m; enters G2 (times sin q2).
+    pub g3: f64,
+    /// Gravitational constant g4, N m; enters G2 and G3 (times cos(q2 + q3)).
+    pub g4: f64,
+    /// Gravitational constant g5, N m; enters G2 and G3 (times sin(q2 + q3), with g2).
+    pub g5: f64,
 }
 
 impl Default for AkbConstants {
@@ -122,6 +184,7 @@ impl Coefficients {
 }
 
 impl Puma560Akb {
+    /// AKB's printed constants with motor inertia: the paper's model (SPEC section 1).
     pub fn new() -> Self {
         Self::with_constants(AkbConstants::default(), true)
     }
@@ -132,10 +195,12 @@ impl Puma560Akb {
         Self { constants, motor_inertia, k }
     }
 
+    /// The constants the model was built from.
     pub fn constants(&self) -> &AkbConstants {
         &self.constants
     }
 
+    /// Whether Im1..Im3 are on the diagonal of M.
     pub fn has_motor_inertia(&self) -> bool {
         self.motor_inertia
     }
@@ -237,13 +302,13 @@ impl RobotModel<3> for Puma560Akb {
         self.terms(q, qd).1
     }
 
-
-    /// Origin of MDH frame 4 (= frames 5, 6 with the wrist at 0), composed by hand from the
-    /// chain of [`Puma560Akb::wrist_pose`]; the test checks the two agree.
+    /// [`PUMA560_QLIM_AKB`] on every joint.
     fn joint_limits(&self) -> [Option<[f64; 2]>; 3] {
         PUMA560_QLIM_AKB.map(Some)
     }
 
+    /// Origin of MDH frame 4 (= frames 5, 6 with the wrist at 0), composed by hand from the
+    /// chain of [`Puma560Akb::wrist_pose`]; the test checks the two agree.
     fn tool_position(&self, q: &SVector<f64, 3>) -> Vector3<f64> {
         let (s1, c1) = q[0].sin_cos();
         let (s2, c2) = q[1].sin_cos();

@@ -14,11 +14,14 @@ pub struct RigidBodyArm<const N: usize> {
 }
 
 impl<const N: usize> RigidBodyArm<N> {
+    /// The engine's fixed-size form of `model`, keeping its joint ranges; errs unless `model`
+    /// has exactly N joints.
     pub fn new(model: &Model) -> Result<Self, ModelError> {
         let fixed = model.to_fixed::<N>()?;
         Ok(Self { model: fixed, qlim: std::array::from_fn(|i| model.joints()[i].qlim) })
     }
 
+    /// The engine's model.
     pub fn model(&self) -> &FixedModel<N> {
         &self.model
     }
