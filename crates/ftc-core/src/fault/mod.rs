@@ -17,12 +17,21 @@ pub use sensor::{SensorFault, SensorFaultKind, SensorFaults};
 #[derive(Clone, Debug, PartialEq)]
 pub enum FaultKind {
     /// `phi_i(t)`, acceleration units, added outside `M^-1` as (1) prints.
-    Additive { signal: TrigSeries },
+    Additive {
+        /// phi_i(t), rad/s^2.
+        signal: TrigSeries,
+    },
     /// `phi_i = -c tau_i` read as actuator loss of effectiveness: the joint receives
     /// `(1 - c gamma_i) tau_i` (torque units, inside `M^-1`).
-    LossOfEffectiveness { c: f64 },
+    LossOfEffectiveness {
+        /// c_i, the fraction of torque lost once the fault has developed, in [0, 1].
+        c: f64,
+    },
     /// `phi_i = -c tau_i` added to the acceleration, as (1) literally prints (SPEC erratum).
-    LiteralTorqueProportional { c: f64 },
+    LiteralTorqueProportional {
+        /// c_i, rad/s^2 per N m.
+        c: f64,
+    },
 }
 
 /// One fault on one joint with its time profile (4). In scenario files the joint number is
@@ -31,8 +40,12 @@ pub enum FaultKind {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(from = "FaultRepr", into = "FaultRepr")]
 pub struct Fault {
+    /// The joint it acts on: 1-based in a scenario, 0-based once built into a plant's
+    /// [`Uncertainty`].
     pub joint: usize,
+    /// gamma_i(t - T_f) of (4).
     pub profile: TimeProfile,
+    /// What it does and where it enters (1).
     pub kind: FaultKind,
 }
 
@@ -84,7 +97,9 @@ pub struct TimeInputs<const N: usize> {
 /// Everything the nominal model does not know: faults, friction F (61), disturbance tau_d (62).
 #[derive(Clone, Debug, PartialEq, Default)]
 pub struct Uncertainty<const N: usize> {
+    /// The faults, on 0-based joints.
     pub faults: Vec<Fault>,
+    /// F(q, q') of (61), torque units, inside `M^-1`.
     pub friction: Option<Friction<N>>,
     /// tau_d(t) per joint, torque units, inside `M^-1`.
     pub disturbance: Option<[TrigSeries; N]>,

@@ -13,6 +13,7 @@ pub struct TimeProfile {
 }
 
 impl TimeProfile {
+    /// gamma_i(t) of (4), in [0, 1].
     #[inline(always)]
     pub fn gamma(&self, t: f64) -> f64 {
         if t < self.onset {

@@ -1,5 +1,5 @@
 //! Sensor faults: they corrupt what the controller and observers measure, never the plant
-//! (issue 12 item 3). In scenario files each is one flat `[[sensor_faults]]` table: `kind`,
+//! (beyond the paper, whose section 6 leaves them out). In scenario files each is one flat `[[sensor_faults]]` table: `kind`,
 //! `joint` (1-based), `onset` (s) and the kind's parameters.
 
 use rand::SeedableRng;
@@ -12,25 +12,47 @@ use crate::state::JointState;
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum SensorFaultKind {
     /// Measured q += value, rad.
-    Bias { value: f64 },
+    Bias {
+        /// rad.
+        value: f64,
+    },
     /// Measured q frozen at its value at onset, forever.
     Stuck,
     /// Measured q += rate (t - onset), rad/s.
-    Drift { rate: f64 },
+    Drift {
+        /// rad/s.
+        rate: f64,
+    },
     /// Measured q = (1 + factor) q (position channel only).
-    Scale { factor: f64 },
+    Scale {
+        /// Relative error, > -1.
+        factor: f64,
+    },
     /// Measured q and q' held at their last values before onset for `duration` s, then live.
-    Dropout { duration: f64 },
+    Dropout {
+        /// s.
+        duration: f64,
+    },
     /// Seeded Gaussian of `std` rad/s added to measured q' over [onset, onset + duration).
-    VelocityNoise { std: f64, duration: f64, seed: u64 },
+    VelocityNoise {
+        /// Standard deviation, rad/s.
+        std: f64,
+        /// s.
+        duration: f64,
+        /// Seed of the fault's own generator.
+        seed: u64,
+    },
 }
 
 /// One sensor fault on one joint (`joint` 1-based in files, 0-based once built).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(from = "SensorFaultRepr", into = "SensorFaultRepr")]
 pub struct SensorFault {
+    /// The joint whose measurement it corrupts.
     pub joint: usize,
+    /// When it starts, s.
     pub onset: f64,
+    /// What it does.
     pub kind: SensorFaultKind,
 }
 
@@ -132,6 +154,7 @@ impl<const N: usize> SensorFaults<N> {
         rand::rngs::ChaCha8Rng::seed_from_u64(seed)
     }
 
+    /// Whether no fault acts (none given, or none on a joint below N).
     pub fn is_empty(&self) -> bool {
         self.active.is_empty()
     }

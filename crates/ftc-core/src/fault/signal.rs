@@ -6,8 +6,10 @@ use serde::{Deserialize, Serialize};
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct TrigTerm {
+    /// Amplitude of the sine, in the series' unit.
     #[serde(default)]
     pub sin: f64,
+    /// Amplitude of the cosine, in the series' unit.
     #[serde(default)]
     pub cos: f64,
     /// rad/s.
@@ -18,13 +20,16 @@ pub struct TrigTerm {
 #[derive(Clone, Debug, PartialEq, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct TrigSeries {
+    /// Constant term, in the series' unit: rad/s^2 for an additive fault, N m for tau_d.
     #[serde(default)]
     pub offset: f64,
+    /// The sine and cosine terms.
     #[serde(default)]
     pub terms: Vec<TrigTerm>,
 }
 
 impl TrigSeries {
+    /// The value at t, s.
     #[inline]
     pub fn eval(&self, t: f64) -> f64 {
         let mut v = self.offset;

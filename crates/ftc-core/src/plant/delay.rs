@@ -17,6 +17,7 @@ pub struct ActuationDelay<P, const N: usize> {
 }
 
 impl<P: Plant<N>, const N: usize> ActuationDelay<P, N> {
+    /// `inner` fed the command of `samples` samples before.
     pub fn new(inner: P, samples: usize) -> Self {
         // One more than the delay, so the push before each pop never reallocates in the loop.
         let mut queue = VecDeque::with_capacity(samples + 1);
@@ -28,6 +29,7 @@ impl<P: Plant<N>, const N: usize> ActuationDelay<P, N> {
         }
     }
 
+    /// The delayed plant.
     pub fn inner(&self) -> &P {
         &self.inner
     }

@@ -15,6 +15,7 @@ use crate::robot::{DynamicsTerms, RobotModel};
 /// loss-of-effectiveness scale s and the additive acceleration a_f come from the faults.
 #[derive(Clone, Debug)]
 pub struct FaultyPlant<R, const N: usize> {
+    /// The true M, C q' and G (the controllers' model, or the scenario's mismatched plant).
     pub robot: R,
     uncertainty: Uncertainty<N>,
 }
@@ -36,11 +37,13 @@ impl<R: RobotModel<N>, const N: usize> FaultyPlant<R, N> {
         Self { robot, uncertainty }
     }
 
+    /// Faults, friction and disturbance, signals merged.
     pub fn uncertainty(&self) -> &Uncertainty<N> {
         &self.uncertainty
     }
 
-    /// q'' of (1) with the held torque tau. Non-finite if M is not positive definite.
+    /// q'' of (1) with the held torque tau, rad/s^2. NaN where [`DynamicsTerms::solve_mass`]
+    /// fails: M singular (for N > 4, not positive definite).
     #[inline]
     pub fn acceleration(&self, t: f64, x: &JointState<N>, tau: &SVector<f64, N>) -> SVector<f64, N> {
         self.acceleration_with(&self.uncertainty.time_inputs(t), x, tau)
