@@ -1,4 +1,4 @@
-//! Computed-torque control (ref. [40]): `tau = M (q_d'' - Kd e' - Kp e) + C q' + G`.
+//! Computed-torque control (ref. \[40\]): `tau = M (q_d'' - Kd e' - Kp e) + C q' + G`.
 
 use nalgebra::SVector;
 use serde::{Deserialize, Serialize};
@@ -7,10 +7,13 @@ use super::{Controller, Reference};
 use crate::state::JointState;
 use crate::robot::DynamicsTerms;
 
+/// The CTC's gains (SPEC section 5: Kp = 200, Kd = 10).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct CtcParams {
+    /// Kp, 1/s^2.
     pub kp: f64,
+    /// Kd, 1/s.
     pub kd: f64,
 }
 
@@ -20,8 +23,10 @@ impl Default for CtcParams {
     }
 }
 
+/// The CTC baseline of section 5; no fault compensation.
 #[derive(Clone, Debug)]
 pub struct ComputedTorque {
+    /// Its gains.
     pub p: CtcParams,
 }
 

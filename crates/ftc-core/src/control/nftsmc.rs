@@ -1,4 +1,4 @@
-//! Nonsingular fast terminal sliding-mode control (ref. [40]) with the spec's reaching term.
+//! Nonsingular fast terminal sliding-mode control (ref. \[40\]) with the spec's reaching term.
 
 use nalgebra::SVector;
 use serde::{Deserialize, Serialize};
@@ -8,19 +8,24 @@ use crate::math::{sat, Power};
 use crate::state::JointState;
 use crate::robot::DynamicsTerms;
 
+/// The NFTSMC's gains (SPEC section 5): the surface's are ref. \[40\]'s, K and c_s the spec's
+/// choice.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct NftsmcParams {
+    /// k1 of `s = e + k1 [e]^lam + k2 [e']^(p/q)`, rad^(1-lam).
     pub k1: f64,
+    /// k2 of the surface, rad / (rad/s)^(p/q).
     pub k2: f64,
     /// lam > p/q.
     pub lam: f64,
-    /// Odd integers with 1 < p/q < 2.
+    /// Numerator of the exponent p/q of e'; p and q are odd integers with 1 < p/q < 2.
     pub p: u32,
+    /// Denominator of p/q.
     pub q: u32,
-    /// Reaching gain K.
+    /// Reaching gain K, rad/s^2 (51 = Gamma + a of the GFxTSMC, for a fair comparison).
     pub k: f64,
-    /// Boundary layer c_s.
+    /// Boundary layer c_s of `sat_cs(s)`, rad.
     pub c_s: f64,
 }
 
@@ -42,17 +47,18 @@ pub struct NonsingularFastTerminalSmc {
 }
 
 impl NonsingularFastTerminalSmc {
+    /// The law with its exponents classified once ([`Power`]).
     pub fn new(p: NftsmcParams) -> Self {
         let pq = p.p as f64 / p.q as f64;
         Self { p, pow_lam: Power::new(p.lam), pow_lam1: Power::new(p.lam - 1.0), pow_pq: Power::new(pq), pow_2pq: Power::new(2.0 - pq) }
     }
 
-    /// The sliding variable s per joint.
+    /// The sliding variable s, rad, of one joint's e (rad) and e' (rad/s).
     pub fn surface(&self, e: f64, ed: f64) -> f64 {
         e + self.p.k1 * self.pow_lam.signed(e) + self.p.k2 * self.pow_pq.signed(ed)
     }
 
-    /// Commanded error acceleration e'' (before the nominal model maps it to torque).
+    /// Commanded error acceleration e'', rad/s^2 (before the nominal model maps it to torque).
     pub fn error_acceleration(&self, e: f64, ed: f64) -> f64 {
         let p = &self.p;
         let s = self.surface(e, ed);

@@ -6,13 +6,18 @@ use serde::{Deserialize, Serialize};
 
 use crate::math::sign;
 
+/// The gains of (26) as SPEC section 4 reads it. k, and so nu0, delta0, k0 and k_min, is in
+/// rad/s^2 for the FxTSMO (it multiplies sign(e_o) in v') and rad/s^3 for the FxTSOSMO (in xi').
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct AdaptiveGainParams {
+    /// nu0 of `delta = k - nu1 |w_eq| - nu0`: the margin k keeps above nu1 |w_eq|.
     pub nu0: f64,
     /// Multiplies |w_eq| (SPEC erratum: the paper prints 1/nu1).
     pub nu1: f64,
+    /// rho0 of `k' = -(rho0 + rho) sign(delta)`, k's unit per s.
     pub rho0: f64,
+    /// beta of `rho' = beta |delta|`, 1/s^2.
     pub beta: f64,
     /// Dead zone on |delta| below which rho stops growing.
     pub delta0: f64,
@@ -33,19 +38,25 @@ impl Default for AdaptiveGainParams {
 /// Per-joint state (k, rho, w_eq) of (26).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct AdaptiveGain<const N: usize> {
+    /// The gains of (26).
     pub params: AdaptiveGainParams,
+    /// The sliding gain k(t).
     pub k: SVector<f64, N>,
+    /// The outer layer rho(t), k's unit per s; it never decreases.
     pub rho: SVector<f64, N>,
+    /// w_eq(t), the low-pass filtered injection, in k's unit.
     pub w_eq: SVector<f64, N>,
     /// Joints under conditional integration: rho' = 0 and k' <= 0 (`online::AntiWindup`).
     pub held: [bool; N],
 }
 
 impl<const N: usize> AdaptiveGain<N> {
+    /// k(0) = k0, rho(0) = 0, w_eq(0) = 0 on every joint, none held.
     pub fn new(params: AdaptiveGainParams) -> Self {
         Self { params, k: SVector::repeat(params.k0), rho: SVector::zeros(), w_eq: SVector::zeros(), held: [false; N] }
     }
 
+    /// Back to [`AdaptiveGain::new`]'s state.
     pub fn reset(&mut self) {
         *self = Self::new(self.params);
     }
@@ -70,6 +81,7 @@ impl<const N: usize> AdaptiveGain<N> {
         self.w_eq[i] = w + dt * dw;
     }
 
+    /// False once k, rho or w_eq is non-finite.
     pub fn is_finite(&self) -> bool {
         self.k.iter().chain(self.rho.iter()).chain(self.w_eq.iter()).all(|v| v.is_finite())
     }

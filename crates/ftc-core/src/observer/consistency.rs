@@ -1,4 +1,4 @@
-//! Sensor-fault diagnosis (issue 12 item 4): the kinematic consistency of the measured
+//! Sensor-fault diagnosis (beyond the paper): the kinematic consistency of the measured
 //! position with the integral of the measured velocity, per joint,
 //!
 //! `r_k = q_m(t_k) - q_m(t_k - W) - sum over the window of h (q'_m(t_j-1) + q'_m(t_j)) / 2`.
@@ -15,11 +15,14 @@ use serde::{Deserialize, Serialize};
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum AlarmKind {
+    /// A fault of the plant: the lumped Omega moved while the measurements stayed consistent.
     Actuator,
+    /// A fault of a position or velocity sensor.
     Sensor,
 }
 
 impl AlarmKind {
+    /// `actuator` or `sensor`, as in outputs.
     pub fn name(self) -> &'static str {
         match self {
             AlarmKind::Actuator => "actuator",
@@ -69,7 +72,9 @@ impl<const N: usize> ConsistencyParams<N> {
     }
 
     /// Standard deviation of r under white measurement noise of these standard deviations
-    /// (rad, rad/s) at period h: the two position samples, and the window's trapezoid sum.
+    /// (rad, rad/s) at period h, rad: the two position samples, and the window's trapezoid sum
+    /// taken as `W h` times the velocity variance (a slight overestimate: exactly
+    /// `h^2 (W/h - 1/2)`).
     pub fn noise_floor(window: f64, h: f64, position_std: f64, velocity_std: f64) -> f64 {
         (2.0 * position_std * position_std + window * h * velocity_std * velocity_std).sqrt()
     }
@@ -96,6 +101,7 @@ pub struct SensorConsistencyMonitor<const N: usize> {
 }
 
 impl<const N: usize> SensorConsistencyMonitor<N> {
+    /// An empty window for samples `sample_period` s apart.
     pub fn new(p: ConsistencyParams<N>, sample_period: f64) -> Self {
         let intervals = ConsistencyParams::<N>::intervals(p.window, sample_period);
         Self {
@@ -112,6 +118,7 @@ impl<const N: usize> SensorConsistencyMonitor<N> {
         }
     }
 
+    /// An empty window, no alarm.
     pub fn reset(&mut self) {
         self.head = 0;
         self.filled = 0;

@@ -6,7 +6,9 @@ use nalgebra::SVector;
 /// Per joint: the first alarm at or after the true fault time, and alarms raised before it.
 #[derive(Clone, Debug, PartialEq)]
 pub struct DetectionSummary<const N: usize> {
+    /// Sample time of the first alarm raised at or after the true fault time, s; None: none.
     pub detection_time: [Option<f64>; N],
+    /// Alarms raised before the true fault time, or at all on a joint that never faults.
     pub false_alarms: [u32; N],
 }
 
@@ -22,10 +24,12 @@ pub struct FaultDetector<const N: usize> {
 }
 
 impl<const N: usize> FaultDetector<N> {
+    /// Per-joint thresholds on |Omega_hat|, rad/s^2, and the dwell, s.
     pub fn new(threshold: SVector<f64, N>, dwell: f64) -> Self {
         Self { threshold, dwell, above_since: [None; N], alarm: [false; N], raised: [false; N] }
     }
 
+    /// No alarm, nothing above threshold.
     pub fn reset(&mut self) {
         self.above_since = [None; N];
         self.alarm = [false; N];
@@ -50,6 +54,8 @@ impl<const N: usize> FaultDetector<N> {
         self.alarm
     }
 
+    /// The alarms after the last update; an alarm drops as soon as |Omega_hat| is back under
+    /// its threshold.
     pub fn alarm(&self) -> &[bool; N] {
         &self.alarm
     }
@@ -70,6 +76,7 @@ pub struct DetectionScore<const N: usize> {
 }
 
 impl<const N: usize> DetectionScore<N> {
+    /// Nothing scored yet, against these true fault times (s; None: the joint never faults).
     pub fn new(fault_time: [Option<f64>; N]) -> Self {
         Self { fault_time, summary: DetectionSummary { detection_time: [None; N], false_alarms: [0; N] } }
     }
@@ -93,6 +100,7 @@ impl<const N: usize> DetectionScore<N> {
         }
     }
 
+    /// The score so far.
     pub fn summary(&self) -> &DetectionSummary<N> {
         &self.summary
     }

@@ -6,20 +6,26 @@ use serde::{Deserialize, Serialize};
 use super::{AdaptiveGain, AdaptiveGainParams, Observer};
 use crate::math::{sign, Power};
 
+/// The FxTSMO's gains (section 5 and SPEC section 4). Its sliding gain rho of (14) is the
+/// adaptive k(t) of (26), as in the paper's comparison.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct FxtsmoParams {
+    /// kappa1 of the `[e_o]^g1` term of (14), (rad/s^2) / (rad/s)^g1.
     pub kappa1: f64,
+    /// kappa2 of the `[e_o]^g2` term of (14), (rad/s^2) / (rad/s)^g2.
     pub kappa2: f64,
     /// 0 < g1 < 1.
     pub g1: f64,
     /// g2 > 1.
     pub g2: f64,
+    /// The small constant epsilon added to the sliding gain in (14), rad/s^2.
     pub eps: f64,
     /// Low-pass filter time constant phi of (20), s.
     pub phi_f: f64,
     /// Explicit Euler sub-steps per sample.
     pub substeps: usize,
+    /// The adaptive gain (26) that stands for rho.
     pub adaptive: AdaptiveGainParams,
 }
 
@@ -42,6 +48,7 @@ pub struct FixedTimeSlidingModeObserver<const N: usize> {
 }
 
 impl<const N: usize> FixedTimeSlidingModeObserver<N> {
+    /// The observer at rest; [`Observer::reset`] gives it v(0) = q'(0).
     pub fn new(p: FxtsmoParams) -> Self {
         Self {
             p,

@@ -16,16 +16,23 @@ pub enum Compensation {
     UStw,
 }
 
+/// The FxTSOSMO's gains (section 5 and SPEC section 4).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct FxtsosmoParams {
+    /// kappa1 of the `[e_o]^(1/2)` term of (21), (rad/s^2) / (rad/s)^(1/2).
     pub kappa1: f64,
+    /// kappa2 of the `[e_o]^g2` term of (21), (rad/s^2) / (rad/s)^g2.
     pub kappa2: f64,
+    /// mu1 of u_stw (22), (rad/s^2) / (rad/s)^(1/2).
     pub mu1: f64,
-    /// g2 > 2 (Theorem 2); g1 = 1/2 is fixed by the theorem.
+    /// g2 > 2 (stated with (21)); g1 = 1/2 is fixed by Theorem 2.
     pub g2: f64,
+    /// Explicit Euler sub-steps per sample.
     pub substeps: usize,
+    /// What a driven controller subtracts.
     pub compensation: Compensation,
+    /// The adaptive gain k(t) of (22), law (26).
     pub adaptive: AdaptiveGainParams,
 }
 
@@ -48,6 +55,7 @@ pub struct FixedTimeSuperTwistingObserver<const N: usize> {
 }
 
 impl<const N: usize> FixedTimeSuperTwistingObserver<N> {
+    /// The observer at rest; [`Observer::reset`] gives it v(0) = q'(0).
     pub fn new(p: FxtsosmoParams) -> Self {
         Self { p, half: Power::new(0.5), pow2: Power::new(p.g2), v: SVector::zeros(), xi: SVector::zeros(), gain: AdaptiveGain::new(p.adaptive) }
     }

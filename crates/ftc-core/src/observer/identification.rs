@@ -41,7 +41,9 @@ use serde::{Deserialize, Serialize};
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum IdentifiedKind {
+    /// An additive fault: an acceleration on the joint's own row.
     Additive,
+    /// A loss of effectiveness of the joint's actuator.
     Loss,
 }
 
@@ -59,9 +61,12 @@ impl IdentifiedKind {
 /// The current identification of one joint.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct JointIdentification {
+    /// None until the joint's first alarm has gathered enough samples.
     pub kind: Option<IdentifiedKind>,
     /// theta = c gamma, the fraction of torque lost (meaningful when `kind` is a loss).
     pub loss: f64,
+    /// Standard error of `loss` by the delta method (an understatement, see the module doc);
+    /// `f64::MAX` when no finite fit exists yet.
     pub loss_std: f64,
 }
 
@@ -132,12 +137,14 @@ impl<const N: usize> FaultIdentifier<N> {
         }
     }
 
+    /// Nothing identified, fits and evidence cleared.
     pub fn reset(&mut self) {
         self.window = [Sums::default(); N];
         self.evidence = [0.0; N];
         self.state = [JointIdentification::default(); N];
     }
 
+    /// The current identification per joint.
     pub fn joints(&self) -> &[JointIdentification; N] {
         &self.state
     }

@@ -31,7 +31,9 @@ use crate::trajectory::{AnyTrajectory, Trajectory};
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Role {
+    /// Its compensation is what the controller subtracts.
     Driver,
+    /// It only diagnoses.
     Monitor,
 }
 
@@ -42,9 +44,11 @@ pub struct ObserverDiagnosis<const N: usize> {
     pub estimate: SVector<f64, N>,
     /// The adaptive gain k(t) of (26).
     pub gain: SVector<f64, N>,
+    /// The detector's alarms (Remark 3).
     pub alarm: [bool; N],
     /// Joints whose alarm rose at this step.
     pub raised: [bool; N],
+    /// The fault identification per joint.
     pub identification: [JointIdentification; N],
     /// Each joint's alarm attributed to an actuator or a sensor fault (`observer::classify`).
     pub kind: [Option<AlarmKind>; N],
@@ -58,9 +62,13 @@ impl<const N: usize> Default for ObserverDiagnosis<N> {
 
 /// An observer with its detector and identifier.
 pub struct ObserverSlot<const N: usize> {
+    /// The observer.
     pub observer: Box<dyn Observer<N>>,
+    /// Thresholds its estimate.
     pub detector: FaultDetector<N>,
+    /// Identifies the faults its detector flags.
     pub identifier: FaultIdentifier<N>,
+    /// Driver or monitor.
     pub role: Role,
     diagnosis: ObserverDiagnosis<N>,
     /// When each joint's alarm first rose since the reset.
@@ -68,14 +76,17 @@ pub struct ObserverSlot<const N: usize> {
 }
 
 impl<const N: usize> ObserverSlot<N> {
+    /// A slot with no diagnosis yet.
     pub fn new(observer: Box<dyn Observer<N>>, detector: FaultDetector<N>, identifier: FaultIdentifier<N>, role: Role) -> Self {
         Self { observer, detector, identifier, role, diagnosis: ObserverDiagnosis::default(), first_alarm: [None; N] }
     }
 
+    /// The observer's name, e.g. `fxtsosmo`.
     pub fn name(&self) -> &'static str {
         self.observer.name()
     }
 
+    /// What it said at the last step.
     pub fn diagnosis(&self) -> &ObserverDiagnosis<N> {
         &self.diagnosis
     }
@@ -94,6 +105,7 @@ pub struct StepOutput<const N: usize> {
     pub commanded: SVector<f64, N>,
     /// Joints whose torque a limit cut at this step.
     pub saturated: [bool; N],
+    /// The reference at the step's time.
     pub reference: Reference<N>,
     /// `M^-1 (tau - C q' - G)` at the measurement for the applied tau (what the observers were
     /// fed unless `observer_torque = commanded`).
@@ -123,22 +135,32 @@ pub struct FaultTolerantController<M, const N: usize> {
 
 /// How the block is put together (built from a scenario by `Scenario::online_controller`).
 pub struct OnlineParts<M, const N: usize> {
+    /// The controllers' and observers' model: M, C q' + G.
     pub nominal: M,
+    /// q_d(t).
     pub trajectory: AnyTrajectory<N>,
+    /// The control law.
     pub controller: Box<dyn Controller<N>>,
+    /// The observers in slot order; the first [`Role::Driver`] drives the controller.
     pub observers: Vec<ObserverSlot<N>>,
     /// The sensor-fault residual of the measurements.
     pub sensor: SensorConsistencyMonitor<N>,
+    /// Torque magnitude and rate limits.
     pub input_limits: InputLimits<N>,
+    /// Which torque the observers are fed.
     pub observer_torque: ObserverTorque,
+    /// How (26) behaves on a saturated joint.
     pub anti_windup: AntiWindup,
     /// Measurements outside these bounds are refused (status 2).
     pub guard: DivergenceGuard,
+    /// h, s: the period `step` is called at.
     pub sample_period: f64,
+    /// The torque of a step that fails.
     pub safe_output: SafeOutput,
 }
 
 impl<M: RobotModel<N>, const N: usize> FaultTolerantController<M, N> {
+    /// The block from its parts, reset; observers start from the first measured q'.
     pub fn new(p: OnlineParts<M, N>) -> Self {
         let driver = p.observers.iter().position(|s| s.role == Role::Driver);
         let reference = p.trajectory.at(0.0);
@@ -188,14 +210,17 @@ impl<M: RobotModel<N>, const N: usize> FaultTolerantController<M, N> {
         })
     }
 
+    /// Joint count N.
     pub fn dof(&self) -> usize {
         N
     }
 
+    /// h, s.
     pub fn sample_period(&self) -> f64 {
         self.sample_period
     }
 
+    /// The control law's name, e.g. `gfxtsmc`.
     pub fn controller_name(&self) -> &'static str {
         self.controller.name()
     }
@@ -206,14 +231,17 @@ impl<M: RobotModel<N>, const N: usize> FaultTolerantController<M, N> {
         self.controller = controller;
     }
 
+    /// q_d(t).
     pub fn trajectory(&self) -> &AnyTrajectory<N> {
         &self.trajectory
     }
 
+    /// The controllers' and observers' model.
     pub fn nominal(&self) -> &M {
         &self.nominal
     }
 
+    /// The observer slots, in order.
     pub fn observers(&self) -> &[ObserverSlot<N>] {
         &self.slots
     }
@@ -223,6 +251,8 @@ impl<M: RobotModel<N>, const N: usize> FaultTolerantController<M, N> {
         &self.sensor
     }
 
+    /// What the last step computed besides the torque (after a refused step, `tau` is the safe
+    /// torque and the rest is that of the last step that reached the diagnosis).
     pub fn output(&self) -> &StepOutput<N> {
         &self.output
     }

@@ -8,6 +8,7 @@ use serde::{Deserialize, Serialize};
 #[serde(rename_all = "snake_case")]
 #[repr(i32)]
 pub enum Status {
+    /// The torque is the control law's, after the limits.
     Ok = 0,
     /// A measured q or q' is NaN or infinite. Output: the safe torque.
     NonFiniteMeasurement = 1,
@@ -24,10 +25,12 @@ pub enum Status {
 }
 
 impl Status {
+    /// The number the C ABI returns.
     pub fn code(self) -> i32 {
         self as i32
     }
 
+    /// One line for messages.
     pub fn describe(self) -> &'static str {
         match self {
             Status::Ok => "ok",
@@ -55,6 +58,7 @@ pub enum SafeOutput {
 /// A step that did not succeed: why, where, and the torque to apply instead.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct StepError<const N: usize> {
+    /// Why (never [`Status::Ok`]).
     pub status: Status,
     /// The offending joint (0-based) for measurement and torque errors, the observer slot for
     /// [`Status::ObserverDiverged`].
