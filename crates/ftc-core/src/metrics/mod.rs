@@ -14,6 +14,7 @@ mod stream;
 pub use stream::MetricsAccumulator;
 use stream::SumSq;
 
+/// One observer's fault detection (Remark 3) per joint.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct DetectionMetrics {
     /// First alarm at or after the joint's true fault time, s.
@@ -41,6 +42,7 @@ pub struct IdentificationMetrics {
     pub kind: Vec<Option<IdentifiedKind>>,
     /// Loss fraction c gamma at the end of the run, for joints identified as a loss.
     pub loss: Vec<Option<f64>>,
+    /// Its standard error at the end of the run.
     pub loss_std: Vec<Option<f64>>,
     /// Time from which the loss estimate stays within 10 % of its final value, s.
     pub settled: Vec<Option<f64>>,
@@ -51,6 +53,7 @@ pub struct IdentificationMetrics {
 pub struct LimitViolations {
     /// `[lower, upper]` rad; null if the model gives none (then nothing is counted).
     pub qlim: Option<[f64; 2]>,
+    /// Samples with q outside qlim.
     pub samples: usize,
     /// Largest distance outside qlim, rad (0 if none).
     pub worst_excess: f64,
@@ -59,34 +62,46 @@ pub struct LimitViolations {
 /// One run's entry of `metrics.json` (schema 1).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct RunMetrics {
+    /// The run's id, e.g. `fault-gfxtsmc`.
     pub id: String,
+    /// The scenario's name.
     pub scenario: String,
+    /// The controller's name.
     pub controller: String,
+    /// The driving observer's name; None: no compensation.
     pub observer: Option<String>,
+    /// The watching observers' names.
     pub monitors: Vec<String>,
+    /// Whether the run reached its duration.
     pub completed: bool,
     /// Time of the last recorded sample, s.
     pub t_end: f64,
+    /// Why the run ended early.
     pub stop: Option<StopReason>,
+    /// The scenario's metric windows `[start, end)`, s (the last one closed).
     pub windows: Vec<[f64; 2]>,
-    /// rad, [joint][window].
+    /// RMS of e = q - q_d, rad, `[joint][window]` (null: no sample in the window).
     pub tracking_rms: Vec<Vec<Option<f64>>>,
+    /// Largest |e|, rad, `[joint][window]`.
     pub tracking_max: Vec<Vec<Option<f64>>>,
     /// m, per window: RMS of |p - p_d| of the wrist centre.
     pub cartesian_rms: Vec<Option<f64>>,
-    /// rad/s^2, observer -> [joint][window] RMS of Omega_hat - Omega.
+    /// rad/s^2, observer -> `[joint][window]` RMS of Omega_hat - Omega.
     pub estimation_rms: BTreeMap<String, Vec<Vec<Option<f64>>>>,
     /// N m per joint, whole run.
     pub torque_rms: Vec<f64>,
+    /// Largest |tau|, N m per joint, whole run.
     pub torque_max: Vec<f64>,
     /// RMS of the sample-to-sample torque difference, N m per joint.
     pub torque_chatter: Vec<f64>,
-    /// The same per window, [joint][window] (separates a reaching transient from steady state).
+    /// The same per window, `[joint][window]` (separates a reaching transient from steady state).
     pub torque_chatter_windows: Vec<Vec<Option<f64>>>,
+    /// Per observer by name.
     pub detection: BTreeMap<String, DetectionMetrics>,
     /// The sensor-fault residual's alarms, which label the observers' alarms in `detection`.
     #[serde(default)]
     pub sensor_detection: SensorDetectionMetrics,
+    /// Per observer by name.
     pub identification: BTreeMap<String, IdentificationMetrics>,
     /// Per joint, on the true state.
     pub limit_violations: Vec<LimitViolations>,

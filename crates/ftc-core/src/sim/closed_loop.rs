@@ -20,12 +20,16 @@ use crate::robot::RobotModel;
 /// from the seed, so a run is reproducible on its own.
 #[derive(Clone, Debug, PartialEq)]
 pub struct MeasurementNoise<const N: usize> {
+    /// Seed of the run's ChaCha8 generator.
     pub seed: u64,
+    /// Standard deviation per joint, rad.
     pub position_std: SVector<f64, N>,
+    /// Standard deviation per joint, rad/s.
     pub velocity_std: SVector<f64, N>,
 }
 
 impl<const N: usize> MeasurementNoise<N> {
+    /// Noise of these standard deviations (rad, rad/s) from `seed`.
     pub fn new(seed: u64, position_std: SVector<f64, N>, velocity_std: SVector<f64, N>) -> Self {
         Self { seed, position_std, velocity_std }
     }
@@ -48,21 +52,28 @@ pub struct StopReason {
     pub time: f64,
     /// Signal name as in the recording, e.g. `qd2`, `tau3`, `fxtsosmo`.
     pub signal: String,
+    /// The offending value (NaN where there is none).
     pub value: f64,
+    /// One line for the user: what, where and when.
     pub message: String,
 }
 
+/// A run with every sample recorded.
 pub struct SimResult<const N: usize> {
+    /// Every signal of every sample up to the end or the stop.
     pub recording: Recording,
+    /// Why the run ended early; None if it ran its duration.
     pub stop: Option<StopReason>,
     /// Per observer, in slot order: its name and detection summary.
     pub detection: Vec<(&'static str, DetectionSummary<N>)>,
-    /// The plant model's joint ranges (qlim), for the metrics' `limit_violations`.
+    /// The controllers' model's joint ranges (qlim), for the metrics' `limit_violations` (a
+    /// mismatched plant keeps them).
     pub joint_limits: [Option<[f64; 2]>; N],
 }
 
 /// How a run ended, whatever its recorder kept.
 pub struct Outcome<const N: usize> {
+    /// Why the run ended early; None if it ran its duration.
     pub stop: Option<StopReason>,
     /// Per observer, in slot order: its name and detection summary.
     pub detection: Vec<(&'static str, DetectionSummary<N>)>,
@@ -140,6 +151,7 @@ impl<const N: usize> Checkpoint<N> {
         Self { next: 0, x: x0, rng, sensor_faults, scores: online.observers().iter().map(|_| DetectionScore::new(fault_times)).collect() }
     }
 
+    /// Index k of the next sample to run (t_k = k h).
     pub fn next_sample(&self) -> usize {
         self.next
     }
@@ -152,6 +164,7 @@ impl<const N: usize> Checkpoint<N> {
         }
     }
 
+    /// How the run ended so far: `stop` and the detection scores per observer slot.
     pub fn outcome<M: RobotModel<N>>(&self, online: &FaultTolerantController<M, N>, stop: Option<StopReason>) -> Outcome<N> {
         let detection = online.observers().iter().zip(&self.scores).map(|(s, sc)| (s.name(), sc.summary().clone())).collect();
         Outcome { stop, detection, joint_limits: online.nominal().joint_limits() }
@@ -169,10 +182,15 @@ struct Command<const N: usize> {
 
 /// One run of a loop that drives several: its blocks, borrowed for a stretch of samples.
 pub struct LockstepRun<'a, P, M, S, const N: usize> {
+    /// The true system.
     pub plant: &'a mut P,
+    /// The fault-tolerant controller that drives it.
     pub online: &'a mut FaultTolerantController<M, N>,
+    /// Noise on what the online block measures; None: exact.
     pub noise: Option<&'a MeasurementNoise<N>>,
+    /// Where the run stands.
     pub at: &'a mut Checkpoint<N>,
+    /// Receives every sample.
     pub recorder: &'a mut S,
     /// Why the run stopped, once it has.
     pub stop: Option<StopReason>,

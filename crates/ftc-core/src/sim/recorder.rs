@@ -2,7 +2,8 @@
 //!
 //! The loop knows its output only through [`Recorder`]: `ftc run` keeps every signal in a
 //! [`Recording`] ([`RecordingSink`]); a sweep keeps only its metrics, accumulated as the
-//! samples go by (`metrics::MetricsAccumulator`), which spares it the 76-column table.
+//! samples go by (`metrics::MetricsAccumulator`), which spares it the table (73 columns for
+//! three joints and two observers).
 
 use nalgebra::{SVector, Vector3};
 
@@ -13,7 +14,9 @@ use crate::state::JointState;
 
 /// The signals of one control sample t_k, true state and true Omega (not the measurement).
 pub struct Sample<'a, const N: usize> {
+    /// t_k, s.
     pub t: f64,
+    /// The true q (rad) and q' (rad/s) at t_k.
     pub x: &'a JointState<N>,
     /// q_d(t_k).
     pub reference: &'a SVector<f64, N>,
@@ -23,6 +26,7 @@ pub struct Sample<'a, const N: usize> {
     pub omega: &'a SVector<f64, N>,
     /// Wrist centre p(q) and p(q_d), m.
     pub tool: &'a Vector3<f64>,
+    /// p(q_d), m.
     pub tool_reference: &'a Vector3<f64>,
     /// The observers after the step, in slot order (driver first).
     pub observers: &'a [ObserverSlot<N>],
@@ -33,6 +37,7 @@ pub struct Sample<'a, const N: usize> {
 /// Receives every sample of a run, in time order. Called inside the sample loop: an
 /// implementation must not allocate, lock or print (its buffers are sized before the run).
 pub trait Recorder<const N: usize> {
+    /// Takes sample t_k, once the step and the plant's integration over [t_k, t_k + h] are done.
     fn record(&mut self, s: &Sample<'_, N>);
 }
 
@@ -46,6 +51,9 @@ const CARTESIAN: [&str; 6] = ["x", "y", "z", "x_d", "y_d", "z_d"];
 
 /// Every signal of every sample, as `ftc run` writes it.
 pub struct RecordingSink {
+    /// The table: `t`, then per joint q, q_d, e, qd, tau, omega; per observer omega_hat, k,
+    /// alarm, kind, loss, loss_std; x, y, z, x_d, y_d, z_d; sensor residual and alarm; per
+    /// observer the alarms' kind.
     pub recording: Recording,
     obs_base: usize,
     cart_base: usize,

@@ -3,7 +3,9 @@
 /// Name and unit of one recorded column, e.g. `q2` in `rad`.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct ColumnSpec {
+    /// E.g. `q2`, `fxtsosmo.omega_hat1`.
     pub name: String,
+    /// E.g. `rad`, `N m`; `1` for flags, `code` for enumerations.
     pub unit: &'static str,
 }
 
@@ -16,19 +18,23 @@ pub struct Recording {
 }
 
 impl Recording {
+    /// An empty table with room for `rows` rows.
     pub fn with_capacity(columns: Vec<ColumnSpec>, rows: usize) -> Self {
         let width = columns.len();
         Self { columns, data: Vec::with_capacity(width * rows) }
     }
 
+    /// The columns, in order.
     pub fn columns(&self) -> &[ColumnSpec] {
         &self.columns
     }
 
+    /// Number of columns.
     pub fn width(&self) -> usize {
         self.columns.len()
     }
 
+    /// Number of rows pushed.
     pub fn rows(&self) -> usize {
         if self.columns.is_empty() { 0 } else { self.data.len() / self.columns.len() }
     }
@@ -42,11 +48,13 @@ impl Recording {
         &mut self.data[start..]
     }
 
+    /// Row i (panics past the last row).
     pub fn row(&self, i: usize) -> &[f64] {
         let w = self.width();
         &self.data[i * w..(i + 1) * w]
     }
 
+    /// Index of the column of that name.
     pub fn column_index(&self, name: &str) -> Option<usize> {
         self.columns.iter().position(|c| c.name == name)
     }
@@ -57,6 +65,7 @@ impl Recording {
         Some(self.column_at(j))
     }
 
+    /// Values of column j, copied out.
     pub fn column_at(&self, j: usize) -> Vec<f64> {
         let w = self.width();
         self.data.iter().skip(j).step_by(w).copied().collect()
