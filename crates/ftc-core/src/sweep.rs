@@ -6,6 +6,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::scenario::Scenario;
 
+/// How the cases are made from the axes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum SweepMode {
@@ -20,11 +21,15 @@ pub enum SweepMode {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Axis {
+    /// The scenario field, as a TOML key path.
     pub path: String,
+    /// The values to take (finite, at least one); they win over `range`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub values: Option<Vec<f64>>,
+    /// `[low, high]`, low <= high.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub range: Option<[f64; 2]>,
+    /// Grid mode: evenly spaced values over `range`, both ends included (1: `low` only).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub steps: Option<usize>,
 }
@@ -33,6 +38,7 @@ pub struct Axis {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SweepSpec {
+    /// Names the sweep's outputs.
     pub name: String,
     /// Built-in scenario to start from...
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -40,29 +46,37 @@ pub struct SweepSpec {
     /// ...or a scenario file, relative to the sweep file.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub base_file: Option<String>,
+    /// Grid or random.
     pub mode: SweepMode,
-    /// Random mode: number of cases and the generator's seed.
+    /// Random mode: number of cases, 1..=[`MAX_CASES`].
     #[serde(default)]
     pub samples: usize,
+    /// Random mode: the generator's seed.
     #[serde(default)]
     pub seed: u64,
+    /// The varied fields, at least one.
     pub axes: Vec<Axis>,
 }
 
 /// One case: its index in the sweep and one value per axis.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Case {
+    /// 0-based position in the sweep.
     pub index: usize,
+    /// The value of each axis, in the axes' order.
     pub values: Vec<f64>,
 }
 
 /// Largest sweep accepted (a typo in `steps` should not try to allocate a billion cases).
 pub const MAX_CASES: usize = 10_000_000;
 
+/// A sweep file that does not define a set of cases.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("{field}: {message}")]
 pub struct SweepError {
+    /// The sweep file's key, e.g. `axes[1].steps`.
     pub field: String,
+    /// What is wrong.
     pub message: String,
 }
 

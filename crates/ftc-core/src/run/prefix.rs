@@ -24,6 +24,7 @@ impl<R: RobotModel<N> + Clone, const N: usize> Prefix<R, N> {
         Some(Self { online: self.online.fork()?, at: self.at.clone(), metrics: self.metrics.clone() })
     }
 
+    /// Samples run so far: the next sample's index.
     pub fn samples(&self) -> usize {
         self.at.next_sample()
     }
@@ -43,7 +44,7 @@ impl<R: RobotModel<N> + Clone, const N: usize> BuiltRun<R, N> {
     }
 
     /// This run's metrics, continued from `prefix` (a fork of a prefix of a run that computes
-    /// the same samples so far: see [`Scenario::shared_until`] and [`Timing::samples_before`]).
+    /// the same samples so far: see [`Scenario::shared_until`] and [`Timing::samples_before`](crate::state::Timing::samples_before)).
     pub fn metrics_from(self, prefix: Prefix<R, N>, run: &RunSpec, scenario: &Scenario) -> RunMetrics {
         let mut c = self.continued(prefix);
         c.advance(usize::MAX);

@@ -14,13 +14,17 @@ pub struct ScenarioDiagnostic {
     pub line: Option<usize>,
     /// Key path, e.g. `controllers.gfxtsmc.gam` or `faults[0].joint`.
     pub key: String,
+    /// What is wrong and what is allowed.
     pub message: String,
 }
 
+/// Every problem of one scenario file.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("{} problem(s) in {file}:\n{}", .diagnostics.len(), .diagnostics.iter().map(|d| format!("  {file}:{}: {}: {}", d.line.map_or("-".to_string(), |l| l.to_string()), d.key, d.message)).collect::<Vec<_>>().join("\n"))]
 pub struct ScenarioTextError {
+    /// The file as named by the caller.
     pub file: String,
+    /// A syntax error alone, or the unknown keys and bad types, then the range checks.
     pub diagnostics: Vec<ScenarioDiagnostic>,
 }
 

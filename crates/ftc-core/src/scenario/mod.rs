@@ -41,6 +41,7 @@ pub struct RobotSpec {
     /// DH table (TOML) in the Robotics Toolbox's conventions.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub dh: Option<String>,
+    /// URDF file of a serial chain.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub urdf: Option<String>,
     /// MJCF (MuJoCo XML) file of a serial arm.
@@ -72,6 +73,7 @@ pub fn engine_name(builtin: &str) -> Option<&'static str> {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RunChoice {
+    /// One of [`CONTROLLERS`].
     pub controller: String,
     /// Observer whose compensation drives the controller (only for controllers that use one).
     #[serde(default)]
@@ -87,13 +89,31 @@ pub struct RunChoice {
 pub enum TrajectorySpec {
     /// The paper's (60): one common frequency omega (rad/s), per joint
     /// `cos_amp cos(omega t + phase) + sin_amp sin(omega t + phase) + offset`.
-    Harmonic { omega: f64, joints: Vec<HarmonicJoint> },
+    Harmonic {
+        /// rad/s.
+        omega: f64,
+        /// One per joint.
+        joints: Vec<HarmonicJoint>,
+    },
     /// Per joint `offset + sum amplitude sin(omega t + phase)`.
-    Sines { joints: Vec<SineSumJoint> },
+    Sines {
+        /// One per joint.
+        joints: Vec<SineSumJoint>,
+    },
     /// Rest-to-rest quintic from `start` to `goal` (rad), starting at `t0`, lasting `duration` (s).
-    Quintic { start: Vec<f64>, goal: Vec<f64>, t0: f64, duration: f64 },
+    Quintic {
+        /// rad, one per joint.
+        start: Vec<f64>,
+        /// rad, one per joint.
+        goal: Vec<f64>,
+        /// s.
+        t0: f64,
+        /// s.
+        duration: f64,
+    },
 }
 
+/// x(0); SPEC section 2: `q(0) = q_d(0) + [0.1, -0.1, 0.1]` rad, `q'(0) = 0`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct InitialState {
@@ -107,6 +127,7 @@ pub struct InitialState {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SensorNoise {
+    /// Seed of the run's generator.
     pub seed: u64,
     /// rad.
     pub position_std: Vec<f64>,
@@ -114,27 +135,36 @@ pub struct SensorNoise {
     pub velocity_std: Vec<f64>,
 }
 
+/// Both observers' gains (`[observers.fxtsmo]`, `[observers.fxtsosmo]`), whichever run.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, Default)]
 #[serde(deny_unknown_fields)]
 pub struct ObserverConfig {
+    /// FxTSMO (14) with the filter (20).
     pub fxtsmo: FxtsmoParams,
+    /// FxTSOSMO (21)-(22).
     pub fxtsosmo: FxtsosmoParams,
 }
 
+/// Every controller's gains (`[controllers.*]`), whichever runs.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, Default)]
 #[serde(deny_unknown_fields)]
 pub struct ControllerConfig {
+    /// Computed torque.
     pub ctc: CtcParams,
+    /// Nonsingular fast terminal SMC.
     pub nftsmc: NftsmcParams,
+    /// The paper's GFxTSMC (45)-(52), (58).
     pub gfxtsmc: GfxtsmcParams,
 }
 
+/// Fault detection of Remark 3 (SPEC section 4), identification and the sensor-consistency
+/// monitor.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct DetectionConfig {
     /// Per joint, rad/s^2 (Remark 3).
     pub threshold: Vec<f64>,
-    /// s.
+    /// How long |Omega_hat_i| must stay above the threshold, s.
     pub dwell: f64,
     /// Time constant of the fault identification's exponential window, s (beyond the paper).
     #[serde(default = "default_identification_window")]
@@ -262,11 +292,14 @@ impl Default for Outputs {
     }
 }
 
-/// Everything one run needs. Joint numbers in faults, friction and locks are 1-based.
+/// Everything one run needs. Joint numbers in faults, sensor faults, friction and locks are
+/// 1-based.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Scenario {
+    /// E.g. `paper-fault`.
     pub name: String,
+    /// One line for listings.
     pub description: String,
     /// Metric windows [start, end), s; the last one includes its end.
     pub windows: Vec<[f64; 2]>,
@@ -276,14 +309,20 @@ pub struct Scenario {
     /// Per joint |tau_k - tau_(k-1)| <= rate h, N m/s; none if absent.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub torque_rate_limit: Option<Vec<f64>>,
+    /// The arm: the controllers' model, and the plant's before `[plant]` changes it.
     pub robot: RobotSpec,
+    /// Controller and observers unless the command line says otherwise.
     pub run: RunChoice,
+    /// q_d(t), (60) in the paper's scenarios.
     pub trajectory: TrajectorySpec,
+    /// x(0) relative to q_d(0).
     pub initial: InitialState,
+    /// Sample period, plant sub-steps and duration (SPEC section 3).
     pub timing: Timing,
     /// The divergence guard (TOML `[limits]`).
     #[serde(rename = "limits")]
     pub guard: DivergenceGuard,
+    /// Faults of the plant (1) with their time profiles (4), e.g. (59), (63).
     #[serde(default)]
     pub faults: Vec<Fault>,
     /// Faults of the position and velocity sensors: they corrupt the measurement, not the plant.
@@ -295,18 +334,25 @@ pub struct Scenario {
     /// tau_d(t) of (62), one series per joint, N m.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub disturbance: Option<Vec<TrigSeries>>,
+    /// Measurement noise; none if absent.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub noise: Option<SensorNoise>,
     /// The plant's differences from the controllers' model; none: matched.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub plant: Option<PlantMismatch>,
+    /// Observer gains.
     pub observers: ObserverConfig,
+    /// Controller gains.
     pub controllers: ControllerConfig,
+    /// Detection thresholds and windows.
     pub detection: DetectionConfig,
+    /// The online block's behaviour on bad measurements and saturation.
     #[serde(default)]
     pub online: OnlineConfig,
+    /// What to do when q_d leaves qlim.
     #[serde(default)]
     pub joint_limits: JointLimitsConfig,
+    /// Files a run writes.
     #[serde(default)]
     pub outputs: Outputs,
 }
@@ -314,10 +360,15 @@ pub struct Scenario {
 /// What one run drives and watches: a controller, optionally a driving observer, monitors.
 #[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub struct RunSpec {
+    /// Names the run's outputs, e.g. `fault-gfxtsmc`.
     pub id: String,
+    /// The scenario's name.
     pub scenario: String,
+    /// One of [`CONTROLLERS`].
     pub controller: String,
+    /// The driving observer, one of [`OBSERVERS`]; only for a controller that uses one.
     pub observer: Option<String>,
+    /// Observers that only watch.
     pub monitors: Vec<String>,
 }
 
@@ -347,12 +398,29 @@ impl RunSpec {
     }
 }
 
+/// Why a scenario cannot make a run.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ScenarioError {
+    /// Values out of range, all of them.
     #[error("scenario '{scenario}' is invalid:\n{}", .errors.iter().map(|e| format!("  - {e}")).collect::<Vec<_>>().join("\n"))]
-    Invalid { scenario: String, errors: Vec<FieldError> },
+    Invalid {
+        /// The scenario's name.
+        scenario: String,
+        /// Every field that fails its check.
+        errors: Vec<FieldError>,
+    },
+    /// A controller or observer name that does not exist.
     #[error("unknown {what} '{name}'; valid names: {}", .valid.join(", "))]
-    UnknownName { what: &'static str, name: String, valid: Vec<&'static str> },
+    UnknownName {
+        /// `controller` or `observer`.
+        what: &'static str,
+        /// The name given.
+        name: String,
+        /// The names there are.
+        valid: Vec<&'static str>,
+    },
+    /// Valid parts that do not fit together (a driver for a law without compensation, a
+    /// joint count the model does not have, ...).
     #[error("{0}")]
     Combination(String),
 }

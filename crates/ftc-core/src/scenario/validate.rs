@@ -9,8 +9,11 @@ use crate::fault::{FaultKind, SensorFaultKind};
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("{field} = {value}: {allowed}")]
 pub struct FieldError {
+    /// TOML key path, e.g. `faults[0].joint`.
     pub field: String,
+    /// The value found, as text.
     pub value: String,
+    /// What the field must be.
     pub allowed: String,
 }
 
