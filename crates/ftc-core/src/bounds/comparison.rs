@@ -63,15 +63,52 @@ impl System<2> for SuperTwisting {
 #[serde(rename_all = "snake_case", tag = "kind")]
 pub enum Law {
     /// `z' = -a [z]^p - b [z]^r` (Lemma 1): sliding phase (46), FxTSMO error (15).
-    FixedTime { a: f64, p: f64, b: f64, r: f64 },
+    FixedTime {
+        /// Gain of the term with p < 1.
+        a: f64,
+        /// 0 < p < 1.
+        p: f64,
+        /// Gain of the term with r > 1.
+        b: f64,
+        /// r > 1.
+        r: f64,
+    },
     /// `z' = -k [z]^gam`, 0 < gam < 1: settles in `|z0|^(1-gam) / (k (1-gam))`.
-    FiniteTime { k: f64, gam: f64 },
+    FiniteTime {
+        /// Gain.
+        k: f64,
+        /// 0 < gam < 1.
+        gam: f64,
+    },
     /// `z' = -k z`: never settles to 0; reaches |z| = tol after `ln(|z0|/tol)/k`.
-    Asymptotic { k: f64 },
+    Asymptotic {
+        /// Rate, 1/s.
+        k: f64,
+    },
     /// Reaching phase with g = 1: `s_i' = -lam1 [s_i]^m1 - lam2 [s_i]^m2`, s(0) = z0 (1, -1, 1).
-    Reaching { lam1: f64, m1: f64, lam2: f64, m2: f64 },
+    Reaching {
+        /// lambda_1 of (52).
+        lam1: f64,
+        /// 0 < m1 < 1.
+        m1: f64,
+        /// lambda_2 of (52).
+        lam2: f64,
+        /// m2 > 1.
+        m2: f64,
+    },
     /// FxTSOSMO error (24) with e(0) = z0, sigma(0) = 0 and `d = L sign(sigma)`.
-    SuperTwisting { lam1: f64, kappa2: f64, g2: f64, k: f64, l: f64 },
+    SuperTwisting {
+        /// lambda_1 = kappa1 + mu1 of (23).
+        lam1: f64,
+        /// kappa2 of (21).
+        kappa2: f64,
+        /// g2 of (21).
+        g2: f64,
+        /// The constant sliding gain k, rad/s^3.
+        k: f64,
+        /// L, the bound on |dOmega/dt| (8), rad/s^3.
+        l: f64,
+    },
 }
 
 /// One simulated settling.
@@ -82,6 +119,7 @@ pub struct Settling {
     /// Upper bound on the time left from the tolerance to exactly 0 (scalar laws with a
     /// term of exponent < 1: `tol^(1-p) / (a (1-p))`), s.
     pub tail: Option<f64>,
+    /// Integration steps tried, rejected ones included.
     pub steps: usize,
 }
 
@@ -142,11 +180,15 @@ impl Law {
 /// One comparison system of the study with the bound it is checked against.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct ComparisonSystem {
+    /// Short key, e.g. `sliding`.
     pub name: &'static str,
+    /// One line with its equation number and gains.
     pub description: String,
+    /// The system simulated.
     pub law: Law,
     /// s; None for the finite-time and asymptotic laws, whose settling grows with z0.
     pub bound: Option<f64>,
+    /// The supremum of its settling time where the bound gives one in closed form, s.
     pub exact_worst_case: Option<f64>,
     /// Simulation horizon, s.
     pub t_end: f64,
@@ -195,7 +237,7 @@ pub fn log_space(lo: f64, hi: f64, per_decade: usize) -> Vec<f64> {
 }
 
 /// |e| at which the reaching phase's premise g >= 1 stops holding on approach to s = 0
-/// (there |T| = k2 |e|^gam): `(T*/k2)^(1/gam)`, rad (25.7 by default).
+/// (there |T| = k2 |e|^gam): `(T*/k2)^(1/gam)`, rad (25.6 by default).
 pub fn reaching_g_error(g: &GfxtsmcParams) -> f64 {
     (reaching_g_threshold(g) / g.k2).powf(1.0 / g.gam)
 }

@@ -18,6 +18,7 @@ use crate::scenario::{Scenario, PAPER_JOINTS};
 pub struct StateTerm {
     /// When it starts acting, s.
     pub start: f64,
+    /// What the term is and why its rate is unknown.
     pub what: String,
 }
 
@@ -28,14 +29,16 @@ pub struct JointRate {
     pub joint: usize,
     /// sup |d/dt sum gamma phi| of the joint's additive faults, onsets included, rad/s^3.
     pub additive: f64,
-    /// sup |sum gamma phi'|: the rate of the fault signals once on, without the onset term.
+    /// sup |sum gamma phi'|: the rate of the fault signals once on, without the onset term,
+    /// rad/s^3.
     pub additive_smooth: f64,
     /// sup |sum gamma phi|, rad/s^2.
     pub additive_max_abs: f64,
-    /// sup |dOmega_i/dt| before any state-dependent term starts: L is at least this.
+    /// sup |dOmega_i/dt| before any state-dependent term starts: L is at least this, rad/s^3.
     pub lower_bound: f64,
+    /// The terms of Omega_i whose rate the data do not give.
     pub state_dependent: Vec<StateTerm>,
-    /// L itself: known only when no term depends on the state.
+    /// L itself, rad/s^3: known only when no term depends on the state.
     pub l: Option<f64>,
 }
 

@@ -33,12 +33,16 @@ pub use scenario::{BoundsError, ScenarioBounds};
 /// One premise of a bound: whether it holds, with the numbers that decide it.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Condition {
+    /// The premise, e.g. `k > L`.
     pub name: String,
+    /// Whether it is shown to hold.
     pub holds: bool,
+    /// The numbers that decide it, or why it cannot be checked.
     pub detail: String,
 }
 
 impl Condition {
+    /// A premise and its verdict.
     pub fn new(name: impl Into<String>, holds: bool, detail: impl Into<String>) -> Self {
         Self { name: name.into(), holds, detail: detail.into() }
     }
@@ -53,7 +57,9 @@ pub struct Bound {
     /// The exact supremum of the settling time of the bound's comparison system over all
     /// initial values, where it has a closed form, s.
     pub exact_worst_case: Option<f64>,
+    /// Every condition holds.
     pub applicable: bool,
+    /// The premises the bound rests on.
     pub conditions: Vec<Condition>,
 }
 
@@ -90,8 +96,11 @@ impl Bound {
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 #[error("{parameter} = {value}: must be {allowed}")]
 pub struct GainError {
+    /// Its scenario key, e.g. `controllers.gfxtsmc.gam`.
     pub parameter: String,
+    /// The value given.
     pub value: f64,
+    /// The range the proof needs.
     pub allowed: String,
 }
 

@@ -10,10 +10,13 @@ use super::phases::{fxtsmo_observer, fxtsosmo_best_k, fxtsosmo_observer, fxtsosm
 use super::{secs, Bound, Condition, GainError};
 use crate::scenario::{RunSpec, Scenario, ScenarioError, PAPER_JOINTS};
 
+/// Why a scenario's bounds cannot be formed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum BoundsError {
+    /// A gain outside the range a proof needs.
     #[error(transparent)]
     Gain(#[from] GainError),
+    /// The scenario is invalid or cannot be built on the closed-form PUMA 560.
     #[error(transparent)]
     Scenario(#[from] ScenarioError),
 }
@@ -22,20 +25,27 @@ pub enum BoundsError {
 /// scenario, plus the FxTSMO's for comparison.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct ScenarioBounds {
+    /// The scenario's name.
     pub scenario: String,
     /// What the scenario's data say about L per joint.
     pub rates: Vec<JointRate>,
     /// Omega(0) per joint, rad/s^2: the observers start from xi(0) = 0.
     pub omega0: Vec<f64>,
+    /// T_o of the FxTSMO (15), for comparison.
     pub t_o_fxtsmo: Bound,
+    /// T_o of the FxTSOSMO, (23) as corrected by SPEC section 6, the worst joint's.
     pub t_o_fxtsosmo: Bound,
+    /// T_r, reaching phase (40) as corrected by SPEC section 6.
     pub t_r: Bound,
+    /// T_s, sliding phase (46).
     pub t_s: Bound,
+    /// T_max = T_o + T_r + T_s, (54) without its margin epsilon(tau), with the FxTSOSMO's T_o.
     pub t_max: Bound,
 }
 
 /// Omega at t = 0 from the plant's first acceleration (every fault profile is 0 at t = 0, so
-/// the torque does not enter and 0 serves).
+/// the torque enters only through a `[plant]` mismatch of M; with one, this is Omega(0) at
+/// zero torque).
 fn omega_at_start(s: &Scenario) -> Result<SVector<f64, PAPER_JOINTS>, ScenarioError> {
     let run = RunSpec { id: "bounds".into(), scenario: s.name.clone(), controller: "ctc".into(), observer: None, monitors: vec![] };
     let p = crate::run::BuiltRun::akb(s, &run)?;
@@ -58,6 +68,7 @@ fn fmt_vec(v: &[f64]) -> String {
 }
 
 impl ScenarioBounds {
+    /// Every bound of SPEC section 6 for a validated scenario on the closed-form PUMA 560.
     pub fn of(s: &Scenario) -> Result<Self, BoundsError> {
         s.validate()?;
         let rates = joint_rates(s);

@@ -71,7 +71,7 @@ pub struct NonsingularFixedTimeSmc {
 pub struct SurfaceValue {
     /// s of (45), rad.
     pub s: f64,
-    /// T = e' + k1 [e]^alpha, rad/s.
+    /// `T = e' + k1 [e]^alpha`, rad/s.
     pub t: f64,
     /// g = (1/gam) k2^(-1/gam) |T|^(1/gam - 1) >= 0, the gain of s' on e'', s^2.
     pub g: f64,

@@ -1,6 +1,6 @@
 //! Sensor faults: they corrupt what the controller and observers measure, never the plant
-//! (beyond the paper, whose section 6 leaves them out). In scenario files each is one flat `[[sensor_faults]]` table: `kind`,
-//! `joint` (1-based), `onset` (s) and the kind's parameters.
+//! (beyond the paper, whose section 6 leaves them out). In scenario files each is one flat
+//! `[[sensor_faults]]` table: `kind`, `joint` (1-based), `onset` (s) and the kind's parameters.
 
 use rand::SeedableRng;
 use rand_distr::{Distribution, StandardNormal};

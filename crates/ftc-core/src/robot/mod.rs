@@ -86,8 +86,9 @@ pub trait RobotModel<const N: usize>: Send + Sync {
         false
     }
 
-    /// M (row-major) and C q' + G at four states in lanes, lane l bit for bit [`RobotModel::dynamics`]
-    /// at `(q[l], qd[l])`. This default takes the lanes one by one; a closed form computes them at once.
+    /// M (row-major) and C q' + G at four states in lanes, lane l bit for bit
+    /// [`RobotModel::dynamics`] at `(q[l], qd[l])`. This default takes the lanes one by one; a
+    /// closed form computes them at once.
     fn dynamics_lanes(&self, q: &[F64x4; N], qd: &[F64x4; N]) -> ([[F64x4; N]; N], [F64x4; N]) {
         let d: [DynamicsTerms<N>; LANES] = std::array::from_fn(|l| self.dynamics(&lane(q, l), &lane(qd, l)));
         let m = std::array::from_fn(|i| std::array::from_fn(|j| F64x4::from(std::array::from_fn::<f64, LANES, _>(|l| d[l].m[(i, j)]))));

@@ -44,7 +44,8 @@ impl<R: RobotModel<N> + Clone, const N: usize> BuiltRun<R, N> {
     }
 
     /// This run's metrics, continued from `prefix` (a fork of a prefix of a run that computes
-    /// the same samples so far: see [`Scenario::shared_until`] and [`Timing::samples_before`](crate::state::Timing::samples_before)).
+    /// the same samples so far: see [`Scenario::shared_until`] and
+    /// [`Timing::samples_before`](crate::state::Timing::samples_before)).
     pub fn metrics_from(self, prefix: Prefix<R, N>, run: &RunSpec, scenario: &Scenario) -> RunMetrics {
         let mut c = self.continued(prefix);
         c.advance(usize::MAX);
