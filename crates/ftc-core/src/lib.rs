@@ -23,3 +23,8 @@ pub mod sim;
 pub mod state;
 pub mod sweep;
 pub mod trajectory;
+
+/// The README's Rust snippet, compiled and run as a doctest so that it cannot go stale.
+#[cfg(doctest)]
+#[doc = include_str!("../../../README.md")]
+pub struct ReadmeDoctests;

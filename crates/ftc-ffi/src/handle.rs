@@ -44,13 +44,13 @@ pub(crate) unsafe fn get_mut<'a, H: Handle>(h: *mut H) -> Result<&'a mut H, c_in
 ///
 /// # Safety
 /// `text` is NULL or NUL-terminated; `err` is NULL or valid for `err_len` bytes.
-pub(crate) unsafe fn build<H: Handle>(text: *const c_char, err: *mut c_char, err_len: usize, what: &str, make: impl FnOnce(AnyRun) -> H) -> *mut H {
-    let built = guard(Err(format!("internal error: ftc panicked while building the {what}")), || {
+pub(crate) unsafe fn build<H: Handle>(text: *const c_char, err: *mut c_char, err_len: usize, what: &'static str, make: impl FnOnce(AnyRun) -> H) -> *mut H {
+    let built = guard(Err(crate::scenario::BuildError::Panic(what)), || {
         // SAFETY: forwarded caller contract.
         unsafe { crate::scenario::prepare(text) }.map(make)
     });
     // SAFETY: forwarded caller contract on `err`.
-    unsafe { write_text(err, err_len, built.as_ref().err().map_or("", String::as_str)) };
+    unsafe { write_text(err, err_len, &built.as_ref().err().map_or(String::new(), ToString::to_string)) };
     match built {
         Ok(x) => Box::into_raw(Box::new(x)),
         Err(_) => std::ptr::null_mut(),

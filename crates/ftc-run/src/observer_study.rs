@@ -28,9 +28,9 @@ pub struct Case {
     pub completed: bool,
     /// Time of its last sample, s.
     pub t_end: f64,
-    /// rad/s^2, observer -> [joint][window].
+    /// rad/s^2, observer -> `[joint][window]`.
     pub estimation_rms: std::collections::BTreeMap<String, Vec<Vec<Option<f64>>>>,
-    /// rad, [joint][window] of the closed loop driven by the FxTSOSMO.
+    /// rad, `[joint][window]`, of the closed loop driven by the FxTSOSMO.
     pub tracking_rms: Vec<Vec<Option<f64>>>,
 }
 

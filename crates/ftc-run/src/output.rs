@@ -1,4 +1,4 @@
-//! The files runs leave behind: metrics.json, timing.json, runs/<id>.csv; output folders made
+//! The files runs leave behind: metrics.json, timing.json, `runs/<id>.csv`; output folders made
 //! and proved writable before any work starts.
 
 use std::fs::{self, File};

@@ -46,7 +46,7 @@ pub struct Record {
     pub completed: bool,
     /// Time of its last sample, s.
     pub t_end: f64,
-    /// rad, [joint][window].
+    /// rad, `[joint][window]`.
     pub tracking_rms: Vec<Vec<Option<f64>>>,
     /// N m per joint.
     pub torque_max: Vec<f64>,
