@@ -1,0 +1,154 @@
+#!/usr/bin/env python3
+"""Regenerates every measured table of the book from ftc's own output.
+
+    python3 scripts/book/regenerate.py --ftc target/release/ftc [--only NAME ...] [--python PY] [--keep DIR]
+
+Runs the ftc commands each generator needs into a temporary folder (or DIR with --keep) and
+rewrites the blocks between `<!-- generated: BLOCK (COMMAND) -->` and `<!-- end generated -->`
+in docs/src. NAME is a generator (below) or one of its blocks. `cosim` needs a Python with the
+`ftc` package and `mujoco` (--python; skipped without it). Standard library only.
+
+Generator            ftc commands                                                blocks
+paper                ftc paper --out P --no-figures                              paper-rms paper-cartesian paper-chatter paper-estimation paper-detection identification paper-limit-violations
+claims               ftc paper, ftc observer-study, ftc run (paper-fault-literal: ctc, nftsmc)   paper-claims observer-study
+robustness           ftc robustness --out R --no-figures                         robustness-limits robustness-sensor
+bounds               ftc settle --out S; ftc bounds --scenario paper-fault --json  bounds-paper-fault settle-comparison settle-closed-loop
+limits               ftc scenario show paper-fault; ftc run FILE (13 cases)      limits-cases
+sensor               ftc scenario show paper-fault; ftc run FILE (7 cases)       sensor-kinds
+identification-window  ftc scenario show paper-fault; ftc run FILE (2 cases)     identification-window
+cosim                python -m ftc.cosim --study --out C                         cosim-study
+"""
+from __future__ import annotations
+
+import argparse
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from _common import BOOK, ftc  # noqa: E402
+
+GENERATORS: dict[str, list[str]] = {
+    "paper": ["paper-rms", "paper-cartesian", "paper-chatter", "paper-estimation", "paper-detection", "identification", "paper-limit-violations"],
+    "claims": ["paper-claims", "observer-study"],
+    "robustness": ["robustness-limits", "robustness-sensor"],
+    "bounds": ["bounds-paper-fault", "settle-comparison", "settle-closed-loop"],
+    "limits": ["limits-cases"],
+    "sensor": ["sensor-kinds"],
+    "identification-window": ["identification-window"],
+    "cosim": ["cosim-study"],
+}
+
+
+def block_names() -> set[str]:
+    return {b for bs in GENERATORS.values() for b in bs}
+
+
+def selected(only: list[str] | None) -> list[str]:
+    if not only:
+        return list(GENERATORS)
+    out = []
+    for name in only:
+        group = name if name in GENERATORS else next((g for g, bs in GENERATORS.items() if name in bs), None)
+        if group is None:
+            sys.exit(f"regenerate: unknown generator or block '{name}'; generators: {', '.join(GENERATORS)}")
+        if group not in out:
+            out.append(group)
+    return out
+
+
+class Outputs:
+    """Runs each ftc command once, on demand, into TMP."""
+
+    def __init__(self, binary: str, tmp: Path, python: str | None):
+        self.binary, self.tmp, self.python = binary, tmp, python
+        self.done: dict[str, Path] = {}
+
+    def get(self, key: str, *args: str) -> Path:
+        if key not in self.done:
+            out = self.tmp / key
+            t = time.monotonic()
+            print(f"running: ftc {' '.join(args)} --out {out}", flush=True)
+            ftc(self.binary, *args, "--out", str(out))
+            print(f"  {time.monotonic() - t:.1f} s", flush=True)
+            self.done[key] = out
+        return self.done[key]
+
+    def paper(self) -> Path:
+        return self.get("paper", "paper", "--no-figures")
+
+
+def run(group: str, o: Outputs, book: Path) -> None:
+    b = ["--book", str(book)]
+    if group == "paper":
+        import paper_tables
+
+        paper_tables.main([str(o.paper())] + b)
+    elif group == "claims":
+        import claims
+
+        obs = o.get("observer-study", "observer-study")
+        lc = o.get("literal-ctc", "run", "--scenario", "paper-fault-literal", "--controller", "ctc", "--no-figures")
+        ln = o.get("literal-nftsmc", "run", "--scenario", "paper-fault-literal", "--controller", "nftsmc", "--no-figures")
+        claims.main([str(o.paper()), str(obs), str(lc), str(ln)] + b)
+    elif group == "robustness":
+        import robustness_tables
+
+        robustness_tables.main([str(o.get("robustness", "robustness", "--no-figures"))] + b)
+    elif group == "bounds":
+        import settle_tables
+
+        settle = o.get("settle", "settle")
+        bounds = o.tmp / "bounds-paper-fault.json"
+        bounds.write_text(ftc(o.binary, "bounds", "--scenario", "paper-fault", "--json"))
+        settle_tables.main([str(settle), str(bounds)] + b)
+    elif group == "limits":
+        import limits_cases
+
+        limits_cases.main([o.binary, str(o.tmp / "limits")] + b)
+    elif group == "sensor":
+        import sensor_table
+
+        sensor_table.main([o.binary, str(o.tmp / "sensor")] + b)
+    elif group == "identification-window":
+        import identification_window
+
+        identification_window.main([o.binary, str(o.tmp / "identification-window")] + b)
+    elif group == "cosim":
+        if not o.python:
+            print("skipped: cosim (give --python PY, a Python with the ftc package and mujoco)")
+            return
+        import cosim_table
+
+        out = o.tmp / "cosim"
+        print(f"running: {o.python} -m ftc.cosim --study --out {out}", flush=True)
+        subprocess.run([o.python, "-m", "ftc.cosim", "--study", "--out", str(out)], check=True, stdout=subprocess.DEVNULL)
+        cosim_table.main([str(out)] + b)
+
+
+def main(argv=None) -> None:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0], formatter_class=argparse.RawDescriptionHelpFormatter, epilog=__doc__.split("\n\n", 2)[2])
+    p.add_argument("--ftc", required=True, help="the ftc binary (e.g. target/release/ftc)")
+    p.add_argument("--only", nargs="+", metavar="NAME", help="only these generators or blocks")
+    p.add_argument("--python", help="a Python with the ftc package and mujoco, for `cosim`")
+    p.add_argument("--keep", type=Path, help="write the ftc outputs here instead of a temporary folder")
+    p.add_argument("--book", type=Path, default=BOOK, help="the book's src folder (default docs/src)")
+    a = p.parse_args(argv)
+    groups = selected(a.only)
+    if a.keep:
+        a.keep.mkdir(parents=True, exist_ok=True)
+        o = Outputs(a.ftc, a.keep, a.python)
+        for gname in groups:
+            run(gname, o, a.book)
+    else:
+        with tempfile.TemporaryDirectory(prefix="ftc-book-") as tmp:
+            o = Outputs(a.ftc, Path(tmp), a.python)
+            for gname in groups:
+                run(gname, o, a.book)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,102 @@
+#!/usr/bin/env python3
+"""The tables of `ftc robustness` in the book, from its study.json.
+
+    ftc robustness --out DIR --no-figures
+    python3 scripts/book/robustness_tables.py DIR [--book docs/src]
+
+Rewrites blocks `robustness-limits` and `robustness-sensor` of results/robustness.md.
+"""
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from _common import book_dir, g, load_json, table, write
+
+PAGE = "results/robustness.md"
+LETTER = {"actuator": "a", "sensor": "s", None: None}
+
+
+def joints(xs, fmt):
+    return " / ".join(fmt(x) for x in xs)
+
+
+def detection(d: dict) -> str:
+    out = []
+    for t, k in zip(d["time"], d["kind"]):
+        cell = "-" if t is None else f"{t:.2f}"
+        if k is not None:
+            cell += f" {LETTER[k]}"
+        out.append(cell)
+    return " / ".join(out)
+
+
+def completed(c: dict) -> str:
+    return "yes" if c["completed"] else f"no, {c['t_end']:.1f} s"
+
+
+def find(cases: list[dict], controller: str, case: str) -> dict:
+    for c in cases:
+        if c["controller"] == controller and c["case"] == case:
+            return c
+    raise KeyError(f"study.json has no case {controller} {case}")
+
+
+LIMIT_CASES = [("unlimited-applied", "none", "-"), ("limit-100-applied", "100 %", "applied"), ("limit-50-applied", "50 %", "applied"), ("limit-50-commanded", "50 %", "commanded"), ("limit-25-applied", "25 %", "applied"), ("limit-25-commanded", "25 %", "commanded")]
+
+
+def controllers(study: dict) -> list[str]:
+    seen = []
+    for c in study["cases"]:
+        if c["controller"] not in seen:
+            seen.append(c["controller"])
+    return seen
+
+
+def limits_table(study: dict) -> str:
+    rows = []
+    w = [f"{a:g}-{b:g} s" for a, b in study["windows"]]
+    for ctl in controllers(study):
+        for case, limit, fed in LIMIT_CASES:
+            c = find(study["cases"], ctl, case)
+            rms = c["tracking_rms"]
+            rows.append([ctl, limit, fed, completed(c), joints([j[0] for j in rms], lambda v: g(v, 1e3)), joints([j[1] for j in rms], lambda v: g(v, 1e3)),
+                         joints(c["torque_max"], lambda v: f"{v:.0f}"), detection(c["detection"]), joints(c["detection"]["false_alarms"], str)])
+    head = ["controller", "torque limit", "observers fed", "completed", f"e RMS {w[0]} (mrad)", f"e RMS {w[1]} (mrad)", "max abs tau (N m)", "FxTSOSMO detection (s, a/s = actuator/sensor label)", "false alarms"]
+    return f"GFxTSMC's peak |tau| on unlimited `paper-fault`: {' / '.join(f'{v:.1f}' for v in study['peak_torque'])} N m.\n\n" + table(head, rows)
+
+
+def labels(d: dict) -> str:
+    return " / ".join(LETTER[k] or "-" for k in d["kind"])
+
+
+def sensor_table(study: dict) -> str:
+    kinds = []
+    for c in study["cases"]:
+        if c["group"] == "sensor" and c["sensor_fault"] not in kinds:
+            kinds.append(c["sensor_fault"])
+    last = f"{study['windows'][-1][0]:g}-{study['windows'][-1][1]:g} s"
+    rows = []
+    for k in kinds:
+        for ctl in controllers(study):
+            alone, both = find(study["cases"], ctl, f"sensor-{k}"), find(study["cases"], ctl, f"sensor-{k}+actuator")
+            t = alone["sensor_alarm"][1]
+            rows.append([k, ctl, "-" if t is None else f"{t:.3f}", labels(alone["detection"]), g(alone["tracking_rms"][1][-1], 1e3), f"{alone['torque_max'][1]:.0f}",
+                         labels(both["detection"]), g(both["tracking_rms"][1][-1], 1e3)])
+    head = ["kind (joint 2, 15 s)", "controller", "sensor alarm j2 (s)", "labels alone", f"e2 RMS {last} alone (mrad)", "max abs tau2 alone (N m)", "labels with the actuator faults", f"e2 RMS {last} with them (mrad)"]
+    return table(head, rows)
+
+
+def main(argv=None) -> None:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("dir", type=Path, help="output folder of `ftc robustness --out DIR`")
+    p.add_argument("--book")
+    a = p.parse_args(argv)
+    study = load_json(a.dir / "study.json")
+    book = book_dir(a.book)
+    write(book, PAGE, "robustness-limits", limits_table(study))
+    write(book, PAGE, "robustness-sensor", sensor_table(study))
+
+
+if __name__ == "__main__":
+    main()
