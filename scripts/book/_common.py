@@ -139,3 +139,21 @@ def book_dir(argv_book: Optional[str]) -> Path:
 
 def env_ftc() -> Optional[str]:
     return os.environ.get("FTC_BIN")
+
+
+def table_main(doc: str, page: str, block: str, make: Callable[[str, Path], str], argv=None) -> None:
+    """The command line of a generator that runs ftc into DIR and rewrites one block of a page:
+    `SCRIPT FTC DIR [--book BOOK] [--print]`; `make(ftc, dir)` returns the block's text."""
+    import argparse
+
+    p = argparse.ArgumentParser(description=doc.splitlines()[0])
+    p.add_argument("ftc")
+    p.add_argument("dir", type=Path)
+    p.add_argument("--book")
+    p.add_argument("--print", action="store_true", help="print the table instead of rewriting the page")
+    a = p.parse_args(argv)
+    text = make(a.ftc, a.dir)
+    if a.print:
+        print(text)
+    else:
+        write(book_dir(a.book), page, block, text)

@@ -9,11 +9,10 @@ Each case is `ftc scenario show paper-fault` with `detection.identification_wind
 """
 from __future__ import annotations
 
-import argparse
 import subprocess
 from pathlib import Path
 
-from _common import book_dir, csv_columns, f, ftc, set_key, table, write
+from _common import csv_columns, f, ftc, set_key, table, table_main
 from paper_tables import since
 
 TRUTH = {2: 0.5, 3: 0.35}
@@ -43,17 +42,7 @@ HEAD = ["identification_window", "joint", "true loss", "FxTSOSMO loss at 22.0 s"
 
 
 def main(argv=None) -> None:
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("ftc")
-    p.add_argument("dir", type=Path)
-    p.add_argument("--book")
-    p.add_argument("--print", action="store_true")
-    a = p.parse_args(argv)
-    text = table(HEAD, rows(a.ftc, a.dir))
-    if a.print:
-        print(text)
-    else:
-        write(book_dir(a.book), "results/identification.md", "identification-window", text)
+    table_main(__doc__, "results/identification.md", "identification-window", lambda ftc, d: table(HEAD, rows(ftc, d)), argv)
 
 
 if __name__ == "__main__":

@@ -10,12 +10,11 @@ Writes each case's scenario file and `ftc run` output under DIR, then rewrites b
 """
 from __future__ import annotations
 
-import argparse
 import os
 import subprocess
 from pathlib import Path
 
-from _common import book_dir, csv_columns, ftc, load_json, scenario_without_faults, table, write
+from _common import csv_columns, ftc, load_json, scenario_without_faults, table, table_main
 
 
 def run(binary: str, out: Path, name: str, text: str):
@@ -54,19 +53,13 @@ def cases(binary: str, out: Path) -> tuple[list[float], list[list[str]]]:
 HEAD = ["case", "completed", "FxTSOSMO estimation RMS, worst joint and window (rad/s²)", "max k (rad/s³)", "alarm samples", "false alarms", "detection (s)"]
 
 
+def text(ftc: str, d: Path) -> str:
+    peak, rows = cases(ftc, d)
+    return f"Peak GFxTSMC torque on unlimited `paper-fault`: [{', '.join(f'{v:.2f}' for v in peak)}] N m.\n\n" + table(HEAD, rows)
+
+
 def main(argv=None) -> None:
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("ftc")
-    p.add_argument("dir", type=Path)
-    p.add_argument("--book")
-    p.add_argument("--print", action="store_true", help="print the table instead of rewriting the page")
-    a = p.parse_args(argv)
-    peak, rows = cases(a.ftc, a.dir)
-    text = f"Peak GFxTSMC torque on unlimited `paper-fault`: [{', '.join(f'{v:.2f}' for v in peak)}] N m.\n\n" + table(HEAD, rows)
-    if a.print:
-        print(text)
-    else:
-        write(book_dir(a.book), "results/constraints.md", "limits-cases", text)
+    table_main(__doc__, "results/constraints.md", "limits-cases", text, argv)
 
 
 if __name__ == "__main__":

@@ -11,11 +11,10 @@ removed, duration 20 s, windows 0-10 / 10-15 / 15-20 s, one `[[sensor_faults]]` 
 """
 from __future__ import annotations
 
-import argparse
 import subprocess
 from pathlib import Path
 
-from _common import book_dir, ftc, load_json, scenario_without_faults, set_key, table, write
+from _common import ftc, load_json, scenario_without_faults, set_key, table, table_main
 
 #: The six kinds with the parameters of the file example in the guide.
 KINDS = [
@@ -70,17 +69,7 @@ HEAD = ["kind (joint 2, 15 s)", "sensor alarm - onset (ms)", "label of joint 2 (
 
 
 def main(argv=None) -> None:
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("ftc")
-    p.add_argument("dir", type=Path)
-    p.add_argument("--book")
-    p.add_argument("--print", action="store_true")
-    a = p.parse_args(argv)
-    text = table(HEAD, rows(a.ftc, a.dir))
-    if a.print:
-        print(text)
-    else:
-        write(book_dir(a.book), "results/sensor-faults.md", "sensor-kinds", text)
+    table_main(__doc__, "results/sensor-faults.md", "sensor-kinds", lambda ftc, d: table(HEAD, rows(ftc, d)), argv)
 
 
 if __name__ == "__main__":

@@ -4,14 +4,23 @@
 use std::ffi::{c_char, c_int};
 
 use ftc_core::online::FaultTolerantController;
-use ftc_core::robot::RobotModel;
+use ftc_core::robot::{Arm, ArmFamily, ByArm, RobotModel};
 use ftc_core::state::JointState;
 use ftc_core::{map_arm, with_arm};
 use nalgebra::SVector;
-
-use crate::dispatch::Online;
 use crate::error::*;
 use crate::handle::{build, free, get, get_mut, Handle};
+
+/// The online blocks: `ByArm<OnlineBlocks>` holds a [`FaultTolerantController`] of one arm
+/// type, so a handle holds one value and every call is one match (`with_arm!`).
+pub(crate) struct OnlineBlocks;
+
+impl ArmFamily for OnlineBlocks {
+    type Of<R: Arm<N>, const N: usize> = FaultTolerantController<R, N>;
+}
+
+/// The online block of whichever arm type.
+pub(crate) type Online = ByArm<OnlineBlocks>;
 
 /// An online fault-tolerant controller built from a scenario (opaque to C).
 pub struct FtcController {

@@ -11,9 +11,10 @@
 //! threads concurrently. The header `include/ftc.h` is generated from this crate by cbindgen
 //! (see `tests/header.rs`).
 
+#![warn(missing_docs)]
+
 mod controller;
 mod diagnosis;
-mod dispatch;
 mod error;
 mod handle;
 mod plant;

@@ -5,13 +5,11 @@
 use std::ffi::{c_char, c_int};
 
 use ftc_core::plant::FaultyPlant;
-use ftc_core::robot::RobotModel;
+use ftc_core::robot::{Arm, ArmFamily, ByArm, RobotModel};
 use ftc_core::run::BuiltRun;
 use ftc_core::state::JointState;
 use ftc_core::{map_arm, with_arm};
 use nalgebra::SVector;
-
-use crate::dispatch::Plant;
 use crate::error::*;
 use crate::handle::{build, free, get, get_mut, Handle};
 
@@ -66,6 +64,16 @@ impl<R: RobotModel<N>, const N: usize> PlantRun<R, N> {
         FTC_OK
     }
 }
+
+/// The plants with their state: `ByArm<Plants>` holds a [`PlantRun`] of one arm type.
+pub(crate) struct Plants;
+
+impl ArmFamily for Plants {
+    type Of<R: Arm<N>, const N: usize> = PlantRun<R, N>;
+}
+
+/// The plant of whichever arm type.
+pub(crate) type Plant = ByArm<Plants>;
 
 /// A scenario's true plant with its state (opaque to C).
 pub struct FtcPlant {
