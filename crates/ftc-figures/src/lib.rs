@@ -2,10 +2,16 @@
 //! so that a fresh machine without system fonts still draws text): the paper's Figs. 2-11,
 //! a run's own figures, a sweep's summary, and the robustness and settling studies.
 
+mod decimate;
+mod error;
 pub mod paper;
+mod plot;
 pub mod robustness;
 pub mod settle;
 pub mod sweep;
+mod theme;
+
+pub use error::FigureError;
 
 use std::path::Path;
 

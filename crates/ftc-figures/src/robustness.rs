@@ -7,7 +7,7 @@ use plotters::prelude::*;
 
 use ftc_run::robustness::{Record, Study, CONTROLLERS, LIMIT_FRACTIONS, SENSOR_FAULTS};
 
-use crate::paper::{ensure_font, FONT};
+use crate::theme::{ensure_font, FONT_FAMILY as FONT};
 
 /// One colour per law of [`CONTROLLERS`], in its order.
 const COLORS: [RGBColor; 3] = [RGBColor(31, 119, 180), RGBColor(214, 39, 40), RGBColor(44, 160, 44)];

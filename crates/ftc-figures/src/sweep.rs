@@ -9,7 +9,7 @@ use plotters::prelude::*;
 
 use ftc_run::sweep::{Layout, Row};
 
-use crate::paper::{ensure_font, FONT};
+use crate::theme::{ensure_font, FONT_FAMILY as FONT};
 
 fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, layout: &Layout, rows: &[Row], metric: usize, grid: bool) -> Result<(), String>
 where
