@@ -45,10 +45,20 @@ pub(crate) fn font(size: u32) -> (&'static str, u32) {
 pub(crate) mod size {
     /// The title above a figure's stacked panels.
     pub(crate) const TITLE: u32 = 24;
+    /// The caption of a one-chart figure, or the title above two charts.
+    pub(crate) const CAPTION: u32 = 22;
+    /// A title as long as its figure is wide (above three charts).
+    pub(crate) const TITLE_LONG: u32 = 20;
     /// Axis descriptions of the stacked panels.
     pub(crate) const AXIS: u32 = 16;
+    /// The caption of one chart among two, and its axis descriptions.
+    pub(crate) const SUBCAPTION: u32 = 15;
     /// Tick labels, legends and marker labels; captions of charts three abreast.
     pub(crate) const TEXT: u32 = 14;
+    /// Tick labels of charts three abreast; a legend of few entries beside a denser one.
+    pub(crate) const TEXT_DENSE: u32 = 13;
+    /// Legends of many long entries.
+    pub(crate) const LEGEND_DENSE: u32 = 12;
 }
 
 // ---------------------------------------------------------------- palette
@@ -61,6 +71,8 @@ pub(crate) const ORANGE: RGBColor = RGBColor(255, 127, 14);
 pub(crate) const GREEN: RGBColor = RGBColor(44, 160, 44);
 /// The tab10 red.
 pub(crate) const RED: RGBColor = RGBColor(214, 39, 40);
+/// The tab10 purple.
+pub(crate) const PURPLE: RGBColor = RGBColor(148, 103, 189);
 /// A grey dark enough for thin marker lines and their labels.
 pub(crate) const DARK_GREY: RGBColor = RGBColor(90, 90, 90);
 /// Reference and true signals, drawn wide under the data they are compared with.
@@ -72,6 +84,10 @@ pub(crate) const GRID: RGBColor = RGBColor(225, 225, 225);
 /// The frame of a legend box.
 pub(crate) const LEGEND_BORDER: RGBColor = RGBColor(180, 180, 180);
 
+/// Colours for figures whose series are simply a list (systems, controllers of a study), in
+/// the order they are handed out.
+pub(crate) const SERIES: [RGBColor; 6] = [BLUE, RED, GREEN, PURPLE, ORANGE, DARK_GREY];
+
 // ---------------------------------------------------------------- lines and markers
 
 /// Data lines.
@@ -80,8 +96,18 @@ pub(crate) const LINE: u32 = 2;
 pub(crate) const THIN: u32 = 1;
 /// Reference and true signals under the data.
 pub(crate) const REFERENCE_LINE: u32 = 4;
+/// Radius of a data point, pixels.
+pub(crate) const POINT: u32 = 3;
+/// Radius of a point that is the data itself (no line through it), pixels.
+pub(crate) const POINT_LARGE: u32 = 4;
+/// Size of crosses and triangles, pixels.
+pub(crate) const GLYPH: u32 = 5;
 /// Dash and gap of an event marker's line, pixels.
 pub(crate) const MARKER_DASH: (i32, i32) = (6, 4);
+/// Dash and gap of a bound drawn as a dashed line, pixels.
+pub(crate) const DASHED: (i32, i32) = (8, 5);
+/// Dash and gap of a second bound drawn dotted beside a dashed one, pixels.
+pub(crate) const DOTTED: (i32, i32) = (2, 4);
 
 // ---------------------------------------------------------------- shared figure sizes
 
@@ -137,4 +163,9 @@ pub(crate) const SWATCH: i32 = 24;
 /// A legend entry's line swatch in `style`.
 pub(crate) fn swatch(style: ShapeStyle) -> impl Fn((i32, i32)) -> PathElement<(i32, i32)> {
     move |(x, y)| PathElement::new(vec![(x, y), (x + SWATCH, y)], style)
+}
+
+/// Where a legend entry's marker swatch goes: the middle of a line swatch.
+pub(crate) fn swatch_centre((x, y): (i32, i32)) -> (i32, i32) {
+    (x + SWATCH / 2, y)
 }
