@@ -1,16 +1,18 @@
-//! The study's two figures: tracking against the torque limit, and per sensor fault kind.
+//! The robustness study's figures: tracking against the torque limit, how long the runs last
+//! under it, and tracking per sensor fault kind. The cases are categories on the x axis and the
+//! metric is on a log axis, since a tight limit or a bad sensor moves it by orders of magnitude.
 
 use std::path::{Path, PathBuf};
 
+use plotters::chart::SeriesLabelPosition;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use ftc_run::robustness::{Record, Study, CONTROLLERS, LIMIT_FRACTIONS, SENSOR_FAULTS};
 
-use crate::theme::{ensure_font, FONT_FAMILY as FONT};
-
-/// One colour per law of [`CONTROLLERS`], in its order.
-const COLORS: [RGBColor; 3] = [RGBColor(31, 119, 180), RGBColor(214, 39, 40), RGBColor(44, 160, 44)];
+use crate::plot::{self, Drawing, PlotArea};
+use crate::theme::{self, font, size, swatch, SERIES};
+use crate::FigureError;
 
 /// What a figure plots per case.
 #[derive(Clone, Copy)]
@@ -49,51 +51,60 @@ fn y_span(points: &[(f64, f64)]) -> (f64, f64) {
     if lo.is_finite() { (lo / 2.0, hi * 2.0) } else { (1e-6, 1.0) }
 }
 
+/// One series: legend text, colour, whether it is the main variant (filled points, a full
+/// line) or the other one (rings, a thin pale line), and its points.
 type Series = (String, RGBColor, bool, Vec<(f64, f64)>);
 
-fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, title: &str, y_desc: &str, labels: &[String], series: &[Series]) -> Result<(), String>
-where
-    DB::ErrorType: 'static,
-{
-    let e = |x: DrawingAreaErrorKind<DB::ErrorType>| x.to_string();
-    root.fill(&WHITE).map_err(e)?;
-    let all: Vec<(f64, f64)> = series.iter().flat_map(|s| s.3.iter().copied()).collect();
-    let (y0, y1) = y_span(&all);
-    let mut chart = ChartBuilder::on(root)
-        .caption(title, (FONT, 22))
-        .margin(15)
-        .x_label_area_size(45)
-        .y_label_area_size(80)
-        .build_cartesian_2d(-0.5..labels.len() as f64 - 0.5, (y0..y1).log_scale())
-        .map_err(e)?;
-    let label = |x: &f64| {
-        let i = x.round();
-        if (x - i).abs() < 1e-9 && i >= 0.0 { labels.get(i as usize).cloned().unwrap_or_default() } else { String::new() }
-    };
-    chart
-        .configure_mesh()
-        .x_labels(labels.len() * 4 + 1)
-        .x_label_formatter(&label)
-        .y_label_formatter(&|v: &f64| format!("{v:.0e}"))
-        .y_desc(y_desc)
-        .label_style((FONT, 14))
-        .draw()
-        .map_err(e)?;
-    for (name, color, filled, pts) in series {
-        let style = if *filled { color.stroke_width(2) } else { color.mix(0.6).stroke_width(1) };
-        chart.draw_series(LineSeries::new(pts.clone(), style)).map_err(e)?.label(name.as_str()).legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
-        let c = *color;
-        chart.draw_series(pts.iter().map(|&p| Circle::new(p, 4, if *filled { c.filled() } else { c.stroke_width(2) }))).map_err(e)?;
+/// One figure: a metric per case over categories (torque limits, sensor fault kinds), a line
+/// per controller and variant.
+struct Chart<'a> {
+    title: &'a str,
+    y_desc: String,
+    labels: Vec<String>,
+    series: Vec<Series>,
+}
+
+impl Drawing for Chart<'_> {
+    fn size(&self) -> (u32, u32) {
+        (1100, 700)
     }
-    chart.configure_series_labels().position(SeriesLabelPosition::UpperRight).background_style(WHITE.mix(0.8)).border_style(BLACK).label_font((FONT, 14)).draw().map_err(e)?;
-    root.present().map_err(e)
+
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>, _raster: bool) -> Result<Vec<PlotArea>, DrawingAreaErrorKind<DB::ErrorType>> {
+        let labels = &self.labels;
+        let all: Vec<(f64, f64)> = self.series.iter().flat_map(|s| s.3.iter().copied()).collect();
+        let (y0, y1) = y_span(&all);
+        let mut chart = ChartBuilder::on(root)
+            .caption(self.title, font(size::CAPTION))
+            .margin(15)
+            .x_label_area_size(45)
+            .y_label_area_size(80)
+            .build_cartesian_2d(-0.5..labels.len() as f64 - 0.5, (y0..y1).log_scale())?;
+        let label = |x: &f64| {
+            let i = x.round();
+            if (x - i).abs() < 1e-9 && i >= 0.0 { labels.get(i as usize).cloned().unwrap_or_default() } else { String::new() }
+        };
+        theme::mesh(&mut chart.configure_mesh(), size::TEXT, size::TEXT)
+            .x_labels(labels.len() * 4 + 1)
+            .x_label_formatter(&label)
+            .y_label_formatter(&|v: &f64| format!("{v:.0e}"))
+            .y_desc(self.y_desc.as_str())
+            .draw()?;
+        for (name, color, main, pts) in &self.series {
+            let style = if *main { color.stroke_width(theme::LINE) } else { color.mix(0.6).stroke_width(theme::THIN) };
+            chart.draw_series(LineSeries::new(pts.clone(), style))?.label(name.as_str()).legend(swatch(style));
+            let point = if *main { color.filled() } else { color.stroke_width(theme::LINE) };
+            chart.draw_series(pts.iter().map(|&p| Circle::new(p, theme::POINT_LARGE, point)))?;
+        }
+        theme::legend(&mut chart, SeriesLabelPosition::UpperRight, size::TEXT)?;
+        Ok(vec![chart.plotting_area().get_pixel_range()])
+    }
 }
 
 fn limits_series(s: &Study, m: Metric) -> (Vec<String>, Vec<Series>) {
     let mut labels = vec!["unlimited".to_string()];
     labels.extend(LIMIT_FRACTIONS.iter().map(|f| format!("{:.0} % of peak", 100.0 * f)));
     let mut series = Vec::new();
-    for (c, color) in CONTROLLERS.into_iter().zip(COLORS) {
+    for (c, color) in CONTROLLERS.into_iter().zip(SERIES) {
         for (torque, filled) in [("applied", true), ("commanded", false)] {
             let at = |r: &Record| match r.limit_fraction {
                 None => Some(0.0),
@@ -114,7 +125,7 @@ fn limits_series(s: &Study, m: Metric) -> (Vec<String>, Vec<Series>) {
 fn sensor_series(s: &Study, m: Metric) -> (Vec<String>, Vec<Series>) {
     let labels: Vec<String> = SENSOR_FAULTS.iter().map(|(k, _)| k.to_string()).collect();
     let mut series = Vec::new();
-    for (c, color) in CONTROLLERS.into_iter().zip(COLORS) {
+    for (c, color) in CONTROLLERS.into_iter().zip(SERIES) {
         for (actuator, filled) in [(false, false), (true, true)] {
             let pts = s
                 .cases
@@ -130,9 +141,9 @@ fn sensor_series(s: &Study, m: Metric) -> (Vec<String>, Vec<Series>) {
 
 /// Writes into `dir`, as SVG and PNG: `robustness_limits` (tracking before any fault, so
 /// saturation alone), `robustness_limits_duration` (how long each run lasted) and
-/// `robustness_sensor` (tracking in the last window).
-pub fn render(s: &Study, dir: &Path) -> Result<Vec<PathBuf>, String> {
-    ensure_font().map_err(|e| e.to_string())?;
+/// `robustness_sensor` (tracking in the last window); returns the paths, SVG before PNG.
+pub fn render(s: &Study, dir: &Path) -> Result<Vec<PathBuf>, FigureError> {
+    theme::ensure_font()?;
     let last = Metric::Tracking(s.windows.len().saturating_sub(1));
     let figs = [
         ("robustness_limits", "paper-fault under torque limits: before the faults", Metric::Tracking(0), limits_series(s, Metric::Tracking(0))),
@@ -141,11 +152,7 @@ pub fn render(s: &Study, dir: &Path) -> Result<Vec<PathBuf>, String> {
     ];
     let mut written = Vec::new();
     for (name, title, metric, (labels, series)) in figs {
-        let y = metric.label(&s.windows);
-        let (svg, png) = (dir.join(format!("{name}.svg")), dir.join(format!("{name}.png")));
-        draw(&SVGBackend::new(&svg, (1100, 700)).into_drawing_area(), title, &y, &labels, &series)?;
-        draw(&BitMapBackend::new(&png, (1100, 700)).into_drawing_area(), title, &y, &labels, &series)?;
-        written.extend([svg, png]);
+        written.extend(plot::write(&Chart { title, y_desc: metric.label(&s.windows), labels, series }, dir, name)?);
     }
     Ok(written)
 }
