@@ -27,6 +27,6 @@ impl ftc_run::Figures for Plotters {
     }
 
     fn sweep(&self, layout: &Layout, rows: &[Row], metric: &str, grid: bool, dir: &Path) -> Result<(), String> {
-        sweep::render(layout, rows, metric, grid, dir).map(|_| ())
+        sweep::render(layout, rows, metric, grid, dir).map(|_| ()).map_err(|e| e.to_string())
     }
 }

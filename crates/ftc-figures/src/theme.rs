@@ -88,6 +88,11 @@ pub(crate) const LEGEND_BORDER: RGBColor = RGBColor(180, 180, 180);
 /// the order they are handed out.
 pub(crate) const SERIES: [RGBColor; 6] = [BLUE, RED, GREEN, PURPLE, ORANGE, DARK_GREY];
 
+/// The colour map of heat maps: viridis, from dark (0) to yellow (1), legible in grey too.
+pub(crate) fn heat(u: f64) -> RGBColor {
+    ViridisRGB::get_color(u)
+}
+
 // ---------------------------------------------------------------- lines and markers
 
 /// Data lines.
