@@ -2,6 +2,8 @@
 //! so that a fresh machine without system fonts still draws text): the paper's Figs. 2-11,
 //! a run's own figures, a sweep's summary, and the robustness and settling studies.
 
+#[cfg(test)]
+mod check;
 mod decimate;
 mod error;
 pub mod paper;

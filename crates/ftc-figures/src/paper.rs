@@ -76,29 +76,7 @@ pub fn runs(runs: &[RunOutput], dir: &Path) -> Result<Vec<PathBuf>, FigureError>
 pub fn render_paper_figures(runs: &[FigureRun], dir: &Path) -> Result<Vec<PathBuf>, FigureError> {
     theme::ensure_font()?;
     let runs: Vec<DecimatedRun> = runs.par_iter().map(DecimatedRun::new).collect();
-    type Builder = fn(&[DecimatedRun]) -> Option<Figure>;
-    let builders: [Builder; 10] = [
-        fig02_estimation,
-        fig03_adaptive_gain,
-        fig04_cartesian,
-        |r| {
-            let title = "Fig. 5  Joint tracking errors under faults";
-            per_joint(r, "fig05_joint_errors", title, &FAULT, "e", None)
-        },
-        |r| torques(r, "fig06_torque_ctc", "fault-ctc", 6),
-        |r| torques(r, "fig07_torque_nftsmc", "fault-nftsmc", 7),
-        |r| torques(r, "fig08_torque_gfxtsmc", "fault-gfxtsmc", 8),
-        |r| {
-            let title = "Fig. 9  Joint tracking under the lumped disturbance";
-            per_joint(r, "fig09_lumped_tracking", title, &LUMPED, "q", Some("q_d"))
-        },
-        |r| {
-            let title = "Fig. 10  Joint tracking errors under the lumped disturbance";
-            per_joint(r, "fig10_lumped_errors", title, &LUMPED, "e", None)
-        },
-        fig11_literal_divergence,
-    ];
-    let figures: Vec<Figure> = builders.par_iter().filter_map(|build| build(&runs)).collect();
+    let figures: Vec<Figure> = PAPER_FIGURES.par_iter().filter_map(|build| build(&runs)).collect();
     write_all(&figures, dir)
 }
 
@@ -106,24 +84,7 @@ pub fn render_paper_figures(runs: &[FigureRun], dir: &Path) -> Result<Vec<PathBu
 /// observers, the estimates of Omega; named `<id>_<what>`.
 pub fn render_run_figures(run: &FigureRun, dir: &Path) -> Result<Vec<PathBuf>, FigureError> {
     theme::ensure_font()?;
-    let runs = [DecimatedRun::new(run)];
-    let id = run.id;
-    let mut figs: Vec<Figure> = [
-        per_joint(&runs, &format!("{id}_tracking"), &format!("{id}: joint tracking"), &[id], "q", Some("q_d")),
-        per_joint(&runs, &format!("{id}_errors"), &format!("{id}: joint tracking errors"), &[id], "e", None),
-        per_joint(&runs, &format!("{id}_torques"), &format!("{id}: control input"), &[id], "tau", None),
-    ]
-    .into_iter()
-    .flatten()
-    .collect();
-    if !run.observers.is_empty() {
-        // Not Fig. 2's weights: these figures have always drawn a darker 3-px truth under 1-px
-        // estimates.
-        let panels = estimation_panels(&runs[0], (theme::TRUE_GREY, 3), theme::THIN);
-        let title = format!("{id}: estimates of the lumped term");
-        figs.extend(stacked(&format!("{id}_estimation"), title, &[&runs[0]], panels));
-    }
-    write_all(&figs, dir)
+    write_all(&run_figures(&DecimatedRun::new(run)), dir)
 }
 
 /// Both files of every figure, in parallel; the paths in figure order, SVG before PNG.
@@ -240,6 +201,44 @@ fn joint_panels(runs: &[&DecimatedRun], y_label: impl Fn(usize) -> String, lines
 
 // ---------------------------------------------------------------- the figures
 
+/// A paper figure from the runs present; None if a run it needs is absent.
+type Builder = fn(&[DecimatedRun]) -> Option<Figure>;
+
+/// The paper's figures, in order.
+const PAPER_FIGURES: [Builder; 10] = [
+    fig02_estimation,
+    fig03_adaptive_gain,
+    fig04_cartesian,
+    fig05_joint_errors,
+    fig06_torque_ctc,
+    fig07_torque_nftsmc,
+    fig08_torque_gfxtsmc,
+    fig09_lumped_tracking,
+    fig10_lumped_errors,
+    fig11_literal_divergence,
+];
+
+/// A run's own figures: tracking, errors, torques and, with observers, the estimates of Omega.
+fn run_figures(run: &DecimatedRun) -> Vec<Figure> {
+    let (runs, id) = (std::slice::from_ref(run), run.id);
+    let mut figs: Vec<Figure> = [
+        per_joint(runs, &format!("{id}_tracking"), &format!("{id}: joint tracking"), &[id], "q", Some("q_d")),
+        per_joint(runs, &format!("{id}_errors"), &format!("{id}: joint tracking errors"), &[id], "e", None),
+        per_joint(runs, &format!("{id}_torques"), &format!("{id}: control input"), &[id], "tau", None),
+    ]
+    .into_iter()
+    .flatten()
+    .collect();
+    if !run.observers.is_empty() {
+        // Not Fig. 2's weights: these figures have always drawn a darker 3-px truth under 1-px
+        // estimates.
+        let panels = estimation_panels(run, (theme::TRUE_GREY, 3), theme::THIN);
+        let title = format!("{id}: estimates of the lumped term");
+        figs.extend(stacked(&format!("{id}_estimation"), title, &[run], panels));
+    }
+    figs
+}
+
 /// Per joint, the true Omega (colour and width `truth`) under each observer's estimate.
 fn estimation_panels(run: &DecimatedRun, truth: (RGBColor, u32), estimate_width: u32) -> Vec<Panel> {
     joint_panels(
@@ -318,11 +317,37 @@ fn per_joint(runs: &[DecimatedRun], name: &str, title: &str, ids: &[&str], col: 
     stacked(name, title.into(), &runs, panels)
 }
 
+fn fig05_joint_errors(runs: &[DecimatedRun]) -> Option<Figure> {
+    per_joint(runs, "fig05_joint_errors", "Fig. 5  Joint tracking errors under faults", &FAULT, "e", None)
+}
+
 fn torques(runs: &[DecimatedRun], name: &str, id: &str, number: u32) -> Option<Figure> {
     let run = find(runs, id)?;
     let (label, _) = controller_style(run.controller);
     let title = format!("Fig. {number}  Control input of the {label} ({})", run.scenario);
     per_joint(runs, name, &title, &[id], "tau", None)
+}
+
+fn fig06_torque_ctc(runs: &[DecimatedRun]) -> Option<Figure> {
+    torques(runs, "fig06_torque_ctc", "fault-ctc", 6)
+}
+
+fn fig07_torque_nftsmc(runs: &[DecimatedRun]) -> Option<Figure> {
+    torques(runs, "fig07_torque_nftsmc", "fault-nftsmc", 7)
+}
+
+fn fig08_torque_gfxtsmc(runs: &[DecimatedRun]) -> Option<Figure> {
+    torques(runs, "fig08_torque_gfxtsmc", "fault-gfxtsmc", 8)
+}
+
+fn fig09_lumped_tracking(runs: &[DecimatedRun]) -> Option<Figure> {
+    let title = "Fig. 9  Joint tracking under the lumped disturbance";
+    per_joint(runs, "fig09_lumped_tracking", title, &LUMPED, "q", Some("q_d"))
+}
+
+fn fig10_lumped_errors(runs: &[DecimatedRun]) -> Option<Figure> {
+    let title = "Fig. 10  Joint tracking errors under the lumped disturbance";
+    per_joint(runs, "fig10_lumped_errors", title, &LUMPED, "e", None)
 }
 
 /// Fig. 11 is wider than the stacked figures: two columns of three panels.
@@ -357,29 +382,20 @@ fn fig11_literal_divergence(runs: &[DecimatedRun]) -> Option<Figure> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::check;
     use ftc_core::sim::recording::ColumnSpec;
 
-    /// Every column the renderer reads, filled with sinusoids plus a step at t = 1 s, with a NaN,
-    /// an infinity and an absurd magnitude mixed in (they must be skipped, not crash the plot).
-    fn fake(observers: &[String], rows: usize) -> Recording {
+    /// Every column the catalogue reads for `joints` joints, filled with sinusoids plus a step at
+    /// t = 1 s, with a NaN, an infinity and an absurd magnitude mixed in (they must split or be
+    /// skipped, not crash the plot).
+    fn fake(observers: &[String], joints: usize, rows: usize) -> Recording {
         let mut cols = vec![("t".to_string(), "s")];
-        for i in 1..=3 {
-            for (c, u) in [
-                ("q", "rad"),
-                ("q_d", "rad"),
-                ("e", "rad"),
-                ("qd", "rad/s"),
-                ("tau", "N m"),
-                ("omega", "rad/s^2"),
-            ] {
+        for i in 1..=joints {
+            for (c, u) in [("q", "rad"), ("q_d", "rad"), ("e", "rad"), ("qd", "rad/s"), ("tau", "N m"), ("omega", "rad/s^2")] {
                 cols.push((format!("{c}{i}"), u));
             }
             for o in observers {
-                cols.extend([
-                    (format!("{o}.omega_hat{i}"), "rad/s^2"),
-                    (format!("{o}.k{i}"), ""),
-                    (format!("{o}.alarm{i}"), ""),
-                ]);
+                cols.extend([(format!("{o}.omega_hat{i}"), "rad/s^2"), (format!("{o}.k{i}"), ""), (format!("{o}.alarm{i}"), "")]);
             }
         }
         cols.extend(["x", "y", "z", "x_d", "y_d", "z_d"].map(|c| (c.to_string(), "m")));
@@ -399,29 +415,92 @@ mod tests {
         rec
     }
 
+    fn observers() -> Vec<String> {
+        vec!["fxtsosmo".to_string(), "fxtsmo".to_string()]
+    }
+
+    const ONSETS: [(usize, f64); 3] = [(0, 1.0), (1, 2.0), (2, 2.0)];
+
+    fn run<'a>(id: &'a str, controller: &'a str, recording: &'a Recording, observers: &'a [String]) -> FigureRun<'a> {
+        FigureRun { id, controller, scenario: "paper-fault", recording, fault_onsets: &ONSETS, observers }
+    }
+
+    /// The six runs of the paper on the same fake recording (Fig. 11's run is shorter).
+    fn paper_runs<'a>(rec: &'a Recording, short: &'a Recording, observers: &'a [String]) -> Vec<FigureRun<'a>> {
+        vec![
+            run("fault-ctc", "ctc", rec, observers),
+            run("fault-nftsmc", "nftsmc", rec, observers),
+            run("fault-gfxtsmc", "gfxtsmc", rec, observers),
+            run("lumped-nftsmc", "nftsmc", rec, observers),
+            run("lumped-gfxtsmc", "gfxtsmc", rec, observers),
+            run("fault-literal-gfxtsmc", "gfxtsmc", short, observers),
+        ]
+    }
+
+    /// Lines per panel (the grey reference or truth counted, though it is no coloured data).
+    fn lines_per_panel(fig: &Figure) -> Vec<usize> {
+        fig.panels.iter().map(|p| p.lines.len()).collect()
+    }
+
     #[test]
-    fn writes_non_empty_svg_and_png_and_skips_absent_runs() {
-        let dir = std::env::temp_dir().join(format!("ftc-figures-test-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).expect("temp dir");
-        let observers = vec!["fxtsosmo".to_string(), "fxtsmo".to_string()];
-        let (rec, short) = (fake(&observers, 300), fake(&observers, 120));
-        let onsets = [(0usize, 1.0), (1, 2.0), (2, 2.0)];
-        let run = |id: &'static str, controller, recording| FigureRun {
-            id,
-            controller,
-            scenario: "paper-fault",
-            recording,
-            fault_onsets: &onsets,
-            observers: &observers,
-        };
-        let runs = [
-            run("fault-ctc", "ctc", &rec),
-            run("fault-nftsmc", "nftsmc", &rec),
-            run("fault-gfxtsmc", "gfxtsmc", &rec),
-            run("lumped-nftsmc", "nftsmc", &rec),
-            run("lumped-gfxtsmc", "gfxtsmc", &rec),
-            run("fault-literal-gfxtsmc", "gfxtsmc", &short),
+    fn every_paper_figure_shows_its_runs_columns() {
+        let observers = observers();
+        let (rec, short) = (fake(&observers, 3, 300), fake(&observers, 3, 120));
+        let infos = paper_runs(&rec, &short, &observers);
+        let runs: Vec<DecimatedRun> = infos.iter().map(DecimatedRun::new).collect();
+        // Name, lines per panel, coloured data lines in the SVG (a NaN splits q1, q_d1 and e1 in
+        // two, so a line of joint 1 of those counts twice), and the title's start.
+        let expected: [(&str, [usize; 3], usize, &str); 10] = [
+            ("fig02_estimation", [3, 3, 3], 6, "Fig. 2 "),
+            ("fig03_adaptive_gain", [2, 2, 2], 6, "Fig. 3 "),
+            ("fig04_cartesian", [4, 4, 4], 9, "Fig. 4 "),
+            ("fig05_joint_errors", [3, 3, 3], 12, "Fig. 5 "),
+            ("fig06_torque_ctc", [1, 1, 1], 3, "Fig. 6  Control input of the CTC"),
+            ("fig07_torque_nftsmc", [1, 1, 1], 3, "Fig. 7  Control input of the NFTSMC"),
+            ("fig08_torque_gfxtsmc", [1, 1, 1], 3, "Fig. 8  Control input of the GFxTSMC"),
+            ("fig09_lumped_tracking", [3, 3, 3], 8, "Fig. 9 "),
+            ("fig10_lumped_errors", [2, 2, 2], 8, "Fig. 10 "),
+            ("fig11_literal_divergence", [1, 1, 1], 7, "Fig. 11 "),
         ];
+        for (build, (name, lines, coloured, title)) in PAPER_FIGURES.iter().zip(expected) {
+            let fig = build(&runs).unwrap_or_else(|| panic!("{name} not built"));
+            assert_eq!(fig.name, name);
+            let want: Vec<usize> = if name.starts_with("fig11") { vec![1; 6] } else { lines.to_vec() };
+            assert_eq!(lines_per_panel(&fig), want, "{name}: lines per panel");
+            let drawn = check::draw(&fig, name);
+            drawn.assert_drawn(name, fig.panels.len(), 0.005, coloured, &[title, "t [s]", "fault J1"]);
+        }
+    }
+
+    #[test]
+    fn a_run_gets_its_own_figures_for_any_number_of_joints() {
+        let observers = observers();
+        let rec = fake(&observers, 6, 300);
+        let info = FigureRun { id: "six", ..run("six", "gfxtsmc", &rec, &observers) };
+        let figs = run_figures(&DecimatedRun::new(&info));
+        let names: Vec<&str> = figs.iter().map(|f| f.name.as_str()).collect();
+        assert_eq!(names, ["six_tracking", "six_errors", "six_torques", "six_estimation"]);
+        // The joints' onsets: J1 at 1 s, J2 and J3 at 2 s; none for J4..J6.
+        for (fig, lines) in figs.iter().zip([2, 1, 1, 3]) {
+            assert_eq!(lines_per_panel(fig), vec![lines; 6], "{}", fig.name);
+            assert_eq!(fig.size, (theme::STACKED_WIDTH, 6 * theme::PANEL_HEIGHT));
+            let markers: Vec<usize> = fig.panels.iter().map(|p| p.markers.len()).collect();
+            assert_eq!(markers, [1, 1, 1, 0, 0, 0], "{}", fig.name);
+        }
+        for fig in &figs {
+            check::draw(fig, &fig.name).assert_drawn(&fig.name, 6, 0.005, 6, &["six: ", "t [s]", "_6 ["]);
+        }
+        let without: Vec<String> = Vec::new();
+        let info = run("six", "gfxtsmc", &rec, &without);
+        assert_eq!(run_figures(&DecimatedRun::new(&info)).len(), 3, "an estimation figure without observers");
+    }
+
+    #[test]
+    fn writes_svg_and_png_of_the_figures_whose_runs_are_present() {
+        let dir = check::temp_dir("paper");
+        let observers = observers();
+        let (rec, short) = (fake(&observers, 3, 300), fake(&observers, 3, 120));
+        let runs = paper_runs(&rec, &short, &observers);
         let paths = render_paper_figures(&runs, &dir).expect("render");
         assert_eq!(paths.len(), 20);
         for p in &paths {
@@ -429,18 +508,10 @@ mod tests {
             assert!(len > 1000, "{} is empty or missing", p.display());
         }
         let only_ctc = render_paper_figures(&runs[..1], &dir).expect("render subset");
-        let names: Vec<String> =
-            only_ctc.iter().filter_map(|p| Some(p.file_stem()?.to_str()?.to_owned())).collect();
+        let names: Vec<String> = only_ctc.iter().filter_map(|p| Some(p.file_name()?.to_str()?.to_owned())).collect();
         assert_eq!(
             names,
-            [
-                "fig04_cartesian",
-                "fig04_cartesian",
-                "fig05_joint_errors",
-                "fig05_joint_errors",
-                "fig06_torque_ctc",
-                "fig06_torque_ctc"
-            ]
+            ["fig04_cartesian.svg", "fig04_cartesian.png", "fig05_joint_errors.svg", "fig05_joint_errors.png", "fig06_torque_ctc.svg", "fig06_torque_ctc.png"]
         );
         let _ = std::fs::remove_dir_all(&dir);
     }

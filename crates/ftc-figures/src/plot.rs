@@ -262,3 +262,84 @@ fn pixel_offsets(width: u32) -> &'static [(i32, i32)] {
         _ => &[(0, 0), (1, 0), (-1, 0), (0, 1), (0, -1)],
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::check;
+
+    fn sine(f: f64, gap: Option<Range<f64>>) -> Segments {
+        let pts = (0..=400).map(|k| k as f64 * 0.025).map(|t| (t, (f * t).sin()));
+        let mut segments = vec![Vec::new()];
+        for (t, y) in pts {
+            if gap.as_ref().is_some_and(|g| g.contains(&t)) {
+                if !segments.last().is_some_and(Vec::is_empty) {
+                    segments.push(Vec::new());
+                }
+            } else if let Some(s) = segments.last_mut() {
+                s.push((t, y));
+            }
+        }
+        segments.retain(|s| !s.is_empty());
+        segments
+    }
+
+    fn panel(y_label: &str, lines: Vec<Line>) -> Panel {
+        let markers = vec![Marker { t: 2.0, label: "fault J1".into(), color: theme::DARK_GREY }, Marker { t: 9.5, label: "stop".into(), color: theme::RED }];
+        Panel { y_label: y_label.into(), lines, markers }
+    }
+
+    fn figure(panels: Vec<Panel>) -> Figure {
+        Figure::stacked("synthetic".into(), "A synthetic figure".into(), "t [s]".into(), (0.0, 10.0), panels)
+    }
+
+    fn line(label: &str, color: RGBColor, width: u32, segments: Segments) -> Line {
+        Line { label: label.into(), color, width, segments }
+    }
+
+    #[test]
+    fn stacked_panels_of_lines_and_markers_are_drawn() {
+        let fig = figure(vec![
+            panel("a [rad]", vec![line("reference", theme::REFERENCE_GREY, 4, sine(1.0, None)), line("one", theme::BLUE, 2, sine(1.3, None))]),
+            panel("b [N m]", vec![line("two", theme::GREEN, 2, sine(2.0, Some(4.0..5.0))), line("three", theme::RED, 1, sine(3.0, None))]),
+        ]);
+        assert_eq!((fig.size, fig.grid), ((theme::STACKED_WIDTH, theme::STACKED_MIN_HEIGHT), (2, 1)));
+        let drawn = check::draw(&fig, "stacked");
+        // Three coloured lines in the SVG, one of them in two pieces (the grey one is no data).
+        drawn.assert_drawn("stacked", 2, 0.005, 4, &["A synthetic figure", "a [rad]", "b [N m]", "fault J1", "stop", "one", "three"]);
+        assert!(drawn.svg.contains("<polyline stroke-linejoin=\"round\" "), "chatter bands need round joins in SVG");
+    }
+
+    #[test]
+    fn a_panel_without_data_gets_a_frame_and_no_legend() {
+        let fig = figure(vec![panel("empty [-]", vec![line("nothing", theme::BLUE, 2, Vec::new())])]);
+        let drawn = check::draw(&fig, "empty");
+        assert_eq!(drawn.areas.len(), 1);
+        assert!(drawn.ink(&drawn.areas[0]) < 0.002, "an empty panel has colour in it");
+        assert!(!drawn.svg.contains("nothing"), "a legend entry for a line with no data");
+    }
+
+    #[test]
+    fn y_ranges_fit_the_data_with_a_margin_and_never_collapse() {
+        let p = |ys: &[f64]| panel("", vec![line("", theme::BLUE, 1, vec![ys.iter().enumerate().map(|(i, &y)| (i as f64, y)).collect()])]);
+        let (lo, hi) = y_range(&p(&[-1.0, 3.0]));
+        assert!((lo + 1.32).abs() < 1e-12 && (hi - 3.32).abs() < 1e-12, "{lo} {hi}");
+        assert_eq!(y_range(&p(&[2.0, 2.0])), (1.8, 2.2));
+        assert_eq!(y_range(&p(&[])), (-1.0, 1.0));
+    }
+
+    #[test]
+    fn tick_labels_follow_the_span() {
+        assert_eq!(tick_label(0.2, 0.0, 1.0), "0.2");
+        assert_eq!(tick_label(0.05, 0.0, 0.5), "0.05");
+        assert_eq!(tick_label(12.0, 0.0, 40.0), "12");
+        assert_eq!(tick_label(1e-13, -1.0, 1.0), "0");
+        assert_eq!(tick_label(2.5e7, 0.0, 5e7), "2.50e7");
+    }
+
+    #[test]
+    fn only_the_raster_gets_the_j_fix() {
+        assert_eq!(glyph_fix("fault J2", true), "fault J\u{200A}2");
+        assert_eq!(glyph_fix("fault J2", false), "fault J2");
+    }
+}

@@ -156,3 +156,92 @@ pub fn render(s: &Study, dir: &Path) -> Result<Vec<PathBuf>, FigureError> {
     }
     Ok(written)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::check;
+
+    const WINDOWS: [[f64; 2]; 3] = [[0.0, 10.0], [10.0, 20.0], [20.0, 40.0]];
+
+    fn record(controller: &str, group: &'static str, limit_fraction: Option<f64>, observer_torque: &str, sensor_fault: Option<&str>, actuator_faults: bool, rms: f64) -> Record {
+        Record {
+            controller: controller.into(),
+            case: format!("{controller}-{group}"),
+            group,
+            limit_fraction,
+            observer_torque: observer_torque.into(),
+            sensor_fault: sensor_fault.map(Into::into),
+            actuator_faults,
+            completed: true,
+            t_end: 40.0 * limit_fraction.unwrap_or(1.0),
+            tracking_rms: vec![WINDOWS.iter().map(|_| Some(rms)).collect(); 3],
+            torque_max: vec![1.0; 3],
+            torque_chatter: vec![0.0; 3],
+            detection: Default::default(),
+            sensor_alarm: vec![None; 3],
+            stop: None,
+        }
+    }
+
+    /// Every case of both groups, tracking worse the tighter the limit; the runs under a limit
+    /// stop early, so their later windows are missing.
+    fn study() -> Study {
+        let mut cases = Vec::new();
+        for (k, c) in CONTROLLERS.into_iter().enumerate() {
+            let base = 1e-3 * (k + 1) as f64;
+            cases.push(record(c, "limits", None, "applied", None, true, base));
+            for f in LIMIT_FRACTIONS {
+                for torque in ["applied", "commanded"] {
+                    cases.push(record(c, "limits", Some(f), torque, None, true, base / f));
+                }
+            }
+            for (i, (kind, _)) in SENSOR_FAULTS.iter().enumerate() {
+                for actuator in [false, true] {
+                    cases.push(record(c, "sensor", None, "applied", Some(kind), actuator, base * 3f64.powi(i as i32)));
+                }
+            }
+        }
+        Study { schema: 1, scenario: "paper-fault".into(), peak_torque: vec![1.0; 3], windows: WINDOWS.to_vec(), cases }
+    }
+
+    #[test]
+    fn each_figure_has_a_line_per_controller_and_variant() {
+        let s = study();
+        let last = Metric::Tracking(2);
+        for (name, metric, (labels, series), points) in [
+            ("limits", Metric::Tracking(0), limits_series(&s, Metric::Tracking(0)), [4, 4]),
+            ("duration", Metric::Duration, limits_series(&s, Metric::Duration), [4, 4]),
+            ("sensor", last, sensor_series(&s, last), [6, 6]),
+        ] {
+            assert_eq!(series.len(), 6, "{name}");
+            // The unlimited run belongs to both variants' lines in the limits figures.
+            let counts: Vec<usize> = series.iter().map(|s| s.3.len()).collect();
+            assert_eq!(counts, points.repeat(3), "{name}: points per series");
+            let chart = Chart { title: "synthetic study", y_desc: metric.label(&s.windows), labels: labels.clone(), series };
+            let drawn = check::draw(&chart, name);
+            // A circle per point (the lines have fewer than ten points, too few to count).
+            let shapes = counts.iter().sum::<usize>();
+            drawn.assert_drawn(name, 1, 0.002, shapes, &["synthetic study", &labels[1], "ctc, "]);
+        }
+    }
+
+    #[test]
+    fn a_run_that_stopped_early_has_no_tracking_for_the_windows_it_missed() {
+        let s = study();
+        let r = s.cases.iter().find(|r| r.limit_fraction == Some(0.25)).expect("a limited case");
+        assert_eq!(Metric::Tracking(0).of(r, &s.windows), Some(r.tracking_rms[0][0].expect("rms")));
+        assert_eq!(Metric::Tracking(1).of(r, &s.windows), None, "window 10-20 s of a run that ended at 10 s");
+        assert_eq!(Metric::Duration.of(r, &s.windows), Some(10.0));
+    }
+
+    #[test]
+    fn render_writes_the_three_figures() {
+        let dir = check::temp_dir("robustness");
+        let written = render(&study(), &dir).expect("render");
+        let names: Vec<&str> = written.iter().filter_map(|p| p.file_stem()?.to_str()).collect();
+        assert_eq!(names, ["robustness_limits", "robustness_limits", "robustness_limits_duration", "robustness_limits_duration", "robustness_sensor", "robustness_sensor"]);
+        assert!(written.iter().all(|p| p.exists()));
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}

@@ -190,3 +190,96 @@ impl Drawing for ClosedLoop<'_> {
         Ok(areas)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::check;
+    use ftc_core::bounds::comparison::Law;
+
+    fn system(name: &'static str, bound: Option<f64>) -> ComparisonSystem {
+        let description = format!("{name} system");
+        ComparisonSystem { name, description, law: Law::Asymptotic { k: 1.0 }, bound, exact_worst_case: bound.map(|b| 0.8 * b), t_end: 10.0 }
+    }
+
+    /// Three fixed-time systems that level off under their bounds, and the two that do not.
+    fn comparison() -> (Vec<ComparisonSystem>, Vec<ComparisonRow>) {
+        let systems = vec![system("sliding", Some(1.5)), system("observer", Some(0.4)), system("reaching", Some(1.0)), system("finite_time", None), system("asymptotic", None)];
+        let mut rows = Vec::new();
+        for (k, s) in systems.iter().enumerate() {
+            for i in 0..23 {
+                let z0 = 10f64.powf(-3.0 + 0.5 * i as f64);
+                let measured = match s.bound {
+                    Some(b) => b * (0.3 + 0.1 * k as f64) * z0 / (1.0 + z0),
+                    None => 0.2 * z0.powf(0.25 / k as f64) + 0.01,
+                };
+                rows.push(ComparisonRow { system: s.name, z0, measured: Some(measured), reference: None, tail: None, bound: s.bound, ratio: None });
+            }
+        }
+        (systems, rows)
+    }
+
+    /// Two controllers in each setting over a few initial errors; NFTSMC never settles in the
+    /// last setting, and paper-fault has two later faults to recover from.
+    fn cases() -> Vec<CaseRow> {
+        let mut cases = Vec::new();
+        for (setting, _) in SETTINGS {
+            let windows = if setting == "paper-fault" { vec![[0.0, 10.0], [10.0, 20.0], [20.0, 40.0]] } else { vec![[0.0, 10.0]] };
+            for controller in ["gfxtsmc", "nftsmc"] {
+                for i in 0..5 {
+                    let magnitude = MIN_ERROR * 10f64.powi(i);
+                    let t = 0.5 + 0.2 * i as f64 + if controller == "nftsmc" { 1.0 } else { 0.0 };
+                    let settled = !(controller == "nftsmc" && setting == "faults-at-0");
+                    let settle_all = windows.iter().map(|_| settled.then_some(t)).collect();
+                    cases.push(CaseRow {
+                        case: i as usize,
+                        setting,
+                        controller,
+                        e0: [magnitude; 3],
+                        magnitude,
+                        completed: true,
+                        stop: None,
+                        windows: windows.clone(),
+                        settle: windows.iter().map(|_| [Some(t); 3]).collect(),
+                        settle_all,
+                        max_abs_error: windows.iter().map(|_| [magnitude; 3]).collect(),
+                    });
+                }
+            }
+        }
+        cases
+    }
+
+    fn options() -> Options {
+        Options { cases: 5, seed: 1, epsilon: 1e-3, max_error: 1.0, tolerance: 1e-9 }
+    }
+
+    #[test]
+    fn the_comparison_figure_shows_every_system() {
+        let (systems, rows) = comparison();
+        let drawn = check::draw(&Comparison { systems: &systems, rows: &rows }, "settle_comparison");
+        // A line per system and a point per row.
+        let shapes = systems.len() + rows.len();
+        drawn.assert_drawn("settle_comparison", 2, 0.01, shapes, &["Settling time of the comparison systems", "sliding system (bound 1.500 s)", "asymptotic system", "1e0"]);
+    }
+
+    #[test]
+    fn the_closed_loop_figure_shows_every_setting() {
+        let (cases, opt) = (cases(), options());
+        let drawn = check::draw(&ClosedLoop { cases: &cases, t_max: 2.9, opt: &opt }, "settle_closed_loop");
+        let texts = ["PUMA 560 closed loop", "NFTSMC: 5 never settled / stopped", "recovery after the 20 s fault, 5 runs (NFTSMC: 5)", "T_o + T_r + T_s = 2.90 s"];
+        // Settled runs as points: 10 + 10 + 5 and 2 x 5 recoveries; crosses are polylines.
+        drawn.assert_drawn("settle_closed_loop", 3, 0.002, 35, &texts);
+    }
+
+    #[test]
+    fn render_writes_both_figures() {
+        let dir = check::temp_dir("settle");
+        let ((systems, rows), cases) = (comparison(), cases());
+        let written = render(&dir, &systems, &rows, &cases, 2.9, &options()).expect("render");
+        let names: Vec<&str> = written.iter().filter_map(|p| p.file_name()?.to_str()).collect();
+        assert_eq!(names, ["settle_comparison.svg", "settle_comparison.png", "settle_closed_loop.svg", "settle_closed_loop.png"]);
+        assert!(written.iter().all(|p| p.exists()));
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}

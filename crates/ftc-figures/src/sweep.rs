@@ -110,3 +110,72 @@ impl Drawing for Summary<'_> {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::check;
+
+    /// A grid over the given axes' values with the metric `tracking_rms_mean_w1` = sum of the
+    /// values squared; one case did not reach the metric and one has a non-finite value.
+    fn sweep(axes: &[(&str, Vec<f64>)]) -> (Layout, Vec<Row>) {
+        let layout = Layout::new(axes.iter().map(|a| a.0.to_string()).collect(), 1, 1, Vec::new());
+        let mut values: Vec<Vec<f64>> = vec![Vec::new()];
+        for (_, vs) in axes {
+            values = values.into_iter().flat_map(|v| vs.iter().map(move |&x| [v.clone(), vec![x]].concat())).collect();
+        }
+        let rows = values
+            .into_iter()
+            .enumerate()
+            .map(|(index, values)| {
+                let m = match index {
+                    1 => None,
+                    2 => Some(f64::NAN),
+                    _ => Some(values.iter().map(|v| v * v).sum::<f64>()),
+                };
+                let mut metrics = vec![None; layout.metrics.len()];
+                metrics[0] = m;
+                Row { index, values, completed: Some(true), t_end: Some(1.0), metrics, error: None }
+            })
+            .collect();
+        (layout, rows)
+    }
+
+    fn steps(n: usize) -> Vec<f64> {
+        (0..n).map(|i| 0.1 * i as f64).collect()
+    }
+
+    const METRIC: &str = "tracking_rms_mean_w1";
+
+    #[test]
+    fn one_axis_is_a_line_through_the_points_of_a_grid_and_points_alone_otherwise() {
+        let (layout, rows) = sweep(&[("faults[1].c", steps(30))]);
+        for grid in [true, false] {
+            let drawn = check::draw(&Summary { layout: &layout, rows: &rows, metric: 0, grid }, "sweep_line");
+            // 28 points with a value, and with a grid the line through them.
+            let min_ink = if grid { 0.004 } else { 0.001 };
+            drawn.assert_drawn("sweep_line", 1, min_ink, 28, &[METRIC, "faults[1].c"]);
+            assert_eq!(drawn.coloured_shapes(), 28 + usize::from(grid), "grid {grid}");
+        }
+    }
+
+    #[test]
+    fn two_axes_of_a_grid_are_a_heat_map() {
+        let (layout, rows) = sweep(&[("a", steps(6)), ("b", steps(5)), ("c", vec![1.0, 2.0])]);
+        let drawn = check::draw(&Summary { layout: &layout, rows: &rows, metric: 0, grid: true }, "sweep_heat");
+        // A cell per (a, b) pair: all 30 have a case with a value (the mean over c).
+        drawn.assert_drawn("sweep_heat", 1, 0.8, 30, &["tracking_rms_mean_w1 (mean over other axes)", "colour: "]);
+    }
+
+    #[test]
+    fn an_unknown_metric_is_an_error_that_lists_the_columns() {
+        let dir = check::temp_dir("sweep");
+        let (layout, rows) = sweep(&[("a", steps(3))]);
+        let e = render(&layout, &rows, "nope", true, &dir).expect_err("unknown metric");
+        assert!(matches!(e, FigureError::UnknownMetric { .. }));
+        assert!(e.to_string().starts_with("unknown metric 'nope'; columns: tracking_rms_mean_w1, tracking_rms_j1_w1, "), "{e}");
+        let written = render(&layout, &rows, METRIC, true, &dir).expect("render");
+        assert_eq!(written, [dir.join("sweep_tracking_rms_mean_w1.svg"), dir.join("sweep_tracking_rms_mean_w1.png")]);
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}
