@@ -308,6 +308,13 @@ mod tests {
         // Three coloured lines in the SVG, one of them in two pieces (the grey one is no data).
         drawn.assert_drawn("stacked", 2, 0.005, 4, &["A synthetic figure", "a [rad]", "b [N m]", "fault J1", "stop", "one", "three"]);
         assert!(drawn.svg.contains("<polyline stroke-linejoin=\"round\" "), "chatter bands need round joins in SVG");
+        assert_eq!(legend_boxes(&drawn.svg), 2);
+    }
+
+    /// The frames of legend boxes in an SVG.
+    fn legend_boxes(svg: &str) -> usize {
+        let frame = format!("stroke=\"#{:02X}{:02X}{:02X}\"", theme::LEGEND_BORDER.0, theme::LEGEND_BORDER.1, theme::LEGEND_BORDER.2);
+        svg.lines().filter(|l| l.starts_with("<rect") && l.contains(&frame)).count()
     }
 
     #[test]
@@ -317,6 +324,7 @@ mod tests {
         assert_eq!(drawn.areas.len(), 1);
         assert!(drawn.ink(&drawn.areas[0]) < 0.002, "an empty panel has colour in it");
         assert!(!drawn.svg.contains("nothing"), "a legend entry for a line with no data");
+        assert_eq!(legend_boxes(&drawn.svg), 0, "an empty legend box");
     }
 
     #[test]
