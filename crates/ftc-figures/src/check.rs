@@ -28,7 +28,7 @@ pub(crate) struct Drawn {
     pub(crate) areas: Vec<PlotArea>,
 }
 
-/// Writes `drawing` as `name.svg` and `name.png` through [`plot::write`], checks the PNG file's
+/// Writes `drawing` as `name.svg` and `name.png` through [`plot::write()`], checks the PNG file's
 /// header (a PNG of the figure's size), and draws the raster once more into memory to look at.
 pub(crate) fn draw(drawing: &impl Drawing, name: &str) -> Drawn {
     theme::ensure_font().expect("font");

@@ -1,6 +1,19 @@
-//! ftc-figures: every figure of ftc, as SVG and PNG (plotters, text in the bundled DejaVu Sans
-//! so that a fresh machine without system fonts still draws text): the paper's Figs. 2-11,
-//! a run's own figures, a sweep's summary, and the robustness and settling studies.
+//! Every figure of ftc, drawn with plotters as SVG (for the page) and PNG (for a quick look):
+//! the paper's Figs. 2-11, a run's own figures, a sweep's summary, and the robustness and
+//! settling studies.
+//!
+//! The figures live in a crate of their own so that the computations (ftc-run) and anything
+//! built on them without figures do not pull in plotters and a font: ftc-run draws through the
+//! [`ftc_run::Figures`] trait, which [`Plotters`] implements here, and the studies' commands call
+//! [`settle::render`] and [`robustness::render`] directly. Text is set in the bundled DejaVu
+//! Sans, because a fresh machine has no system fonts and the raster backend would otherwise
+//! draw no text at all.
+//!
+//! Inside, one file has one job: `theme` (how every figure looks), `decimate` (min/max buckets
+//! of long series), `plot` (panels of lines and markers, and the one writer of SVG and PNG),
+//! `paper` (which figure shows which columns of which runs), and `sweep`, `settle` and
+//! `robustness` (their own charts, on the theme and the writer).
+#![warn(missing_docs)]
 
 #[cfg(test)]
 mod check;

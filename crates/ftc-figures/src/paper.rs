@@ -132,7 +132,7 @@ fn observer_color(k: usize) -> RGBColor {
     [RED, BLUE, ORANGE, GREEN][k % 4]
 }
 
-/// "e_1 [rad]"; dimensionless columns (gains) read "[-]" so every axis states its unit.
+/// `e_1 [rad]`; dimensionless columns (gains) read `[-]` so every axis states its unit.
 fn axis_label(run: &DecimatedRun, symbol: &str, col: &str) -> String {
     let unit = run.recording.columns().iter().find(|c| c.name == col).map_or("", |c| c.unit);
     format!("{symbol} [{}]", if unit.is_empty() { "-" } else { unit })

@@ -2,7 +2,7 @@
 //!
 //! Each figure is written twice, as SVG for the page and as PNG for a quick look, and the two
 //! must never drift apart: so a figure is something that draws itself on any plotters backend
-//! ([`Drawing`]), and [`write`] alone turns it into both files. The paper's and a run's figures
+//! ([`Drawing`]), and [`write()`] alone turns it into both files. The paper's and a run's figures
 //! are all of one kind (panels sharing a time axis, each with lines and dashed event markers),
 //! so that kind is described as data ([`Figure`], [`Panel`], [`Line`], [`Marker`]) and drawn by
 //! the code here; the catalogue in `paper.rs` then only says which columns of which runs each
