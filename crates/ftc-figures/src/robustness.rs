@@ -1,16 +1,18 @@
-//! The study's two figures: tracking against the torque limit, and per sensor fault kind.
+//! The robustness study's figures: tracking against the torque limit, how long the runs last
+//! under it, and tracking per sensor fault kind. The cases are categories on the x axis and the
+//! metric is on a log axis, since a tight limit or a bad sensor moves it by orders of magnitude.
 
 use std::path::{Path, PathBuf};
 
+use plotters::chart::SeriesLabelPosition;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use ftc_run::robustness::{Record, Study, CONTROLLERS, LIMIT_FRACTIONS, SENSOR_FAULTS};
 
-use crate::paper::{ensure_font, FONT};
-
-/// One colour per law of [`CONTROLLERS`], in its order.
-const COLORS: [RGBColor; 3] = [RGBColor(31, 119, 180), RGBColor(214, 39, 40), RGBColor(44, 160, 44)];
+use crate::plot::{self, Drawing, PlotArea};
+use crate::theme::{self, font, size, swatch, SERIES};
+use crate::FigureError;
 
 /// What a figure plots per case.
 #[derive(Clone, Copy)]
@@ -49,51 +51,60 @@ fn y_span(points: &[(f64, f64)]) -> (f64, f64) {
     if lo.is_finite() { (lo / 2.0, hi * 2.0) } else { (1e-6, 1.0) }
 }
 
+/// One series: legend text, colour, whether it is the main variant (filled points, a full
+/// line) or the other one (rings, a thin pale line), and its points.
 type Series = (String, RGBColor, bool, Vec<(f64, f64)>);
 
-fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, title: &str, y_desc: &str, labels: &[String], series: &[Series]) -> Result<(), String>
-where
-    DB::ErrorType: 'static,
-{
-    let e = |x: DrawingAreaErrorKind<DB::ErrorType>| x.to_string();
-    root.fill(&WHITE).map_err(e)?;
-    let all: Vec<(f64, f64)> = series.iter().flat_map(|s| s.3.iter().copied()).collect();
-    let (y0, y1) = y_span(&all);
-    let mut chart = ChartBuilder::on(root)
-        .caption(title, (FONT, 22))
-        .margin(15)
-        .x_label_area_size(45)
-        .y_label_area_size(80)
-        .build_cartesian_2d(-0.5..labels.len() as f64 - 0.5, (y0..y1).log_scale())
-        .map_err(e)?;
-    let label = |x: &f64| {
-        let i = x.round();
-        if (x - i).abs() < 1e-9 && i >= 0.0 { labels.get(i as usize).cloned().unwrap_or_default() } else { String::new() }
-    };
-    chart
-        .configure_mesh()
-        .x_labels(labels.len() * 4 + 1)
-        .x_label_formatter(&label)
-        .y_label_formatter(&|v: &f64| format!("{v:.0e}"))
-        .y_desc(y_desc)
-        .label_style((FONT, 14))
-        .draw()
-        .map_err(e)?;
-    for (name, color, filled, pts) in series {
-        let style = if *filled { color.stroke_width(2) } else { color.mix(0.6).stroke_width(1) };
-        chart.draw_series(LineSeries::new(pts.clone(), style)).map_err(e)?.label(name.as_str()).legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
-        let c = *color;
-        chart.draw_series(pts.iter().map(|&p| Circle::new(p, 4, if *filled { c.filled() } else { c.stroke_width(2) }))).map_err(e)?;
+/// One figure: a metric per case over categories (torque limits, sensor fault kinds), a line
+/// per controller and variant.
+struct Chart<'a> {
+    title: &'a str,
+    y_desc: String,
+    labels: Vec<String>,
+    series: Vec<Series>,
+}
+
+impl Drawing for Chart<'_> {
+    fn size(&self) -> (u32, u32) {
+        (1100, 700)
     }
-    chart.configure_series_labels().position(SeriesLabelPosition::UpperRight).background_style(WHITE.mix(0.8)).border_style(BLACK).label_font((FONT, 14)).draw().map_err(e)?;
-    root.present().map_err(e)
+
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>, _raster: bool) -> Result<Vec<PlotArea>, DrawingAreaErrorKind<DB::ErrorType>> {
+        let labels = &self.labels;
+        let all: Vec<(f64, f64)> = self.series.iter().flat_map(|s| s.3.iter().copied()).collect();
+        let (y0, y1) = y_span(&all);
+        let mut chart = ChartBuilder::on(root)
+            .caption(self.title, font(size::CAPTION))
+            .margin(15)
+            .x_label_area_size(45)
+            .y_label_area_size(80)
+            .build_cartesian_2d(-0.5..labels.len() as f64 - 0.5, (y0..y1).log_scale())?;
+        let label = |x: &f64| {
+            let i = x.round();
+            if (x - i).abs() < 1e-9 && i >= 0.0 { labels.get(i as usize).cloned().unwrap_or_default() } else { String::new() }
+        };
+        theme::mesh(&mut chart.configure_mesh(), size::TEXT, size::TEXT)
+            .x_labels(labels.len() * 4 + 1)
+            .x_label_formatter(&label)
+            .y_label_formatter(&|v: &f64| format!("{v:.0e}"))
+            .y_desc(self.y_desc.as_str())
+            .draw()?;
+        for (name, color, main, pts) in &self.series {
+            let style = if *main { color.stroke_width(theme::LINE) } else { color.mix(0.6).stroke_width(theme::THIN) };
+            chart.draw_series(LineSeries::new(pts.clone(), style))?.label(name.as_str()).legend(swatch(style));
+            let point = if *main { color.filled() } else { color.stroke_width(theme::LINE) };
+            chart.draw_series(pts.iter().map(|&p| Circle::new(p, theme::POINT_LARGE, point)))?;
+        }
+        theme::legend(&mut chart, SeriesLabelPosition::UpperRight, size::TEXT)?;
+        Ok(vec![chart.plotting_area().get_pixel_range()])
+    }
 }
 
 fn limits_series(s: &Study, m: Metric) -> (Vec<String>, Vec<Series>) {
     let mut labels = vec!["unlimited".to_string()];
     labels.extend(LIMIT_FRACTIONS.iter().map(|f| format!("{:.0} % of peak", 100.0 * f)));
     let mut series = Vec::new();
-    for (c, color) in CONTROLLERS.into_iter().zip(COLORS) {
+    for (c, color) in CONTROLLERS.into_iter().zip(SERIES) {
         for (torque, filled) in [("applied", true), ("commanded", false)] {
             let at = |r: &Record| match r.limit_fraction {
                 None => Some(0.0),
@@ -114,7 +125,7 @@ fn limits_series(s: &Study, m: Metric) -> (Vec<String>, Vec<Series>) {
 fn sensor_series(s: &Study, m: Metric) -> (Vec<String>, Vec<Series>) {
     let labels: Vec<String> = SENSOR_FAULTS.iter().map(|(k, _)| k.to_string()).collect();
     let mut series = Vec::new();
-    for (c, color) in CONTROLLERS.into_iter().zip(COLORS) {
+    for (c, color) in CONTROLLERS.into_iter().zip(SERIES) {
         for (actuator, filled) in [(false, false), (true, true)] {
             let pts = s
                 .cases
@@ -130,9 +141,9 @@ fn sensor_series(s: &Study, m: Metric) -> (Vec<String>, Vec<Series>) {
 
 /// Writes into `dir`, as SVG and PNG: `robustness_limits` (tracking before any fault, so
 /// saturation alone), `robustness_limits_duration` (how long each run lasted) and
-/// `robustness_sensor` (tracking in the last window).
-pub fn render(s: &Study, dir: &Path) -> Result<Vec<PathBuf>, String> {
-    ensure_font().map_err(|e| e.to_string())?;
+/// `robustness_sensor` (tracking in the last window); returns the paths, SVG before PNG.
+pub fn render(s: &Study, dir: &Path) -> Result<Vec<PathBuf>, FigureError> {
+    theme::ensure_font()?;
     let last = Metric::Tracking(s.windows.len().saturating_sub(1));
     let figs = [
         ("robustness_limits", "paper-fault under torque limits: before the faults", Metric::Tracking(0), limits_series(s, Metric::Tracking(0))),
@@ -141,11 +152,96 @@ pub fn render(s: &Study, dir: &Path) -> Result<Vec<PathBuf>, String> {
     ];
     let mut written = Vec::new();
     for (name, title, metric, (labels, series)) in figs {
-        let y = metric.label(&s.windows);
-        let (svg, png) = (dir.join(format!("{name}.svg")), dir.join(format!("{name}.png")));
-        draw(&SVGBackend::new(&svg, (1100, 700)).into_drawing_area(), title, &y, &labels, &series)?;
-        draw(&BitMapBackend::new(&png, (1100, 700)).into_drawing_area(), title, &y, &labels, &series)?;
-        written.extend([svg, png]);
+        written.extend(plot::write(&Chart { title, y_desc: metric.label(&s.windows), labels, series }, dir, name)?);
     }
     Ok(written)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::check;
+
+    const WINDOWS: [[f64; 2]; 3] = [[0.0, 10.0], [10.0, 20.0], [20.0, 40.0]];
+
+    fn record(controller: &str, group: &'static str, limit_fraction: Option<f64>, observer_torque: &str, sensor_fault: Option<&str>, actuator_faults: bool, rms: f64) -> Record {
+        Record {
+            controller: controller.into(),
+            case: format!("{controller}-{group}"),
+            group,
+            limit_fraction,
+            observer_torque: observer_torque.into(),
+            sensor_fault: sensor_fault.map(Into::into),
+            actuator_faults,
+            completed: true,
+            t_end: 40.0 * limit_fraction.unwrap_or(1.0),
+            tracking_rms: vec![WINDOWS.iter().map(|_| Some(rms)).collect(); 3],
+            torque_max: vec![1.0; 3],
+            torque_chatter: vec![0.0; 3],
+            detection: Default::default(),
+            sensor_alarm: vec![None; 3],
+            stop: None,
+        }
+    }
+
+    /// Every case of both groups, tracking worse the tighter the limit; the runs under a limit
+    /// stop early, so their later windows are missing.
+    fn study() -> Study {
+        let mut cases = Vec::new();
+        for (k, c) in CONTROLLERS.into_iter().enumerate() {
+            let base = 1e-3 * (k + 1) as f64;
+            cases.push(record(c, "limits", None, "applied", None, true, base));
+            for f in LIMIT_FRACTIONS {
+                for torque in ["applied", "commanded"] {
+                    cases.push(record(c, "limits", Some(f), torque, None, true, base / f));
+                }
+            }
+            for (i, (kind, _)) in SENSOR_FAULTS.iter().enumerate() {
+                for actuator in [false, true] {
+                    cases.push(record(c, "sensor", None, "applied", Some(kind), actuator, base * 3f64.powi(i as i32)));
+                }
+            }
+        }
+        Study { schema: 1, scenario: "paper-fault".into(), peak_torque: vec![1.0; 3], windows: WINDOWS.to_vec(), cases }
+    }
+
+    #[test]
+    fn each_figure_has_a_line_per_controller_and_variant() {
+        let s = study();
+        let last = Metric::Tracking(2);
+        for (name, metric, (labels, series), points) in [
+            ("limits", Metric::Tracking(0), limits_series(&s, Metric::Tracking(0)), [4, 4]),
+            ("duration", Metric::Duration, limits_series(&s, Metric::Duration), [4, 4]),
+            ("sensor", last, sensor_series(&s, last), [6, 6]),
+        ] {
+            assert_eq!(series.len(), 6, "{name}");
+            // The unlimited run belongs to both variants' lines in the limits figures.
+            let counts: Vec<usize> = series.iter().map(|s| s.3.len()).collect();
+            assert_eq!(counts, points.repeat(3), "{name}: points per series");
+            let chart = Chart { title: "synthetic study", y_desc: metric.label(&s.windows), labels: labels.clone(), series };
+            let drawn = check::draw(&chart, name);
+            // A circle per point (the lines have fewer than ten points, too few to count).
+            let shapes = counts.iter().sum::<usize>();
+            drawn.assert_drawn(name, 1, 0.002, shapes, &["synthetic study", &labels[1], "ctc, "]);
+        }
+    }
+
+    #[test]
+    fn a_run_that_stopped_early_has_no_tracking_for_the_windows_it_missed() {
+        let s = study();
+        let r = s.cases.iter().find(|r| r.limit_fraction == Some(0.25)).expect("a limited case");
+        assert_eq!(Metric::Tracking(0).of(r, &s.windows), Some(r.tracking_rms[0][0].expect("rms")));
+        assert_eq!(Metric::Tracking(1).of(r, &s.windows), None, "window 10-20 s of a run that ended at 10 s");
+        assert_eq!(Metric::Duration.of(r, &s.windows), Some(10.0));
+    }
+
+    #[test]
+    fn render_writes_the_three_figures() {
+        let dir = check::temp_dir("robustness");
+        let written = render(&study(), &dir).expect("render");
+        let names: Vec<&str> = written.iter().filter_map(|p| p.file_stem()?.to_str()).collect();
+        assert_eq!(names, ["robustness_limits", "robustness_limits", "robustness_limits_duration", "robustness_limits_duration", "robustness_sensor", "robustness_sensor"]);
+        assert!(written.iter().all(|p| p.exists()));
+        let _ = std::fs::remove_dir_all(&dir);
+    }
 }
