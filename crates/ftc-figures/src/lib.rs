@@ -32,16 +32,17 @@ use std::path::Path;
 
 use ftc_run::jobs::RunOutput;
 use ftc_run::sweep::{Layout, Row};
+use ftc_run::FigureFailure;
 
 /// The figures ftc-run's writers draw in passing, drawn with plotters.
 pub struct Plotters;
 
 impl ftc_run::Figures for Plotters {
-    fn runs(&self, runs: &[RunOutput], dir: &Path) -> Result<(), String> {
-        paper::runs(runs, dir).map(|_| ()).map_err(|e| e.to_string())
+    fn runs(&self, runs: &[RunOutput], dir: &Path) -> Result<(), FigureFailure> {
+        Ok(paper::runs(runs, dir).map(|_| ())?)
     }
 
-    fn sweep(&self, layout: &Layout, rows: &[Row], metric: &str, grid: bool, dir: &Path) -> Result<(), String> {
-        sweep::render(layout, rows, metric, grid, dir).map(|_| ()).map_err(|e| e.to_string())
+    fn sweep(&self, layout: &Layout, rows: &[Row], metric: &str, grid: bool, dir: &Path) -> Result<(), FigureFailure> {
+        Ok(sweep::render(layout, rows, metric, grid, dir).map(|_| ())?)
     }
 }

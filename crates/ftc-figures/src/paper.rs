@@ -103,12 +103,13 @@ fn find<'r, 'a>(runs: &'r [DecimatedRun<'r, 'a>], id: &str) -> Option<&'r Decima
 }
 
 fn controller_style(c: &str) -> (String, RGBColor) {
-    match c {
-        "ctc" => ("CTC".into(), RED),
-        "nftsmc" => ("NFTSMC".into(), BLUE),
-        "gfxtsmc" => ("GFxTSMC".into(), GREEN),
-        other => (other.to_uppercase(), ORANGE),
-    }
+    let name = match c {
+        "ctc" => "CTC".into(),
+        "nftsmc" => "NFTSMC".into(),
+        "gfxtsmc" => "GFxTSMC".into(),
+        other => other.to_uppercase(),
+    };
+    (name, theme::controller_color(c))
 }
 
 fn observer_name(obs: &str) -> String {

@@ -11,7 +11,7 @@ use plotters::prelude::*;
 use ftc_run::robustness::{Record, Study, CONTROLLERS, LIMIT_FRACTIONS, SENSOR_FAULTS};
 
 use crate::plot::{self, Drawing, PlotArea};
-use crate::theme::{self, font, size, swatch, SERIES};
+use crate::theme::{self, font, size, swatch};
 use crate::FigureError;
 
 /// What a figure plots per case.
@@ -104,7 +104,7 @@ fn limits_series(s: &Study, m: Metric) -> (Vec<String>, Vec<Series>) {
     let mut labels = vec!["unlimited".to_string()];
     labels.extend(LIMIT_FRACTIONS.iter().map(|f| format!("{:.0} % of peak", 100.0 * f)));
     let mut series = Vec::new();
-    for (c, color) in CONTROLLERS.into_iter().zip(SERIES) {
+    for (c, color) in CONTROLLERS.into_iter().map(|c| (c, theme::controller_color(c))) {
         for (torque, filled) in [("applied", true), ("commanded", false)] {
             let at = |r: &Record| match r.limit_fraction {
                 None => Some(0.0),
@@ -125,7 +125,7 @@ fn limits_series(s: &Study, m: Metric) -> (Vec<String>, Vec<Series>) {
 fn sensor_series(s: &Study, m: Metric) -> (Vec<String>, Vec<Series>) {
     let labels: Vec<String> = SENSOR_FAULTS.iter().map(|(k, _)| k.to_string()).collect();
     let mut series = Vec::new();
-    for (c, color) in CONTROLLERS.into_iter().zip(SERIES) {
+    for (c, color) in CONTROLLERS.into_iter().map(|c| (c, theme::controller_color(c))) {
         for (actuator, filled) in [(false, false), (true, true)] {
             let pts = s
                 .cases

@@ -158,7 +158,7 @@ impl Drawing for ClosedLoop<'_> {
             let formula = SERIES[5].stroke_width(theme::LINE);
             c.draw_series(DashedLineSeries::new([(MIN_ERROR, t_max), (hi, t_max)], dash, gap, formula))?.label(line).legend(swatch(formula));
             let of = |controller: &'static str| cases.iter().filter(move |r| r.setting == setting && r.controller == controller);
-            for (k, (controller, col)) in ["gfxtsmc", "nftsmc"].into_iter().zip(SERIES).enumerate() {
+            for (k, (controller, col)) in ["gfxtsmc", "nftsmc"].into_iter().map(|c| (c, theme::controller_color(c))).enumerate() {
                 let settled: Vec<(f64, f64)> = of(controller).filter_map(|r| r.settle_all[0].map(|t| (r.magnitude, t))).collect();
                 let missing: Vec<f64> = of(controller).filter(|r| r.settle_all[0].is_none()).map(|r| r.magnitude).collect();
                 let label = if controller == "gfxtsmc" { "GFxTSMC + FxTSOSMO" } else { "NFTSMC" };

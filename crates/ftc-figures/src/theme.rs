@@ -88,6 +88,17 @@ pub(crate) const LEGEND_BORDER: RGBColor = RGBColor(180, 180, 180);
 /// the order they are handed out.
 pub(crate) const SERIES: [RGBColor; 6] = [BLUE, RED, GREEN, PURPLE, ORANGE, DARK_GREY];
 
+/// One colour per control law, in every figure family (the paper's figures set it: CTC red,
+/// NFTSMC blue, GFxTSMC green); anything else orange.
+pub(crate) fn controller_color(controller: &str) -> RGBColor {
+    match controller {
+        "ctc" => RED,
+        "nftsmc" => BLUE,
+        "gfxtsmc" => GREEN,
+        _ => ORANGE,
+    }
+}
+
 /// The colour map of heat maps: viridis, from dark (0) to yellow (1), legible in grey too.
 pub(crate) fn heat(u: f64) -> RGBColor {
     ViridisRGB::get_color(u)

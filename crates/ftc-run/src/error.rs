@@ -76,7 +76,7 @@ pub enum Error {
     },
     /// A figure could not be drawn.
     #[error("{0}")]
-    Figure(String),
+    Figure(crate::FigureFailure),
 }
 
 impl Error {

@@ -7,22 +7,25 @@ use std::path::Path;
 use crate::jobs::RunOutput;
 use crate::sweep::{Layout, Row};
 
-/// Draws figures into a folder; errors are messages for the user.
+/// Why a figure could not be drawn: the drawer's own error, whatever its type.
+pub type FigureFailure = Box<dyn std::error::Error + Send + Sync>;
+
+/// Draws figures into a folder.
 pub trait Figures: Sync {
     /// The figures of finished runs (`ftc paper`, `ftc run`).
-    fn runs(&self, runs: &[RunOutput], dir: &Path) -> Result<(), String>;
+    fn runs(&self, runs: &[RunOutput], dir: &Path) -> Result<(), FigureFailure>;
     /// The summary figure of a sweep: `metric` against its axes (`grid`: a grid sweep).
-    fn sweep(&self, layout: &Layout, rows: &[Row], metric: &str, grid: bool, dir: &Path) -> Result<(), String>;
+    fn sweep(&self, layout: &Layout, rows: &[Row], metric: &str, grid: bool, dir: &Path) -> Result<(), FigureFailure>;
 }
 
 /// Draws no figures.
 pub struct NoFigures;
 
 impl Figures for NoFigures {
-    fn runs(&self, _runs: &[RunOutput], _dir: &Path) -> Result<(), String> {
+    fn runs(&self, _runs: &[RunOutput], _dir: &Path) -> Result<(), FigureFailure> {
         Ok(())
     }
-    fn sweep(&self, _layout: &Layout, _rows: &[Row], _metric: &str, _grid: bool, _dir: &Path) -> Result<(), String> {
+    fn sweep(&self, _layout: &Layout, _rows: &[Row], _metric: &str, _grid: bool, _dir: &Path) -> Result<(), FigureFailure> {
         Ok(())
     }
 }

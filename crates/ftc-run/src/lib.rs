@@ -26,5 +26,5 @@ pub mod settle;
 pub mod sweep;
 
 pub use error::Error;
-pub use figures::{Figures, NoFigures};
+pub use figures::{FigureFailure, Figures, NoFigures};
 pub use progress::{NoProgress, Progress};
