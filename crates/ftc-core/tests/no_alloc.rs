@@ -48,7 +48,9 @@ fn the_sample_loop_does_not_allocate() {
 #[test]
 fn an_online_step_does_not_allocate() {
     start_counting();
-    let spec = RunSpec::paper_runs().into_iter().find(|r| r.id == "fault-gfxtsmc").unwrap();
+    let mut spec = RunSpec::paper_runs().into_iter().find(|r| r.id == "fault-gfxtsmc").unwrap();
+    // The momentum observer too: its drift term is computed inside the step.
+    spec.monitors.push("momentum".into());
     let mut s = Scenario::paper_fault();
     s.timing.duration = 14.0;
     let mut p = BuiltRun::akb(&s, &spec).unwrap();

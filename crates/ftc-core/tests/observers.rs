@@ -1,7 +1,15 @@
 //! Each observer's estimate converges on a known disturbance (open loop, exact sampling).
 
-use ftc_core::observer::{FixedTimeSlidingModeObserver, FixedTimeSuperTwistingObserver, FxtsmoParams, FxtsosmoParams, Observer};
-use nalgebra::Vector1;
+use ftc_core::observer::{FixedTimeSlidingModeObserver, FixedTimeSuperTwistingObserver, FxtsmoParams, FxtsosmoParams, Observer, ObserverInput};
+use ftc_core::robot::DynamicsTerms;
+use nalgebra::{Matrix1, Vector1};
+
+/// One sample of the sliding-mode observers, which read only q' and the nominal acceleration.
+fn advance(obs: &mut dyn Observer<1>, h: f64, qd: f64, a_nom: f64) {
+    let (q, qd, a, tau) = (Vector1::zeros(), Vector1::new(qd), Vector1::new(a_nom), Vector1::zeros());
+    let dynamics = DynamicsTerms { m: Matrix1::identity(), bias: Vector1::zeros() };
+    obs.advance(h, &ObserverInput { q: &q, qd: &qd, tau: &tau, dynamics: &dynamics, nominal_acceleration: &a, momentum_drift: None });
+}
 
 /// Known lumped term: smooth, |Omega'| <= 3.2.
 fn omega(t: f64) -> f64 {
@@ -22,7 +30,7 @@ fn track(obs: &mut dyn Observer<1>, duration: f64) -> Vec<(f64, f64, f64)> {
         let t = k as f64 * h;
         let a_nom = (3.0 * t).sin() - 2.0 * x;
         out.push((t, omega(t), obs.estimate()[0]));
-        obs.advance(h, &Vector1::new(x), &Vector1::new(a_nom));
+        advance(obs, h, x, a_nom);
         for m in 0..fine {
             // midpoint rule on the continuous Omega(t), a_nom held
             let tm = t + (m as f64 + 0.5) * dt;
@@ -75,7 +83,7 @@ fn an_observer_given_the_wrong_model_does_not_converge() {
         if t > 4.0 {
             worst = worst.max((o.estimate()[0] - omega(t)).abs());
         }
-        o.advance(h, &Vector1::new(x), &Vector1::new(5.0)); // the plant gets 0, not 5
+        advance(&mut o, h, x, 5.0); // the plant gets 0, not 5
         x += h * omega(t + 0.5 * h);
     }
     assert!(worst > 4.0, "estimate should be off by the model error 5, was within {worst}");

@@ -49,9 +49,19 @@ fn d_dt(s: &TrigSeries, t: f64) -> f64 {
 /// `gamma'(t)`, the right derivative at the onset.
 fn gamma_rate(p: &TimeProfile, t: f64) -> f64 {
     if t < p.onset {
-        0.0
-    } else {
-        p.rate * (-p.rate * (t - p.onset)).exp()
+        return 0.0;
+    }
+    match p.ramp {
+        // A step has no finite rate; `state_terms` withdraws L for it.
+        Some(ramp) if ramp > 0.0 => {
+            if t < p.onset + ramp {
+                1.0 / ramp
+            } else {
+                0.0
+            }
+        }
+        Some(_) => 0.0,
+        None => p.rate * (-p.rate * (t - p.onset)).exp(),
     }
 }
 
@@ -60,7 +70,11 @@ fn gamma_rate(p: &TimeProfile, t: f64) -> f64 {
 fn grid(s: &Scenario) -> Vec<f64> {
     let mut fastest: f64 = 1.0;
     for f in &s.faults {
-        fastest = fastest.max(f.profile.rate);
+        fastest = fastest.max(match f.profile.ramp {
+            Some(ramp) if ramp > 0.0 => 1.0 / ramp,
+            Some(_) => 1.0,
+            None => f.profile.rate,
+        });
         if let FaultKind::Additive { signal } = &f.kind {
             for k in &signal.terms {
                 fastest = fastest.max(k.omega.abs());
@@ -86,7 +100,14 @@ fn state_terms(s: &Scenario, joint: usize) -> Vec<StateTerm> {
     }
     for f in &s.faults {
         let on = f.profile.onset;
+        if f.profile.ramp == Some(0.0) && f.joint == joint {
+            v.push(StateTerm { start: on, what: format!("a step fault on joint {joint} at {on} s: dOmega/dt has no bound at its onset") });
+        }
         match f.kind {
+            FaultKind::AdditiveTorque { .. } => v.push(StateTerm {
+                start: on,
+                what: format!("an additive torque fault on joint {} from {on} s enters through M(q)^-1, which depends on the state", f.joint),
+            }),
             FaultKind::LossOfEffectiveness { c } => v.push(StateTerm {
                 start: on,
                 what: format!("loss of effectiveness c = {c} on joint {} from {on} s: -M^-1 c gamma tau depends on the torque and reaches every joint through M^-1", f.joint),

@@ -21,6 +21,13 @@ pub enum FaultKind {
         /// phi_i(t), rad/s^2.
         signal: TrigSeries,
     },
+    /// An additive actuator fault in torque units: the joint receives `tau_i + gamma f_i(t)`
+    /// (inside `M^-1`, like tau_d; the additive faults of the field's fault classes, sized in
+    /// N m).
+    AdditiveTorque {
+        /// f_i(t), N m.
+        signal: TrigSeries,
+    },
     /// `phi_i = -c tau_i` read as actuator loss of effectiveness: the joint receives
     /// `(1 - c gamma_i) tau_i` (torque units, inside `M^-1`).
     LossOfEffectiveness {
@@ -35,8 +42,8 @@ pub enum FaultKind {
 }
 
 /// One fault on one joint with its time profile (4). In scenario files the joint number is
-/// 1-based and the fault is one flat table: `joint`, `onset`, `rate`, `kind` and the kind's
-/// parameters (`signal` or `c`).
+/// 1-based and the fault is one flat table: `joint`, `onset`, `rate` (or `ramp`), `kind` and
+/// the kind's parameters (`signal` or `c`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(from = "FaultRepr", into = "FaultRepr")]
 pub struct Fault {
@@ -53,29 +60,71 @@ pub struct Fault {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 enum FaultRepr {
-    Additive { joint: usize, onset: f64, rate: f64, signal: TrigSeries },
-    LossOfEffectiveness { joint: usize, onset: f64, rate: f64, c: f64 },
-    LiteralTorqueProportional { joint: usize, onset: f64, rate: f64, c: f64 },
+    Additive {
+        joint: usize,
+        onset: f64,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        rate: Option<f64>,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        ramp: Option<f64>,
+        signal: TrigSeries,
+    },
+    AdditiveTorque {
+        joint: usize,
+        onset: f64,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        rate: Option<f64>,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        ramp: Option<f64>,
+        signal: TrigSeries,
+    },
+    LossOfEffectiveness {
+        joint: usize,
+        onset: f64,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        rate: Option<f64>,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        ramp: Option<f64>,
+        c: f64,
+    },
+    LiteralTorqueProportional {
+        joint: usize,
+        onset: f64,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        rate: Option<f64>,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        ramp: Option<f64>,
+        c: f64,
+    },
+}
+
+/// A fault without `rate` keeps 0 there (validation asks for a rate > 0 or a ramp); a ramp's
+/// profile writes no rate back.
+fn profile(onset: f64, rate: Option<f64>, ramp: Option<f64>) -> TimeProfile {
+    TimeProfile { onset, rate: rate.unwrap_or(0.0), ramp }
 }
 
 impl From<FaultRepr> for Fault {
     fn from(r: FaultRepr) -> Self {
-        let (joint, onset, rate, kind) = match r {
-            FaultRepr::Additive { joint, onset, rate, signal } => (joint, onset, rate, FaultKind::Additive { signal }),
-            FaultRepr::LossOfEffectiveness { joint, onset, rate, c } => (joint, onset, rate, FaultKind::LossOfEffectiveness { c }),
-            FaultRepr::LiteralTorqueProportional { joint, onset, rate, c } => (joint, onset, rate, FaultKind::LiteralTorqueProportional { c }),
+        let (joint, profile, kind) = match r {
+            FaultRepr::Additive { joint, onset, rate, ramp, signal } => (joint, profile(onset, rate, ramp), FaultKind::Additive { signal }),
+            FaultRepr::AdditiveTorque { joint, onset, rate, ramp, signal } => (joint, profile(onset, rate, ramp), FaultKind::AdditiveTorque { signal }),
+            FaultRepr::LossOfEffectiveness { joint, onset, rate, ramp, c } => (joint, profile(onset, rate, ramp), FaultKind::LossOfEffectiveness { c }),
+            FaultRepr::LiteralTorqueProportional { joint, onset, rate, ramp, c } => (joint, profile(onset, rate, ramp), FaultKind::LiteralTorqueProportional { c }),
         };
-        Fault { joint, profile: TimeProfile { onset, rate }, kind }
+        Fault { joint, profile, kind }
     }
 }
 
 impl From<Fault> for FaultRepr {
     fn from(f: Fault) -> Self {
-        let (joint, onset, rate) = (f.joint, f.profile.onset, f.profile.rate);
+        let (joint, onset, ramp) = (f.joint, f.profile.onset, f.profile.ramp);
+        let rate = (ramp.is_none() || f.profile.rate != 0.0).then_some(f.profile.rate);
         match f.kind {
-            FaultKind::Additive { signal } => FaultRepr::Additive { joint, onset, rate, signal },
-            FaultKind::LossOfEffectiveness { c } => FaultRepr::LossOfEffectiveness { joint, onset, rate, c },
-            FaultKind::LiteralTorqueProportional { c } => FaultRepr::LiteralTorqueProportional { joint, onset, rate, c },
+            FaultKind::Additive { signal } => FaultRepr::Additive { joint, onset, rate, ramp, signal },
+            FaultKind::AdditiveTorque { signal } => FaultRepr::AdditiveTorque { joint, onset, rate, ramp, signal },
+            FaultKind::LossOfEffectiveness { c } => FaultRepr::LossOfEffectiveness { joint, onset, rate, ramp, c },
+            FaultKind::LiteralTorqueProportional { c } => FaultRepr::LiteralTorqueProportional { joint, onset, rate, ramp, c },
         }
     }
 }
@@ -125,6 +174,7 @@ impl<const N: usize> Uncertainty<N> {
             acceleration: SVector::zeros(),
             disturbance: SVector::zeros(),
         };
+        let (mut added_torque, mut torque_faults) = (SVector::<f64, N>::zeros(), false);
         for (i, f) in self.faults.iter().enumerate() {
             let gamma = f.profile.gamma(t);
             if gamma == 0.0 {
@@ -132,6 +182,10 @@ impl<const N: usize> Uncertainty<N> {
             }
             match &f.kind {
                 FaultKind::Additive { signal: s } => u.acceleration[f.joint] += gamma * signal(i, s),
+                FaultKind::AdditiveTorque { signal: s } => {
+                    added_torque[f.joint] += gamma * signal(i, s);
+                    torque_faults = true;
+                }
                 FaultKind::LossOfEffectiveness { c } => u.torque_scale[f.joint] -= c * gamma,
                 FaultKind::LiteralTorqueProportional { c } => u.literal_gain[f.joint] += c * gamma,
             }
@@ -141,6 +195,11 @@ impl<const N: usize> Uncertainty<N> {
                 *ui = disturbance(j, di);
             }
         }
+        // (1) subtracts tau_d: a torque the actuator adds is a negative disturbance (kept off the
+        // sum when there is none, so runs without such faults stay bit for bit what they were).
+        if torque_faults {
+            u.disturbance -= added_torque;
+        }
         u
     }
 
@@ -149,7 +208,7 @@ impl<const N: usize> Uncertainty<N> {
     pub fn same_signals(&self, other: &Self) -> bool {
         fn signal(f: &Fault) -> Option<&TrigSeries> {
             match &f.kind {
-                FaultKind::Additive { signal } => Some(signal),
+                FaultKind::Additive { signal } | FaultKind::AdditiveTorque { signal } => Some(signal),
                 _ => None,
             }
         }

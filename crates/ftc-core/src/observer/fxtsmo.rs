@@ -3,7 +3,7 @@
 use nalgebra::SVector;
 use serde::{Deserialize, Serialize};
 
-use super::{AdaptiveGain, AdaptiveGainParams, Observer};
+use super::{AdaptiveGain, AdaptiveGainParams, Observer, ObserverInput};
 use crate::math::{sign, Power};
 
 /// The FxTSMO's gains (section 5 and SPEC section 4). Its sliding gain rho of (14) is the
@@ -88,7 +88,8 @@ impl<const N: usize> Observer<N> for FixedTimeSlidingModeObserver<N> {
         self.gain.held = *joints;
     }
 
-    fn advance(&mut self, h: f64, qd: &SVector<f64, N>, a_nom: &SVector<f64, N>) {
+    fn advance(&mut self, h: f64, input: &ObserverInput<'_, N>) {
+        let (qd, a_nom) = (input.qd, input.nominal_acceleration);
         let dt = h / self.p.substeps as f64;
         for _ in 0..self.p.substeps {
             for i in 0..N {

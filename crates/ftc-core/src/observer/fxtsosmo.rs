@@ -3,7 +3,7 @@
 use nalgebra::SVector;
 use serde::{Deserialize, Serialize};
 
-use super::{AdaptiveGain, AdaptiveGainParams, Observer};
+use super::{AdaptiveGain, AdaptiveGainParams, Observer, ObserverInput};
 use crate::math::{sign, Power};
 
 /// What a controller driven by the FxTSOSMO subtracts (SPEC section 4).
@@ -95,7 +95,8 @@ impl<const N: usize> Observer<N> for FixedTimeSuperTwistingObserver<N> {
         self.gain.held = *joints;
     }
 
-    fn advance(&mut self, h: f64, qd: &SVector<f64, N>, a_nom: &SVector<f64, N>) {
+    fn advance(&mut self, h: f64, input: &ObserverInput<'_, N>) {
+        let (qd, a_nom) = (input.qd, input.nominal_acceleration);
         let dt = h / self.p.substeps as f64;
         let lam = self.p.kappa1 + self.p.mu1;
         for _ in 0..self.p.substeps {

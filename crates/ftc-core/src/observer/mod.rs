@@ -6,8 +6,11 @@ pub mod detector;
 pub mod fxtsmo;
 pub mod fxtsosmo;
 pub mod identification;
+pub mod momentum;
 
 use nalgebra::SVector;
+
+use crate::robot::DynamicsTerms;
 
 pub use adaptive_gain::{AdaptiveGain, AdaptiveGainParams};
 pub use consistency::{classify, AlarmKind, ConsistencyParams, SensorConsistencyMonitor};
@@ -15,6 +18,26 @@ pub use detector::{DetectionScore, DetectionSummary, FaultDetector};
 pub use fxtsmo::{FixedTimeSlidingModeObserver, FxtsmoParams};
 pub use fxtsosmo::{Compensation, FixedTimeSuperTwistingObserver, FxtsosmoParams};
 pub use identification::{FaultIdentifier, IdentifiedKind, JointIdentification};
+pub use momentum::{GeneralizedMomentumObserver, MomentumParams};
+
+/// What an observer is given at a sample t_k, held over [t_k, t_k + h] (SPEC section 3).
+#[derive(Clone, Copy, Debug)]
+pub struct ObserverInput<'a, const N: usize> {
+    /// Measured q, rad.
+    pub q: &'a SVector<f64, N>,
+    /// Measured q', rad/s.
+    pub qd: &'a SVector<f64, N>,
+    /// The torque the observers are fed (the applied one unless `observer_torque` says
+    /// otherwise), N m.
+    pub tau: &'a SVector<f64, N>,
+    /// The nominal model at the measurement: M(q) and C(q, q') q' + G(q).
+    pub dynamics: &'a DynamicsTerms<N>,
+    /// `M^-1 (tau - C q' - G)` for that torque, rad/s^2.
+    pub nominal_acceleration: &'a SVector<f64, N>,
+    /// `C(q, q')^T q' - G(q)` of the nominal model, N m: computed only when some observer
+    /// asks for it ([`Observer::needs_momentum_drift`]), None otherwise.
+    pub momentum_drift: Option<&'a SVector<f64, N>>,
+}
 
 /// An observer block. Inputs: measured q' and the nominal acceleration `M^-1 tau + f`
 /// (both held over a sample); output: the estimate of Omega and the compensation a
@@ -43,7 +66,24 @@ pub trait Observer<const N: usize>: Send {
     fn hold_gain_growth(&mut self, joints: &[bool; N]);
 
     /// Advances the observer over one sample of length h, inputs held (SPEC section 3).
-    fn advance(&mut self, h: f64, qd: &SVector<f64, N>, nominal_acceleration: &SVector<f64, N>);
+    fn advance(&mut self, h: f64, input: &ObserverInput<'_, N>);
+
+    /// What the observer's detector thresholds, in [`Observer::residual_unit`]: Omega_hat
+    /// itself for the sliding-mode observers, the momentum residual r (N m) for the
+    /// generalized-momentum observer.
+    fn residual(&self) -> SVector<f64, N> {
+        self.estimate()
+    }
+
+    /// The unit of [`Observer::residual`].
+    fn residual_unit(&self) -> &'static str {
+        "rad/s^2"
+    }
+
+    /// Whether [`ObserverInput::momentum_drift`] must be computed for this observer.
+    fn needs_momentum_drift(&self) -> bool {
+        false
+    }
 
     /// False once any internal state is non-finite.
     fn is_finite(&self) -> bool;

@@ -22,7 +22,7 @@ pub use input_limits::{AntiWindup, InputLimits, ObserverTorque};
 pub use status::{SafeOutput, Status, StepError};
 
 use crate::control::{Controller, Reference};
-use crate::observer::{classify, AlarmKind, FaultDetector, FaultIdentifier, JointIdentification, Observer, SensorConsistencyMonitor};
+use crate::observer::{classify, AlarmKind, FaultDetector, FaultIdentifier, JointIdentification, Observer, ObserverInput, SensorConsistencyMonitor};
 use crate::robot::RobotModel;
 use crate::state::{DivergenceGuard, JointState};
 use crate::trajectory::{AnyTrajectory, Trajectory};
@@ -42,6 +42,9 @@ pub enum Role {
 pub struct ObserverDiagnosis<const N: usize> {
     /// Omega_hat, rad/s^2.
     pub estimate: SVector<f64, N>,
+    /// What the observer's own detector tests, in its `residual_unit` (Omega_hat for the
+    /// sliding-mode observers, the momentum residual r in N m for the momentum observer).
+    pub residual: SVector<f64, N>,
     /// The adaptive gain k(t) of (26).
     pub gain: SVector<f64, N>,
     /// The detector's alarms (Remark 3).
@@ -56,7 +59,7 @@ pub struct ObserverDiagnosis<const N: usize> {
 
 impl<const N: usize> Default for ObserverDiagnosis<N> {
     fn default() -> Self {
-        Self { estimate: SVector::zeros(), gain: SVector::zeros(), alarm: [false; N], raised: [false; N], identification: [JointIdentification::default(); N], kind: [None; N] }
+        Self { estimate: SVector::zeros(), residual: SVector::zeros(), gain: SVector::zeros(), alarm: [false; N], raised: [false; N], identification: [JointIdentification::default(); N], kind: [None; N] }
     }
 }
 
@@ -119,6 +122,8 @@ pub struct FaultTolerantController<M, const N: usize> {
     controller: Box<dyn Controller<N>>,
     slots: Vec<ObserverSlot<N>>,
     driver: Option<usize>,
+    /// Some observer needs `C^T q' - G` (the momentum observer): computed per step only then.
+    needs_momentum_drift: bool,
     sensor: SensorConsistencyMonitor<N>,
     input_limits: InputLimits<N>,
     observer_torque: ObserverTorque,
@@ -168,6 +173,7 @@ impl<M: RobotModel<N>, const N: usize> FaultTolerantController<M, N> {
             nominal: p.nominal,
             trajectory: p.trajectory,
             controller: p.controller,
+            needs_momentum_drift: p.observers.iter().any(|s| s.observer.needs_momentum_drift()),
             slots: p.observers,
             driver,
             sensor: p.sensor,
@@ -195,6 +201,7 @@ impl<M: RobotModel<N>, const N: usize> FaultTolerantController<M, N> {
             trajectory: self.trajectory.clone(),
             controller: self.controller.fork()?,
             slots: self.slots.iter().map(ObserverSlot::fork).collect::<Option<_>>()?,
+            needs_momentum_drift: self.needs_momentum_drift,
             sensor: self.sensor.clone(),
             driver: self.driver,
             input_limits: self.input_limits,
@@ -361,13 +368,15 @@ impl<M: RobotModel<N>, const N: usize> FaultTolerantController<M, N> {
                 }
             }
             let kind = std::array::from_fn(|i| classify(i, s.first_alarm[i], self.sensor.alarm_time(), self.sensor.window()));
-            s.diagnosis = ObserverDiagnosis { estimate, gain: s.observer.gain(), alarm, raised, identification: *s.identifier.joints(), kind };
+            s.diagnosis = ObserverDiagnosis { estimate, residual: s.observer.residual(), gain: s.observer.gain(), alarm, raised, identification: *s.identifier.joints(), kind };
         }
         self.output = StepOutput { tau, commanded, saturated, reference: *r, nominal_acceleration: a_nom };
         self.last_tau = tau;
+        let drift = self.needs_momentum_drift.then(|| self.nominal.momentum_drift(&x.q, &x.qd));
+        let input = ObserverInput { q: &x.q, qd: &x.qd, tau: &tau_fed, dynamics: &d, nominal_acceleration: &a_fed, momentum_drift: drift.as_ref() };
         for (j, s) in self.slots.iter_mut().enumerate() {
             s.observer.hold_gain_growth(&hold);
-            s.observer.advance(h, &x.qd, &a_fed);
+            s.observer.advance(h, &input);
             if !s.observer.is_finite() {
                 self.diverged = Some(j);
                 return Err(StepError { status: Status::ObserverDiverged, index: j, value: f64::NAN, tau });

@@ -109,6 +109,21 @@ pub trait RobotModel<const N: usize>: Send + Sync {
     /// Position of the tracked point (the wrist centre for the PUMA 560), base frame, m.
     fn tool_position(&self, q: &SVector<f64, N>) -> Vector3<f64>;
 
+    /// `C(q, q')^T q' - G(q)`, N m: the drift of the momentum p = M q' (p' = tau + C^T q' - G +
+    /// tau_ext), which the generalized-momentum observer integrates. By the skew symmetry of
+    /// M' - 2C, `C^T q' = M' q' - C q'`, so this is `M' q' - (C q' + G)` with
+    /// `M' = dM/dt = sum_j dM/dq_j q'_j` taken by a central difference of M along q' (a model
+    /// with C in closed form may do better).
+    fn momentum_drift(&self, q: &SVector<f64, N>, qd: &SVector<f64, N>) -> SVector<f64, N> {
+        let d = self.dynamics(q, qd);
+        // A step in time: M(q + delta q') - M(q - delta q') over 2 delta is M' to O(delta^2);
+        // 1e-6 s keeps the rounding (eps |M| / delta ~ 1e-10 |M|) and the truncation apart.
+        const DELTA: f64 = 1e-6;
+        let zero = SVector::zeros();
+        let (ahead, behind) = (self.dynamics(&(q + qd * DELTA), &zero).m, self.dynamics(&(q - qd * DELTA), &zero).m);
+        (ahead - behind) * qd / (2.0 * DELTA) - d.bias
+    }
+
     /// Inverse dynamics `tau = M q'' + C q' + G`.
     fn inverse_dynamics(&self, q: &SVector<f64, N>, qd: &SVector<f64, N>, qdd: &SVector<f64, N>) -> SVector<f64, N> {
         let d = self.dynamics(q, qd);

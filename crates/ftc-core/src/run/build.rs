@@ -5,7 +5,7 @@ use nalgebra::SVector;
 use super::BuiltRun;
 use crate::control::{ComputedTorque, Controller, NonsingularFastTerminalSmc, NonsingularFixedTimeSmc};
 use crate::fault::{Friction, FrictionTerm, JointFriction, SensorFault, SensorFaults, Uncertainty};
-use crate::observer::{ConsistencyParams, FaultDetector, FaultIdentifier, FixedTimeSlidingModeObserver, FixedTimeSuperTwistingObserver, Observer, SensorConsistencyMonitor};
+use crate::observer::{ConsistencyParams, FaultDetector, FaultIdentifier, FixedTimeSlidingModeObserver, FixedTimeSuperTwistingObserver, GeneralizedMomentumObserver, Observer, SensorConsistencyMonitor};
 use crate::online::{FaultTolerantController, InputLimits, ObserverSlot, OnlineParts, Role};
 use crate::plant::FaultyPlant;
 use crate::robot::{MismatchedModel, Puma560Akb, RobotModel};
@@ -26,6 +26,7 @@ fn observer<const M: usize>(scenario: &Scenario, name: &str) -> Result<Box<dyn O
     match name {
         "fxtsmo" => Ok(Box::new(FixedTimeSlidingModeObserver::<M>::new(scenario.observers.fxtsmo))),
         "fxtsosmo" => Ok(Box::new(FixedTimeSuperTwistingObserver::<M>::new(scenario.observers.fxtsosmo))),
+        "momentum" => Ok(Box::new(GeneralizedMomentumObserver::<M>::new(scenario.observers.momentum))),
         _ => Err(unknown("observer", name, &OBSERVERS)),
     }
 }

@@ -11,7 +11,7 @@ fn trig(sin: f64, cos: f64, omega: f64) -> TrigTerm {
 
 /// Every fault of the paper develops with the spec's default rate r = 10 1/s (abrupt).
 fn fault(joint: usize, onset: f64, kind: FaultKind) -> Fault {
-    Fault { joint, profile: TimeProfile { onset, rate: 10.0 }, kind }
+    Fault { joint, profile: TimeProfile::exponential(onset, 10.0), kind }
 }
 
 fn joint1_fault() -> Fault {

@@ -12,7 +12,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::control::{CtcParams, GfxtsmcParams, NftsmcParams};
 use crate::fault::{Fault, FrictionTerm, SensorFault, TrigSeries};
-use crate::observer::{FxtsmoParams, FxtsosmoParams};
+use crate::observer::{FxtsmoParams, FxtsosmoParams, MomentumParams};
 use crate::online::{AntiWindup, ObserverTorque, SafeOutput};
 use crate::state::{DivergenceGuard, Timing};
 use crate::trajectory::{AnyTrajectory, HarmonicJoint, HarmonicTrajectory, QuinticTrajectory, SineSumJoint, SineSumTrajectory};
@@ -26,7 +26,7 @@ pub const PAPER_JOINTS: usize = 3;
 /// Names accepted by `--controller`.
 pub const CONTROLLERS: [&str; 3] = ["ctc", "nftsmc", "gfxtsmc"];
 /// Names accepted by `--observer` / `--monitor`.
-pub const OBSERVERS: [&str; 2] = ["fxtsmo", "fxtsosmo"];
+pub const OBSERVERS: [&str; 3] = ["fxtsmo", "fxtsosmo", "momentum"];
 /// Built-in scenario names: the paper's three, then the same faults on the rigid-body engine.
 pub const SCENARIOS: [&str; 5] = ["paper-fault", "paper-lumped", "paper-fault-literal", "paper-fault-rtb", "puma560-6dof-fault"];
 
@@ -143,6 +143,9 @@ pub struct ObserverConfig {
     pub fxtsmo: FxtsmoParams,
     /// FxTSOSMO (21)-(22).
     pub fxtsosmo: FxtsosmoParams,
+    /// The generalized-momentum observer (a detector beside the paper's, used on real arms).
+    #[serde(default)]
+    pub momentum: MomentumParams,
 }
 
 /// Every controller's gains (`[controllers.*]`), whichever runs.

@@ -223,9 +223,18 @@ impl Scenario {
             let p = format!("faults[{i}]");
             c.joint_number(format!("{p}.joint"), f.joint);
             c.non_negative(&format!("{p}.onset"), f.profile.onset);
-            c.positive(&format!("{p}.rate"), f.profile.rate);
+            match f.profile.ramp {
+                None => {
+                    let rate = f.profile.rate;
+                    c.check(rate.is_finite() && rate > 0.0, format!("{p}.rate"), rate, "must be a finite number > 0 (1/s, the profile (4)); or give ramp (s, a linear rise; 0 is a step) instead")
+                }
+                Some(ramp) => {
+                    c.check(ramp.is_finite() && ramp >= 0.0, format!("{p}.ramp"), ramp, "must be a finite number >= 0 (s; 0 is a step)");
+                    c.check(f.profile.rate == 0.0, format!("{p}.rate"), f.profile.rate, "give either rate (the profile (4)) or ramp, not both");
+                }
+            }
             match &f.kind {
-                FaultKind::Additive { signal } => {
+                FaultKind::Additive { signal } | FaultKind::AdditiveTorque { signal } => {
                     c.finite(&format!("{p}.signal.offset"), signal.offset);
                     for (k, t) in signal.terms.iter().enumerate() {
                         for (name, v) in [("sin", t.sin), ("cos", t.cos), ("omega", t.omega)] {
@@ -274,6 +283,9 @@ impl Scenario {
         c.positive("observers.fxtsosmo.mu1", s.mu1);
         c.above("observers.fxtsosmo.g2", s.g2, 2.0, "Theorem 2");
         c.check((1..=10_000).contains(&s.substeps), "observers.fxtsosmo.substeps", s.substeps, "must be 1..=10000");
+        let k_o = self.observers.momentum.gain;
+        let h = self.timing.sample_period;
+        c.check(k_o.is_finite() && k_o > 0.0 && k_o * h < 1.0, "observers.momentum.gain", k_o, &format!("must be > 0 and below 1 / sample_period = {} 1/s (the sampled residual decays as (1 - gain h)^k)", 1.0 / h));
         for (name, a) in [("fxtsmo", &o.adaptive), ("fxtsosmo", &s.adaptive)] {
             let p = format!("observers.{name}.adaptive");
             c.positive(&format!("{p}.nu0"), a.nu0);

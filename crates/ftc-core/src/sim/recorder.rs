@@ -98,10 +98,11 @@ impl RecordingSink {
 
 /// k multiplies sign(e_o) in v' for the FxTSMO (acceleration) and in xi' for the FxTSOSMO.
 fn slot_gain_unit(name: &str) -> &'static str {
-    if name == "fxtsosmo" {
-        "rad/s^3"
-    } else {
-        "rad/s^2"
+    match name {
+        "fxtsosmo" => "rad/s^3",
+        // The momentum observer's K_O.
+        "momentum" => "1/s",
+        _ => "rad/s^2",
     }
 }
 

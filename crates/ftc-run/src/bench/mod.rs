@@ -7,7 +7,7 @@ use std::hint::black_box;
 use std::time::{Duration, Instant};
 
 use ftc_core::control::{ComputedTorque, Controller, CtcParams, GfxtsmcParams, NftsmcParams, NonsingularFastTerminalSmc, NonsingularFixedTimeSmc, Reference};
-use ftc_core::observer::{FixedTimeSlidingModeObserver, FixedTimeSuperTwistingObserver, FxtsmoParams, FxtsosmoParams, Observer};
+use ftc_core::observer::{FixedTimeSlidingModeObserver, FixedTimeSuperTwistingObserver, FxtsmoParams, FxtsosmoParams, GeneralizedMomentumObserver, MomentumParams, Observer, ObserverInput};
 use ftc_core::robot::{visit_joint_count, JointCountVisitor, Puma560Akb, RigidBodyArm, Robot, RobotModel};
 use ftc_core::state::JointState;
 use nalgebra::SVector;
@@ -58,7 +58,8 @@ fn sample<R: RobotModel<N>, const N: usize>(robot: &R, ctl: &mut dyn Controller<
                 let c = o.compensation(&x.qd);
                 let tau = ctl.torque(&x, &r, &d, &c);
                 let a = d.nominal_acceleration(&tau).unwrap_or(SVector::zeros());
-                o.advance(1e-3, &x.qd, &a);
+                let drift = o.needs_momentum_drift().then(|| robot.momentum_drift(&x.q, &x.qd));
+                o.advance(1e-3, &ObserverInput { q: &x.q, qd: &x.qd, tau: &tau, dynamics: &d, nominal_acceleration: &a, momentum_drift: drift.as_ref() });
                 black_box(tau);
             })
         }
@@ -75,6 +76,7 @@ fn controllers<R: RobotModel<N>, const N: usize>(robot: &R, out: &mut Vec<(Strin
     let mut g = NonsingularFixedTimeSmc::new(GfxtsmcParams::default());
     out.push(("sample_gfxtsmc_fxtsosmo".into(), sample(robot, &mut g, Some(&mut FixedTimeSuperTwistingObserver::<N>::new(FxtsosmoParams::default())))));
     out.push(("sample_gfxtsmc_fxtsmo".into(), sample(robot, &mut g, Some(&mut FixedTimeSlidingModeObserver::<N>::new(FxtsmoParams::default())))));
+    out.push(("sample_gfxtsmc_momentum".into(), sample(robot, &mut g, Some(&mut GeneralizedMomentumObserver::<N>::new(MomentumParams::default())))));
 }
 
 /// The engine's calls and the controllers on a rigid-body model of N joints.
