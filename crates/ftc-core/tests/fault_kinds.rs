@@ -3,7 +3,7 @@
 //! and a scenario file gets them right or says what is missing.
 
 use ftc_core::fault::{Fault, FaultKind, TimeProfile, TrigSeries, Uncertainty};
-use ftc_core::plant::{FaultyPlant, Plant};
+use ftc_core::plant::FaultyPlant;
 use ftc_core::robot::{Puma560Akb, RobotModel};
 use ftc_core::scenario::Scenario;
 use ftc_core::state::JointState;

@@ -111,7 +111,7 @@ fn unreached_windows_match_the_recording_path() {
 
 /// Torque and rate limits, an actuation delay and the joint-range count (the paper's
 /// trajectory leaves the PUMA's qlim on joints 2 and 3): streamed as the recording gives them.
-/// A delayed run is never continued from a shared start (its queue of commands is not carried).
+/// A delayed run continued from a shared start carries the commands still on their way.
 #[test]
 fn limited_delayed_runs_match_the_recording_path() {
     let run = paper("fault-gfxtsmc");
@@ -122,8 +122,13 @@ fn limited_delayed_runs_match_the_recording_path() {
     assert!(m.limit_violations.iter().any(|v| v.samples > 0), "the reference leaves qlim: {:?}", m.limit_violations);
     assert!(BuiltRun::akb(&s, &run).unwrap().into_prefix(&s, 5_000).is_some());
     s.plant = Some(ftc_core::scenario::PlantMismatch { actuation_delay: 1, ..Default::default() });
-    assert_same(&run, &s);
-    assert!(BuiltRun::akb(&s, &run).unwrap().into_prefix(&s, 5_000).is_none());
+    let m = assert_same(&run, &s);
+    s.plant = Some(ftc_core::scenario::PlantMismatch { actuation_delay: 3, ..Default::default() });
+    let m3 = assert_same(&run, &s);
+    assert_ne!(format!("{m:?}"), format!("{m3:?}"), "the delay changes the run");
+    let prefix = BuiltRun::akb(&s, &run).unwrap().into_prefix(&s, 5_000).unwrap();
+    let continued = BuiltRun::akb(&s, &run).unwrap().metrics_from(prefix.fork().unwrap(), &run, &s);
+    assert_eq!(format!("{continued:?}"), format!("{m3:?}"));
 }
 
 /// Sensor faults (a velocity-noise burst with its own generator, a dropout holding values)
@@ -149,7 +154,8 @@ fn sensor_faults_match_the_recording_path() {
 /// Cases in lockstep (`BuiltRun::metrics_lockstep`, plants in SIMD lanes) get, case by case,
 /// the metrics each gets alone: six sweep cases continued from their shared start (a group
 /// of four and one of two), and from t = 0 a group where two runs diverge mid-run (literal
-/// faults, near 20 s) while the others go on, one of them with measurement noise.
+/// faults, near 20 s) while the others go on, one with measurement noise, one with an
+/// actuation delay.
 #[test]
 fn cases_in_lockstep_match_each_alone() {
     let spec: SweepSpec = toml::from_str(include_str!("../../../sweeps/fault-1000.toml")).unwrap();
@@ -169,7 +175,9 @@ fn cases_in_lockstep_match_each_alone() {
     late.faults[1].profile.onset = 25.0;
     let mut noisy = Scenario::paper_fault();
     noisy.noise = Some(SensorNoise { seed: 7, position_std: vec![1e-5; 3], velocity_std: vec![1e-4; 3] });
-    let mixed = [literal, Scenario::paper_fault(), late, noisy];
+    let mut delayed = Scenario::paper_fault();
+    delayed.plant = Some(ftc_core::scenario::PlantMismatch { actuation_delay: 2, ..Default::default() });
+    let mixed = [literal, delayed, late, noisy];
     let runs: Vec<RunSpec> = mixed.iter().map(RunSpec::of).collect();
     let jobs = mixed.iter().zip(&runs).map(|(s, r)| (BuiltRun::akb(&s, r).unwrap(), None, r, s)).collect();
     let together = BuiltRun::metrics_lockstep(jobs);

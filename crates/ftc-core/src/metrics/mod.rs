@@ -11,7 +11,9 @@ use crate::scenario::{RunSpec, Scenario};
 use crate::sim::{SimResult, StopReason};
 
 mod stream;
+mod threshold_grid;
 pub use stream::MetricsAccumulator;
+pub use threshold_grid::{GridDetector, ThresholdGridRecorder, ThresholdOutcome};
 use stream::SumSq;
 
 /// One observer's fault detection (Remark 3) per joint.

@@ -68,9 +68,11 @@ pub trait Observer<const N: usize>: Send {
     /// Advances the observer over one sample of length h, inputs held (SPEC section 3).
     fn advance(&mut self, h: f64, input: &ObserverInput<'_, N>);
 
-    /// What the observer's detector thresholds, in [`Observer::residual_unit`]: Omega_hat
-    /// itself for the sliding-mode observers, the momentum residual r (N m) for the
-    /// generalized-momentum observer.
+    /// The observer's residual in its own [`Observer::residual_unit`]: Omega_hat itself for
+    /// the sliding-mode observers, the momentum residual r (N m) for the generalized-momentum
+    /// observer, as the field thresholds it on real arms. A campaign's threshold grid tests
+    /// this; the online block's detector tests Omega_hat (rad/s^2) for every observer, so that
+    /// one `[detection] threshold` applies to all.
     fn residual(&self) -> SVector<f64, N> {
         self.estimate()
     }

@@ -11,7 +11,7 @@ use nalgebra::{SVector, Vector3};
 use crate::lanes::LANES;
 use crate::state::JointState;
 
-pub use delay::ActuationDelay;
+pub use delay::DelayLine;
 pub use faulty::FaultyPlant;
 
 /// A plant driven with zero-order hold (SPEC section 3).

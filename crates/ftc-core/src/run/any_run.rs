@@ -5,6 +5,7 @@
 use std::any::Any;
 use std::sync::Mutex;
 
+use super::summary::{Metrics, Summary};
 use super::{BuiltRun, Prefix};
 use crate::control::Controller;
 use crate::metrics::{self, RunMetrics};
@@ -87,30 +88,32 @@ impl<F: ControllerFactory> ArmVisitorMut<Built> for Replace<'_, F> {
     }
 }
 
-struct IntoPrefix<'a> {
+struct IntoPrefix<'a, Su> {
+    summary: &'a Su,
     scenario: &'a Scenario,
     samples: usize,
 }
 
-impl ArmVisitor<Built> for IntoPrefix<'_> {
+impl<Su: Summary> ArmVisitor<Built> for IntoPrefix<'_, Su> {
     type Output = Option<SharedPrefix>;
     fn visit<R: Arm<N>, const N: usize>(self, run: BuiltRun<R, N>) -> Option<SharedPrefix> {
-        run.into_prefix(self.scenario, self.samples).map(|p| SharedPrefix(Mutex::new(Box::new(p))))
+        run.into_summary_prefix(self.summary, self.scenario, self.samples).map(|p| SharedPrefix(Mutex::new(Box::new(p))))
     }
 }
 
 /// The runs of one arm type in lockstep, each continued from a copy of the shared prefix when
 /// it is of that type.
-struct Lockstep<'a> {
+struct Lockstep<'a, Su> {
+    summary: &'a Su,
     labels: &'a [(&'a RunSpec, &'a Scenario)],
     prefix: Option<&'a SharedPrefix>,
 }
 
-impl ArmVisitor<Several<Built>> for Lockstep<'_> {
-    type Output = Vec<RunMetrics>;
-    fn visit<R: Arm<N>, const N: usize>(self, runs: Vec<BuiltRun<R, N>>) -> Vec<RunMetrics> {
-        let jobs = runs.into_iter().zip(self.labels).map(|(run, (spec, scenario))| (run, self.prefix.and_then(SharedPrefix::fork::<R, N>), *spec, *scenario)).collect();
-        BuiltRun::metrics_lockstep(jobs)
+impl<Su: Summary> ArmVisitor<Several<Built>> for Lockstep<'_, Su> {
+    type Output = Vec<Su::Output>;
+    fn visit<R: Arm<N>, const N: usize>(self, runs: Vec<BuiltRun<R, N>>) -> Vec<Su::Output> {
+        let jobs = runs.into_iter().zip(self.labels).map(|(run, (spec, scenario))| (run, self.prefix.and_then(SharedPrefix::fork::<R, N, Su::Recorder<N>>), *spec, *scenario)).collect();
+        BuiltRun::summaries_lockstep(self.summary, jobs)
     }
 }
 
@@ -136,7 +139,13 @@ impl AnyRun {
     /// The first `samples` samples of this run, to continue other runs from (see
     /// [`BuiltRun::into_prefix`]); None if the run stops within them or cannot be continued.
     pub fn into_prefix(self, scenario: &Scenario, samples: usize) -> Option<SharedPrefix> {
-        self.visit(IntoPrefix { scenario, samples })
+        self.into_summary_prefix(&Metrics, scenario, samples)
+    }
+
+    /// [`AnyRun::into_prefix`] for any summary; continue from it with
+    /// [`AnyRun::summaries_lockstep`] of the same summary.
+    pub fn into_summary_prefix<Su: Summary>(self, summary: &Su, scenario: &Scenario, samples: usize) -> Option<SharedPrefix> {
+        self.visit(IntoPrefix { summary, scenario, samples })
     }
 
     /// The metrics of several runs, one per run in their order, each bit for bit what it gives
@@ -144,12 +153,18 @@ impl AnyRun {
     /// integrate together, each continued from `prefix` when it is of their type (a prefix must
     /// come from a run that computes the same samples so far: [`Scenario::shared_until`]).
     pub fn metrics_lockstep(runs: Vec<(&RunSpec, &Scenario, AnyRun)>, prefix: Option<&SharedPrefix>) -> Vec<RunMetrics> {
+        Self::summaries_lockstep(&Metrics, runs, prefix)
+    }
+
+    /// [`AnyRun::metrics_lockstep`] for any summary (a prefix is used only if made for the
+    /// same summary type).
+    pub fn summaries_lockstep<Su: Summary>(summary: &Su, runs: Vec<(&RunSpec, &Scenario, AnyRun)>, prefix: Option<&SharedPrefix>) -> Vec<Su::Output> {
         let labels: Vec<(&RunSpec, &Scenario)> = runs.iter().map(|(spec, scenario, _)| (*spec, *scenario)).collect();
         let mut out = Vec::with_capacity(runs.len());
         let mut from = 0;
         for group in ByArm::group_consecutive(runs.into_iter().map(|(_, _, run)| run)) {
             let len = group_len(&group);
-            out.extend(group.visit(Lockstep { labels: &labels[from..from + len], prefix }));
+            out.extend(group.visit(Lockstep { summary, labels: &labels[from..from + len], prefix }));
             from += len;
         }
         out
@@ -157,6 +172,22 @@ impl AnyRun {
 }
 
 struct Len;
+
+struct JointLimits;
+
+impl crate::robot::ArmVisitorRef<Built> for JointLimits {
+    type Output = Vec<Option<[f64; 2]>>;
+    fn visit<R: Arm<N>, const N: usize>(self, run: &BuiltRun<R, N>) -> Self::Output {
+        run.online.nominal().joint_limits().to_vec()
+    }
+}
+
+impl AnyRun {
+    /// The model's joint ranges (qlim), None where it gives none.
+    pub fn joint_limits(&self) -> Vec<Option<[f64; 2]>> {
+        self.visit_ref(JointLimits)
+    }
+}
 
 impl crate::robot::ArmVisitorRef<Several<Built>> for Len {
     type Output = usize;
@@ -176,7 +207,7 @@ pub struct SharedPrefix(Mutex<Box<dyn Any + Send>>);
 impl SharedPrefix {
     /// A copy for a run of arm type `R`; None if the prefix is of another type or a block
     /// cannot be copied.
-    fn fork<R: Arm<N>, const N: usize>(&self) -> Option<Prefix<R, N>> {
-        self.0.lock().ok()?.downcast_ref::<Prefix<R, N>>()?.fork()
+    fn fork<R: Arm<N>, const N: usize, S: Clone + 'static>(&self) -> Option<Prefix<R, N, S>> {
+        self.0.lock().ok()?.downcast_ref::<Prefix<R, N, S>>()?.fork()
     }
 }

@@ -3,6 +3,7 @@
 //! has alone.
 
 use super::prefix::Continuing;
+use super::summary::{Metrics, Summary};
 use super::{BuiltRun, Prefix};
 use crate::metrics::RunMetrics;
 use crate::robot::RobotModel;
@@ -13,19 +14,22 @@ impl<R: RobotModel<N> + Clone, const N: usize> BuiltRun<R, N> {
     /// The metrics of several runs, each continued from its prefix if given (as
     /// [`BuiltRun::metrics_from`]) or run from its start (as [`BuiltRun::simulate_metrics`]),
     /// in lockstep groups of [`crate::lanes::LANES`] so that their plants integrate together.
-    /// Each run's metrics are bit for bit those it has alone; a run with an actuation delay
-    /// runs alone.
+    /// Each run's metrics are bit for bit those it has alone.
     #[allow(clippy::type_complexity)]
     pub fn metrics_lockstep(jobs: Vec<(BuiltRun<R, N>, Option<Prefix<R, N>>, &RunSpec, &Scenario)>) -> Vec<RunMetrics> {
-        let mut out: Vec<Option<RunMetrics>> = (0..jobs.len()).map(|_| None).collect();
-        let mut together: Vec<(usize, Continuing<R, N>)> = Vec::new();
+        Self::summaries_lockstep(&Metrics, jobs)
+    }
+
+    /// [`BuiltRun::metrics_lockstep`] for any summary.
+    #[allow(clippy::type_complexity)]
+    pub fn summaries_lockstep<Su: Summary>(summary: &Su, jobs: Vec<(BuiltRun<R, N>, Option<Prefix<R, N, Su::Recorder<N>>>, &RunSpec, &Scenario)>) -> Vec<Su::Output> {
+        let mut out: Vec<Option<Su::Output>> = (0..jobs.len()).map(|_| None).collect();
+        let mut together: Vec<(usize, Continuing<R, N, Su::Recorder<N>>)> = Vec::new();
         let labels: Vec<(&RunSpec, &Scenario)> = jobs.iter().map(|j| (j.2, j.3)).collect();
-        for (i, (mut p, prefix, run, scenario)) in jobs.into_iter().enumerate() {
+        for (i, (p, prefix, _, scenario)) in jobs.into_iter().enumerate() {
             match prefix {
-                Some(start) if p.actuation_delay > 0 => out[i] = Some(p.metrics_from(start, run, scenario)),
-                None if p.actuation_delay > 0 => out[i] = Some(p.simulate_metrics(run, scenario)),
                 Some(start) => together.push((i, p.continued(start))),
-                None => together.push((i, p.started(scenario))),
+                None => together.push((i, p.started(summary, scenario))),
             }
         }
         for group in together.chunks_mut(crate::lanes::LANES) {
@@ -33,7 +37,7 @@ impl<R: RobotModel<N> + Clone, const N: usize> BuiltRun<R, N> {
             if group.iter().all(|(_, c)| c.run.timing == timing && c.run.guard == guard) {
                 let mut runs: Vec<LockstepRun<'_, _, R, _, N>> = group
                     .iter_mut()
-                    .map(|(_, c)| LockstepRun { plant: &mut c.run.plant, online: &mut c.run.online, noise: c.run.noise.as_ref(), at: &mut c.at, recorder: &mut c.metrics, stop: None })
+                    .map(|(_, c)| LockstepRun { plant: &mut c.run.plant, online: &mut c.run.online, noise: c.run.noise.as_ref(), at: &mut c.at, recorder: &mut c.recorder, stop: None })
                     .collect();
                 advance_lockstep(&mut runs, &timing, &guard, usize::MAX);
                 let stops: Vec<_> = runs.into_iter().map(|r| r.stop).collect();
@@ -47,7 +51,7 @@ impl<R: RobotModel<N> + Clone, const N: usize> BuiltRun<R, N> {
             }
         }
         for (i, c) in together {
-            out[i] = Some(c.finish(labels[i].0, labels[i].1));
+            out[i] = Some(c.finish(summary, labels[i].0, labels[i].1));
         }
         out.into_iter().flatten().collect()
     }

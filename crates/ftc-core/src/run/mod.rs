@@ -8,16 +8,18 @@ mod build;
 mod lockstep;
 mod prefix;
 mod robot;
+mod summary;
 
 pub use any_run::{AnyRun, Built, ControllerFactory, RecordedRun, SharedPrefix};
 pub use build::online_block;
 pub use prefix::Prefix;
 pub use robot::{lock, resolve_robot, RobotError, RobotSource};
+pub use summary::{GridRun, Metrics, MetricsWithThresholdGrid, Summary};
 
 use crate::fault::SensorFaults;
-use crate::metrics::{MetricsAccumulator, RunMetrics};
+use crate::metrics::RunMetrics;
 use crate::online::FaultTolerantController;
-use crate::plant::{ActuationDelay, FaultyPlant, Plant};
+use crate::plant::{FaultyPlant, Plant};
 use crate::robot::RobotModel;
 use crate::scenario::{RunSpec, Scenario};
 use crate::sim::{simulate, MeasurementNoise, Outcome, Recorder, RecordingSink, SimResult};
@@ -59,23 +61,27 @@ impl<R: RobotModel<N>, const N: usize> BuiltRun<R, N> {
     /// (the faults' time inputs, the kinematics); the actuation delay is still applied here.
     pub fn simulate_on<'a, P: Plant<N>>(&'a mut self, make: impl FnOnce(&'a FaultyPlant<R, N>) -> P) -> SimResult<N> {
         let mut sink = RecordingSink::new(self.online.observers(), self.timing.intervals() + 1);
-        let mut plant = ActuationDelay::new(make(&self.plant), self.actuation_delay);
-        let o = simulate(&mut plant, &mut self.online, &self.timing, &self.guard, self.x0, self.noise.as_ref(), &self.sensor_faults, self.fault_times, &mut sink);
+        let mut plant = make(&self.plant);
+        let o = simulate(&mut plant, &mut self.online, &self.timing, &self.guard, self.x0, self.noise.as_ref(), &self.sensor_faults, self.fault_times, self.actuation_delay, &mut sink);
         SimResult { recording: sink.recording, stop: o.stop, detection: o.detection, joint_limits: o.joint_limits }
     }
 
     /// The run from x0 with its samples handed to `recorder` (see [`crate::sim::advance`]).
     pub fn simulate_into<S: Recorder<N>>(&mut self, recorder: &mut S) -> Outcome<N> {
-        let mut plant = ActuationDelay::new(&mut self.plant, self.actuation_delay);
-        simulate(&mut plant, &mut self.online, &self.timing, &self.guard, self.x0, self.noise.as_ref(), &self.sensor_faults, self.fault_times, recorder)
+        simulate(&mut self.plant, &mut self.online, &self.timing, &self.guard, self.x0, self.noise.as_ref(), &self.sensor_faults, self.fault_times, self.actuation_delay, recorder)
     }
 
     /// The run's metrics without its recording (all a sweep keeps); equal to
     /// `metrics::compute` of [`BuiltRun::simulate`]. `scenario` is the one built from.
     pub fn simulate_metrics(&mut self, run: &RunSpec, scenario: &Scenario) -> RunMetrics {
-        let mut acc = MetricsAccumulator::new(&scenario.windows, self.online.observers().len(), self.timing.intervals() + 1, self.online.nominal().joint_limits());
-        let outcome = self.simulate_into(&mut acc);
-        acc.finish(run, scenario, &outcome)
+        self.simulate_summary(&Metrics, run, scenario)
+    }
+
+    /// The run's `summary` without its recording (see [`Summary`]).
+    pub fn simulate_summary<Su: Summary>(&mut self, summary: &Su, run: &RunSpec, scenario: &Scenario) -> Su::Output {
+        let mut recorder = summary.start(scenario, &self.online, self.timing.intervals() + 1);
+        let outcome = self.simulate_into(&mut recorder);
+        summary.finish(recorder, run, scenario, &outcome)
     }
 }
 

@@ -11,7 +11,7 @@ use crate::fault::SensorFaults;
 use crate::observer::{DetectionScore, DetectionSummary};
 use crate::lanes::LANES;
 use crate::online::{FaultTolerantController, Status, StepError, StepOutput};
-use crate::plant::Plant;
+use crate::plant::{DelayLine, Plant};
 use crate::state::{DivergenceGuard, JointState, Timing};
 use crate::robot::RobotModel;
 
@@ -126,6 +126,8 @@ pub struct Checkpoint<const N: usize> {
     rng: rand::rngs::ChaCha8Rng,
     /// The sensor faults' held values and noise generators.
     sensor_faults: SensorFaults<N>,
+    /// The commands on their way to the plant (an actuation delay).
+    delay: DelayLine<N>,
     scores: Vec<DetectionScore<N>>,
 }
 
@@ -135,7 +137,7 @@ impl<const N: usize> Clone for Checkpoint<N> {
         let mut rng = rand::rngs::ChaCha8Rng::from_seed(self.rng.get_seed());
         rng.set_stream(self.rng.get_stream());
         rng.set_word_pos(self.rng.get_word_pos());
-        Self { next: self.next, x: self.x, rng, sensor_faults: self.sensor_faults.clone(), scores: self.scores.clone() }
+        Self { next: self.next, x: self.x, rng, sensor_faults: self.sensor_faults.clone(), delay: self.delay.clone(), scores: self.scores.clone() }
     }
 }
 
@@ -143,12 +145,13 @@ impl<const N: usize> Checkpoint<N> {
     /// Before sample 0: the online block reset, its observers started from x0's velocity.
     /// `fault_times` (true onsets per joint) only score the detector's alarms.
     /// `sensor_faults` corrupt the measurement after the noise, from their own fresh start.
-    pub fn start<M: RobotModel<N>>(online: &mut FaultTolerantController<M, N>, x0: JointState<N>, noise: Option<&MeasurementNoise<N>>, sensor_faults: &SensorFaults<N>, fault_times: [Option<f64>; N]) -> Self {
+    /// The plant receives each command `actuation_delay` samples late.
+    pub fn start<M: RobotModel<N>>(online: &mut FaultTolerantController<M, N>, x0: JointState<N>, noise: Option<&MeasurementNoise<N>>, sensor_faults: &SensorFaults<N>, fault_times: [Option<f64>; N], actuation_delay: usize) -> Self {
         online.reset_with(&x0.qd);
         let rng = rand::rngs::ChaCha8Rng::seed_from_u64(noise.map_or(0, |n| n.seed));
         let mut sensor_faults = sensor_faults.clone();
         sensor_faults.reset();
-        Self { next: 0, x: x0, rng, sensor_faults, scores: online.observers().iter().map(|_| DetectionScore::new(fault_times)).collect() }
+        Self { next: 0, x: x0, rng, sensor_faults, delay: DelayLine::new(actuation_delay), scores: online.observers().iter().map(|_| DetectionScore::new(fault_times)).collect() }
     }
 
     /// Index k of the next sample to run (t_k = k h).
@@ -312,7 +315,15 @@ pub fn advance_lockstep<P: Plant<N>, M: RobotModel<N>, S: Recorder<N>, const N: 
             break;
         }
         let t = k as f64 * h;
-        let tau = |i: usize| commands[i].as_ref().map_or(SVector::zeros(), |c| c.out.tau);
+        // What reaches each plant over this sample: the command sent `delay` samples before.
+        let mut applied: [SVector<f64, N>; LANES] = [SVector::zeros(); LANES];
+        for &i in &idx[..n] {
+            if let Some(c) = &commands[i] {
+                let at = &mut runs[i].at;
+                applied[i] = if k < intervals { at.delay.send(&c.out.tau) } else { at.delay.peek(&c.out.tau) };
+            }
+        }
+        let tau = |i: usize| applied[i];
         let mut moved: [Option<(JointState<N>, SVector<f64, N>)>; LANES] = [None; LANES];
         if k < intervals && n > 1 {
             let plants: [&P; LANES] = std::array::from_fn(|l| &*runs[idx[l.min(n - 1)]].plant);
@@ -330,8 +341,8 @@ pub fn advance_lockstep<P: Plant<N>, M: RobotModel<N>, S: Recorder<N>, const N: 
             let step = match moved[i] {
                 Some(m) => m,
                 // The plant's first RK4 stage is q''(t_k): the true Omega comes from it for free.
-                None if k < intervals => r.plant.advance(t, &r.at.x, &c.out.tau, h, timing.plant_substeps),
-                None => (r.at.x, r.plant.acceleration(t, &r.at.x, &c.out.tau)),
+                None if k < intervals => r.plant.advance(t, &r.at.x, &applied[i], h, timing.plant_substeps),
+                None => (r.at.x, r.plant.acceleration(t, &r.at.x, &applied[i])),
             };
             match r.conclude(k, h, intervals, &c, step) {
                 Flow::Next => {}
@@ -357,10 +368,11 @@ pub fn simulate<P: Plant<N>, M: RobotModel<N>, S: Recorder<N>, const N: usize>(
     noise: Option<&MeasurementNoise<N>>,
     sensor_faults: &SensorFaults<N>,
     fault_times: [Option<f64>; N],
+    actuation_delay: usize,
     recorder: &mut S,
 ) -> Outcome<N> {
     plant.reset();
-    let mut at = Checkpoint::start(online, x0, noise, sensor_faults, fault_times);
+    let mut at = Checkpoint::start(online, x0, noise, sensor_faults, fault_times, actuation_delay);
     let stop = advance(plant, online, timing, guard, noise, &mut at, timing.intervals() + 1, recorder);
     at.outcome(online, stop)
 }

@@ -41,6 +41,14 @@ pub trait Recorder<const N: usize> {
     fn record(&mut self, s: &Sample<'_, N>);
 }
 
+/// Two recorders fed the same samples (a campaign's metrics and its threshold grid).
+impl<const N: usize, A: Recorder<N>, B: Recorder<N>> Recorder<N> for (A, B) {
+    fn record(&mut self, s: &Sample<'_, N>) {
+        self.0.record(s);
+        self.1.record(s);
+    }
+}
+
 const JOINT_GROUPS: [(&str, &str); 6] =
     [("q", "rad"), ("q_d", "rad"), ("e", "rad"), ("qd", "rad/s"), ("tau", "N m"), ("omega", "rad/s^2")];
 
