@@ -8,6 +8,7 @@
 #![warn(missing_docs)]
 
 pub mod bounds;
+pub mod campaign;
 pub mod control;
 pub mod fault;
 pub mod lanes;

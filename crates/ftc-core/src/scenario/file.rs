@@ -154,52 +154,60 @@ impl Scenario {
 
     /// Parses and validates a scenario file; `file` names it in messages.
     pub fn from_toml(text: &str, file: &str) -> Result<Scenario, ScenarioTextError> {
-        let err = |diagnostics| ScenarioTextError { file: file.into(), diagnostics };
-        let doc = match Document::parse(text.to_string()) {
-            Ok(d) => d,
+        parse_checked(text, file, |s: &Scenario| match s.validate() {
+            Err(ScenarioError::Invalid { errors, .. }) => errors,
+            _ => Vec::new(),
+        })
+    }
+}
+
+/// Parses a TOML file of any of ftc's file kinds (scenarios, campaigns) with every problem
+/// reported at once: the syntax error alone, or every unknown key and bad type, then every
+/// range check of `check`, each with its line and key path; `file` names it in messages.
+pub fn parse_checked<T: serde::de::DeserializeOwned>(text: &str, file: &str, check: impl Fn(&T) -> Vec<FieldError>) -> Result<T, ScenarioTextError> {
+    let err = |diagnostics| ScenarioTextError { file: file.into(), diagnostics };
+    let doc = match Document::parse(text.to_string()) {
+        Ok(d) => d,
+        Err(e) => {
+            let line = e.span().map(|s| line_of(text, s.start));
+            return Err(err(vec![ScenarioDiagnostic { line, key: "(syntax)".into(), message: e.message().trim().to_string() }]));
+        }
+    };
+    let index = KeyIndex::new(&doc);
+    let mut diagnostics = Vec::new();
+    let mut current = text.to_string();
+    // Unknown keys are removed one by one so that all of them are reported, not the first.
+    let scenario = loop {
+        match toml::from_str::<T>(&current) {
+            Ok(s) => break Some(s),
             Err(e) => {
-                let line = e.span().map(|s| line_of(text, s.start));
-                return Err(err(vec![ScenarioDiagnostic { line, key: "(syntax)".into(), message: e.message().trim().to_string() }]));
-            }
-        };
-        let index = KeyIndex::new(&doc);
-        let mut diagnostics = Vec::new();
-        let mut current = text.to_string();
-        // Unknown keys are removed one by one so that all of them are reported, not the first.
-        let scenario = loop {
-            match toml::from_str::<Scenario>(&current) {
-                Ok(s) => break Some(s),
-                Err(e) => {
-                    let cur_doc = Document::parse(current.clone()).ok();
-                    let path = e.span().zip(cur_doc.as_ref()).and_then(|(s, d)| KeyIndex::new(d).path_at(&s).map(str::to_string));
-                    let message = e.message().trim().to_string();
-                    let key = path.clone().unwrap_or_else(|| "(top level)".into());
-                    let line = index.span_of(&key).map(|s| line_of(text, s.start));
-                    diagnostics.push(ScenarioDiagnostic { line, key: key.clone(), message: message.clone() });
-                    let removable = message.starts_with("unknown field") && diagnostics.len() < 100;
-                    let mut m: DocumentMut = match current.parse() {
-                        Ok(m) => m,
-                        Err(_) => break None,
-                    };
-                    if !(removable && path.is_some() && remove_path(&mut m, &key)) {
-                        break None;
-                    }
-                    current = m.to_string();
+                let cur_doc = Document::parse(current.clone()).ok();
+                let path = e.span().zip(cur_doc.as_ref()).and_then(|(s, d)| KeyIndex::new(d).path_at(&s).map(str::to_string));
+                let message = e.message().trim().to_string();
+                let key = path.clone().unwrap_or_else(|| "(top level)".into());
+                let line = index.span_of(&key).map(|s| line_of(text, s.start));
+                diagnostics.push(ScenarioDiagnostic { line, key: key.clone(), message: message.clone() });
+                let removable = message.starts_with("unknown field") && diagnostics.len() < 100;
+                let mut m: DocumentMut = match current.parse() {
+                    Ok(m) => m,
+                    Err(_) => break None,
+                };
+                if !(removable && path.is_some() && remove_path(&mut m, &key)) {
+                    break None;
                 }
-            }
-        };
-        if let Some(s) = &scenario {
-            if let Err(ScenarioError::Invalid { errors, .. }) = s.validate() {
-                for fe in errors {
-                    let line = index.span_of(&fe.field).map(|r| line_of(text, r.start));
-                    diagnostics.push(ScenarioDiagnostic { line, key: fe.field.clone(), message: format!("{} = {}: {}", fe.field, fe.value, fe.allowed) });
-                }
+                current = m.to_string();
             }
         }
-        match scenario {
-            Some(s) if diagnostics.is_empty() => Ok(s),
-            _ => Err(err(diagnostics)),
+    };
+    if let Some(s) = &scenario {
+        for fe in check(s) {
+            let line = index.span_of(&fe.field).map(|r| line_of(text, r.start));
+            diagnostics.push(ScenarioDiagnostic { line, key: fe.field.clone(), message: format!("{} = {}: {}", fe.field, fe.value, fe.allowed) });
         }
+    }
+    match scenario {
+        Some(s) if diagnostics.is_empty() => Ok(s),
+        _ => Err(err(diagnostics)),
     }
 }
 

@@ -17,7 +17,7 @@ use crate::online::{AntiWindup, ObserverTorque, SafeOutput};
 use crate::state::{DivergenceGuard, Timing};
 use crate::trajectory::{AnyTrajectory, HarmonicJoint, HarmonicTrajectory, QuinticTrajectory, SineSumJoint, SineSumTrajectory};
 
-pub use file::{ScenarioDiagnostic, ScenarioTextError};
+pub use file::{parse_checked, ScenarioDiagnostic, ScenarioTextError};
 pub use validate::{FieldError, MAX_ACTUATION_DELAY};
 
 /// Joints of the paper's arm (the closed-form PUMA 560).
