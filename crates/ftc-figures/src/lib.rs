@@ -19,6 +19,7 @@
 mod check;
 mod decimate;
 mod error;
+pub mod evaluation;
 pub mod paper;
 mod plot;
 pub mod robustness;
@@ -44,5 +45,9 @@ impl ftc_run::Figures for Plotters {
 
     fn sweep(&self, layout: &Layout, rows: &[Row], metric: &str, grid: bool, dir: &Path) -> Result<(), FigureFailure> {
         Ok(sweep::render(layout, rows, metric, grid, dir).map(|_| ())?)
+    }
+
+    fn evaluation(&self, report: &ftc_run::evaluate::Report, dir: &Path) -> Result<(), FigureFailure> {
+        Ok(evaluation::render(report, dir).map(|_| ())?)
     }
 }

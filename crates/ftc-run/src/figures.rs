@@ -16,6 +16,11 @@ pub trait Figures: Sync {
     fn runs(&self, runs: &[RunOutput], dir: &Path) -> Result<(), FigureFailure>;
     /// The summary figure of a sweep: `metric` against its axes (`grid`: a grid sweep).
     fn sweep(&self, layout: &Layout, rows: &[Row], metric: &str, grid: bool, dir: &Path) -> Result<(), FigureFailure>;
+    /// The figures of a campaign's report (`ftc evaluate`): ROC curves, detection against
+    /// size, delays. None by default.
+    fn evaluation(&self, _report: &crate::evaluate::Report, _dir: &Path) -> Result<(), FigureFailure> {
+        Ok(())
+    }
 }
 
 /// Draws no figures.

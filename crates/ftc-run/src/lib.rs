@@ -12,6 +12,7 @@ pub mod bench;
 pub mod bounds_report;
 pub mod dynamics_query;
 mod error;
+pub mod evaluate;
 pub mod external_plant;
 mod figures;
 pub mod jobs;

@@ -34,6 +34,9 @@ enum Command {
     Sweep(sweep::Args),
     /// Join the results of shards of one sweep file into one table.
     SweepMerge(sweep_merge::Args),
+    /// A detection campaign (campaigns/*.toml): healthy and faulty runs under random motions,
+    /// mismatch and noise; false alarms per hour, delays, misses, ROC, isolation (report.md).
+    Evaluate(evaluate::Args),
     /// The paper's future work (section 6): the three controllers on paper-fault under torque
     /// limits (100/50/25 % of GFxTSMC's peak; observers fed applied or commanded torque) and
     /// under each sensor fault kind on joint 2 at 15 s, alone and with the actuator faults.
@@ -58,6 +61,7 @@ fn main() -> ExitCode {
         Command::Scenario(a) => scenario::run(a),
         Command::Sweep(a) => sweep::run(a),
         Command::SweepMerge(a) => sweep_merge::run(a),
+        Command::Evaluate(a) => evaluate::run(a),
         Command::Robustness(a) => robustness::run(a),
         Command::ObserverStudy(a) => observer_study::run(a),
         Command::Bounds(a) => bounds::run(a),

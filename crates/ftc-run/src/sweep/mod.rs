@@ -27,7 +27,7 @@ use crate::jobs::{self, Job};
 use crate::{output, scenario_file, Error, Figures, Progress};
 
 const PARTIAL: &str = "cases.partial.csv";
-const RESULTS: &str = "results.csv";
+const RESULTS: &str = "results";
 
 /// `I/N`: this machine runs the cases whose index modulo N is I.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -51,6 +51,40 @@ impl std::str::FromStr for Shard {
         }
         Ok(Shard { index, count })
     }
+}
+
+/// What the sweep engine runs: cases, each a row of one table, run in lockstep groups from a
+/// shared start, resumable, shardable and mergeable. A sweep file is one ([`SweepPlan`]), a
+/// detection campaign another (`crate::evaluate`); the engine knows them only through this.
+pub trait Plan: Sync {
+    /// The table's columns.
+    fn layout(&self) -> &Layout;
+    /// Every case, in index order.
+    fn cases(&self) -> Result<Vec<Case>, Error>;
+    /// What must hold before any case runs (a mistyped key path fails the whole run, not
+    /// every case).
+    fn check(&self) -> Result<(), Error>;
+    /// The start these cases share, run once for all of them; None if they share nothing.
+    fn shared_prefix(&self, cases: &[&Case]) -> Option<SharedPrefix>;
+    /// Cases run together, continued from `prefix` if given; one row per case in their order,
+    /// each what it gives alone. Never fails: a case that cannot be built or run is a row with
+    /// its error.
+    fn run_group(&self, prefix: Option<&SharedPrefix>, cases: &[&Case]) -> Vec<Row>;
+    /// Its file names and what messages call it.
+    fn files(&self) -> TableFiles;
+    /// The table's figure, in `dir`.
+    fn figure(&self, rows: &[Row], metric: Option<&str>, dir: &Path, figures: &dyn Figures) -> Result<(), Error>;
+}
+
+/// What a plan's files are called, and what messages call the plan.
+#[derive(Clone, Copy, Debug)]
+pub struct TableFiles {
+    /// The table's stem: `results` gives results.csv and results.parquet.
+    pub stem: &'static str,
+    /// The partial file of an unfinished run.
+    pub partial: &'static str,
+    /// `sweep`, `campaign`.
+    pub noun: &'static str,
 }
 
 /// A sweep file read and checked: its cases, base scenario and result columns.
@@ -90,17 +124,41 @@ pub fn load_text(text: &str, label: &str, dir: &Path) -> Result<SweepPlan, Error
     Ok(SweepPlan { spec, base_dir, base, run, layout })
 }
 
-impl SweepPlan {
-    /// Every case of the sweep.
-    pub fn cases(&self) -> Result<Vec<Case>, Error> {
+impl Plan for SweepPlan {
+    fn layout(&self) -> &Layout {
+        &self.layout
+    }
+
+    fn cases(&self) -> Result<Vec<Case>, Error> {
         self.spec.cases().map_err(|error| Error::SweepSpec { context: String::new(), error })
+    }
+
+    fn check(&self) -> Result<(), Error> {
+        check_axes(self)
+    }
+
+    fn shared_prefix(&self, cases: &[&Case]) -> Option<SharedPrefix> {
+        sweep_prefix(self, cases)
+    }
+
+    fn run_group(&self, prefix: Option<&SharedPrefix>, cases: &[&Case]) -> Vec<Row> {
+        sweep_group(self, prefix, cases)
+    }
+
+    fn files(&self) -> TableFiles {
+        TableFiles { stem: RESULTS, partial: PARTIAL, noun: "sweep" }
+    }
+
+    fn figure(&self, rows: &[Row], metric: Option<&str>, dir: &Path, figures: &dyn Figures) -> Result<(), Error> {
+        let default = format!("tracking_rms_mean_w{}", self.layout.metrics.iter().filter(|m| m.starts_with("tracking_rms_mean_w")).count());
+        figures.sweep(&self.layout, rows, metric.unwrap_or(&default), self.spec.mode == SweepMode::Grid, dir).map_err(Error::Figure)
     }
 }
 
 /// The start these cases share, run once for all of them: their scenarios differ only in
 /// faults, so every sample before the first onset that differs is the same in each
 /// (`Scenario::shared_until`). None if they share nothing.
-pub fn shared_prefix(l: &SweepPlan, cases: &[&Case]) -> Option<SharedPrefix> {
+fn sweep_prefix(l: &SweepPlan, cases: &[&Case]) -> Option<SharedPrefix> {
     let scenarios: Vec<Scenario> = cases.iter().filter_map(|c| apply(&l.base, &l.spec.axes, c).ok()).collect();
     let first = scenarios.first()?;
     let until = scenarios.iter().try_fold(f64::INFINITY, |m, s| first.shared_until(s).map(|t| m.min(t)))?;
@@ -113,10 +171,8 @@ pub fn shared_prefix(l: &SweepPlan, cases: &[&Case]) -> Option<SharedPrefix> {
 }
 
 /// Cases run together, in lockstep ([`jobs::metrics_lockstep`]), continued from `prefix` if
-/// given (from [`shared_prefix`] of cases including these); one row per case in their order,
-/// each what it gives alone. Never fails: a case that cannot be built or run is a row with its
-/// error.
-pub fn run_group(l: &SweepPlan, prefix: Option<&SharedPrefix>, cases: &[&Case]) -> Vec<Row> {
+/// given (from [`Plan::shared_prefix`] of cases including these).
+fn sweep_group(l: &SweepPlan, prefix: Option<&SharedPrefix>, cases: &[&Case]) -> Vec<Row> {
     let empty = |case: &Case, error: String| Row { index: case.index, values: case.values.clone(), completed: None, t_end: None, metrics: vec![None; l.layout.metrics.len()], error: Some(error) };
     let scenarios: Vec<Result<Scenario, String>> = cases.iter().map(|c| apply(&l.base, &l.spec.axes, c).map_err(|e| e.to_string())).collect();
     let jobs: Vec<Job> = scenarios
@@ -135,7 +191,7 @@ pub fn run_group(l: &SweepPlan, prefix: Option<&SharedPrefix>, cases: &[&Case]) 
         .collect()
 }
 
-fn pick(l: &SweepPlan, indices: &[usize]) -> Result<Vec<Case>, Error> {
+fn pick(l: &impl Plan, indices: &[usize]) -> Result<Vec<Case>, Error> {
     let cases = l.cases()?;
     indices.iter().map(|&i| cases.get(i).cloned().ok_or_else(|| Error::Input(format!("case {i} does not exist; the sweep has {} cases (0..{})", cases.len(), cases.len())))).collect()
 }
@@ -147,18 +203,18 @@ fn group_size(n: usize) -> usize {
 }
 
 /// The cases with these indices, in parallel, in the order given.
-pub fn run_cases(l: &SweepPlan, indices: &[usize]) -> Result<Vec<Row>, Error> {
+pub fn run_cases(l: &impl Plan, indices: &[usize]) -> Result<Vec<Row>, Error> {
     let cases = pick(l, indices)?;
-    let prefix = shared_prefix(l, &cases.iter().collect::<Vec<_>>());
+    let prefix = l.shared_prefix(&cases.iter().collect::<Vec<_>>());
     let refs: Vec<&Case> = cases.iter().collect();
-    Ok(refs.par_chunks(group_size(refs.len())).flat_map_iter(|g| run_group(l, prefix.as_ref(), g)).collect())
+    Ok(refs.par_chunks(group_size(refs.len())).flat_map_iter(|g| l.run_group(prefix.as_ref(), g)).collect())
 }
 
 /// The partial-file lines of the cases with these indices, one after the other on this
 /// thread: the task of a distributed executor, whose scheduler already keeps each core busy.
-pub fn case_lines(l: &SweepPlan, indices: &[usize]) -> Result<Vec<(usize, String)>, Error> {
+pub fn case_lines(l: &impl Plan, indices: &[usize]) -> Result<Vec<(usize, String)>, Error> {
     let cases = pick(l, indices)?;
-    let prefix = shared_prefix(l, &cases.iter().collect::<Vec<_>>());
+    let prefix = l.shared_prefix(&cases.iter().collect::<Vec<_>>());
     let refs: Vec<&Case> = cases.iter().collect();
     Ok(refs.chunks(LANES).flat_map(|g| group_lines(l, prefix.as_ref(), g)).map(|(row, line)| (row.index, line)).collect())
 }
@@ -174,17 +230,17 @@ fn read_rows(layout: &Layout, path: &Path) -> Result<BTreeMap<usize, Row>, Error
     Ok(lines.filter(|l| l.ends_with('\n')).filter_map(|l| layout.parse(l.trim_end())).map(|r| (r.index, r)).collect())
 }
 
-fn write_results(layout: &Layout, rows: &[Row], out: &Path) -> Result<(), Error> {
+fn write_results(layout: &Layout, stem: &str, rows: &[Row], out: &Path) -> Result<(), Error> {
     let mut text = layout.header();
     text.push('\n');
     for r in rows {
         text.push_str(&layout.format(r));
         text.push('\n');
     }
-    let csv = out.join(RESULTS);
+    let csv = out.join(format!("{stem}.csv"));
     fs::write(&csv, text).map_err(Error::io("write", &csv))?;
     #[cfg(feature = "parquet")]
-    parquet::write(layout, rows, &out.join("results.parquet"))?;
+    parquet::write(layout, rows, &out.join(format!("{stem}.parquet")))?;
     Ok(())
 }
 
@@ -214,24 +270,31 @@ pub struct Finished {
 /// results.parquet, the figure (through `figures`) and timing.json.
 pub fn run(o: Options, progress: &dyn Progress, figures: &dyn Figures) -> Result<Finished, Error> {
     let l = load(o.file)?;
-    let mut cases = l.spec.cases().map_err(|error| Error::SweepSpec { context: format!("{}: ", o.file.display()), error })?;
-    if let Some(s) = o.shard {
+    l.spec.cases().map_err(|error| Error::SweepSpec { context: format!("{}: ", o.file.display()), error })?;
+    run_plan(&l, o.out, o.resume, o.shard, o.metric.as_deref(), progress, figures)
+}
+
+/// Runs the cases of `l` (those of `shard`, if given) not done yet in `out`, reporting each
+/// group to `progress`, then writes the table, its figure and timing.json.
+pub fn run_plan(l: &impl Plan, out: &Path, resume: bool, shard: Option<Shard>, metric: Option<&str>, progress: &dyn Progress, figures: &dyn Figures) -> Result<Finished, Error> {
+    let mut cases = l.cases()?;
+    if let Some(s) = shard {
         cases.retain(|c| c.index % s.count == s.index);
     }
-    let done = match begin(&l, o.out, o.resume)? {
-        Begun::Complete(rows) => return Ok(Finished { rows, summary: format!("sweep already complete in {}", o.out.display()) }),
+    let done = match begin(l, out, resume)? {
+        Begun::Complete(rows) => return Ok(Finished { rows, summary: format!("{} already complete in {}", l.files().noun, out.display()) }),
         Begun::Partial(done) => done,
     };
-    let partial = o.out.join(PARTIAL);
+    let partial = out.join(l.files().partial);
     let todo: Vec<&Case> = cases.iter().filter(|c| !done.contains_key(&c.index)).collect();
     progress.start(cases.len(), cases.len() - todo.len());
     let sink = Mutex::new(OpenOptions::new().append(true).open(&partial).map_err(Error::io("append to", &partial))?);
     let start = Instant::now();
-    let prefix = shared_prefix(&l, &todo);
+    let prefix = l.shared_prefix(&todo);
     let fresh: Vec<Row> = todo
         .par_chunks(group_size(todo.len()))
         .flat_map_iter(|g| {
-            let done = group_lines(&l, prefix.as_ref(), g);
+            let done = group_lines(l, prefix.as_ref(), g);
             if let Ok(mut f) = sink.lock() {
                 // A failed append only costs a re-run of these cases on --resume.
                 let text: String = done.iter().map(|(_, line)| line.as_str()).collect();
@@ -244,7 +307,7 @@ pub fn run(o: Options, progress: &dyn Progress, figures: &dyn Figures) -> Result
     progress.finish();
     let seconds = start.elapsed().as_secs_f64();
     let rows: Vec<Row> = done.into_values().chain(fresh).collect();
-    complete(&l, o.out, rows, o.metric.as_deref(), Timing { cases_run: todo.len(), seconds, threads: rayon::current_num_threads() }, figures)
+    complete(l, out, rows, metric, Timing { cases_run: todo.len(), seconds, threads: rayon::current_num_threads() }, figures)
 }
 
 /// Every axis names a number of the base scenario: a mistyped key path fails the sweep before
@@ -273,25 +336,28 @@ pub enum Begun {
 /// `resume`, and rewrites the partial file with only whole rows, so appends after a torn line
 /// stay parseable. Other executors (the Python package's Dask sweep) start here too, so their
 /// partial file is one the CLI's `--resume` completes, and the other way round.
-pub fn begin(l: &SweepPlan, out: &Path, resume: bool) -> Result<Begun, Error> {
-    check_axes(l)?;
+pub fn begin(l: &impl Plan, out: &Path, resume: bool) -> Result<Begun, Error> {
+    l.check()?;
     output::prepare_dir(out)?;
-    let partial = out.join(PARTIAL);
+    let TableFiles { stem, partial, noun } = l.files();
+    let partial = out.join(partial);
+    let layout = l.layout();
     let done = if partial.exists() {
         if !resume {
-            return Err(Error::Input(format!("{} holds an unfinished sweep; add --resume to complete it, or choose another --out", out.display())));
+            return Err(Error::Input(format!("{} holds an unfinished {noun}; add --resume to complete it, or choose another --out", out.display())));
         }
-        read_rows(&l.layout, &partial)?
+        read_rows(layout, &partial)?
     } else {
-        if resume && out.join(RESULTS).exists() {
-            return Ok(Begun::Complete(read_rows(&l.layout, &out.join(RESULTS))?.into_values().collect()));
+        let table = out.join(format!("{stem}.csv"));
+        if resume && table.exists() {
+            return Ok(Begun::Complete(read_rows(layout, &table)?.into_values().collect()));
         }
         BTreeMap::new()
     };
-    let mut head = l.layout.header();
+    let mut head = layout.header();
     head.push('\n');
     for r in done.values() {
-        head.push_str(&l.layout.format(r));
+        head.push_str(&layout.format(r));
         head.push('\n');
     }
     fs::write(&partial, head).map_err(Error::io("write", &partial))?;
@@ -301,12 +367,13 @@ pub fn begin(l: &SweepPlan, out: &Path, resume: bool) -> Result<Begun, Error> {
 /// Runs cases together; per case its row as the table will hold it (read back from its
 /// partial-file line, so a fresh row equals a resumed one even where the error text was
 /// cleaned of separators) and that line, newline included.
-pub fn group_lines(l: &SweepPlan, prefix: Option<&SharedPrefix>, cases: &[&Case]) -> Vec<(Row, String)> {
-    run_group(l, prefix, cases)
+pub fn group_lines(l: &impl Plan, prefix: Option<&SharedPrefix>, cases: &[&Case]) -> Vec<(Row, String)> {
+    let layout = l.layout();
+    l.run_group(prefix, cases)
         .into_iter()
         .map(|row| {
-            let line = l.layout.format(&row);
-            let row = l.layout.parse(&line).unwrap_or(row);
+            let line = layout.format(&row);
+            let row = layout.parse(&line).unwrap_or(row);
             (row, line + "\n")
         })
         .collect()
@@ -323,61 +390,71 @@ pub struct Timing {
 }
 
 /// The rows of the partial file in `out`, checked to cover every case of the sweep.
-pub fn partial_rows(l: &SweepPlan, out: &Path) -> Result<Vec<Row>, Error> {
-    let rows = read_rows(&l.layout, &out.join(PARTIAL))?;
+pub fn partial_rows(l: &impl Plan, out: &Path) -> Result<Vec<Row>, Error> {
+    let path = out.join(l.files().partial);
+    let rows = read_rows(l.layout(), &path)?;
     let n = l.cases()?.len();
     let missing: Vec<usize> = (0..n).filter(|i| !rows.contains_key(i)).collect();
     if !missing.is_empty() {
-        return Err(Error::Table(format!("{}: {} of {n} cases have no row yet (first: case {}); run the missing ones (--resume) before finishing", out.join(PARTIAL).display(), missing.len(), missing[0])));
+        return Err(Error::Table(format!("{}: {} of {n} cases have no row yet (first: case {}); run the missing ones (--resume) before finishing", path.display(), missing.len(), missing[0])));
     }
     Ok(rows.into_values().collect())
 }
 
 /// Ends a sweep: results.csv, results.parquet, the figure and timing.json from every row,
 /// then removes the partial file; returns the rows with the CLI's summary line.
-pub fn complete(l: &SweepPlan, out: &Path, mut rows: Vec<Row>, metric: Option<&str>, t: Timing, figures: &dyn Figures) -> Result<Finished, Error> {
+pub fn complete(l: &impl Plan, out: &Path, mut rows: Vec<Row>, metric: Option<&str>, t: Timing, figures: &dyn Figures) -> Result<Finished, Error> {
     rows.sort_by_key(|r| r.index);
-    write_table(&l.layout, &rows, out, metric, l.spec.mode == SweepMode::Grid, figures)?;
-    let partial = out.join(PARTIAL);
+    write_table(l, &rows, out, metric, figures)?;
+    let partial = out.join(l.files().partial);
     fs::remove_file(&partial).map_err(Error::io("remove", &partial))?;
     let failed = rows.iter().filter(|r| r.completed != Some(true)).count();
     let rate = t.cases_run as f64 / t.seconds.max(1e-9);
     let timing = serde_json::json!({"schema": 1, "cases_run": t.cases_run, "seconds": t.seconds, "cases_per_second": rate, "threads": t.threads});
     let timing_path = out.join("timing.json");
     fs::write(&timing_path, timing.to_string() + "\n").map_err(Error::io("write", &timing_path))?;
-    let summary = format!("{} cases ({} run now in {:.1} s, {:.1} cases/s), {} did not complete; wrote {}", rows.len(), t.cases_run, t.seconds, rate, failed, out.join(RESULTS).display());
+    let table = out.join(format!("{}.csv", l.files().stem));
+    let summary = format!("{} cases ({} run now in {:.1} s, {:.1} cases/s), {} did not complete; wrote {}", rows.len(), t.cases_run, t.seconds, rate, failed, table.display());
     Ok(Finished { rows, summary })
 }
 
 /// The result table (CSV, Parquet) and its figure.
-fn write_table(layout: &Layout, rows: &[Row], out: &Path, metric: Option<&str>, grid: bool, figures: &dyn Figures) -> Result<(), Error> {
-    write_results(layout, rows, out)?;
-    let default = format!("tracking_rms_mean_w{}", layout.metrics.iter().filter(|m| m.starts_with("tracking_rms_mean_w")).count());
-    figures.sweep(layout, rows, metric.unwrap_or(&default), grid, &out.join("figures")).map_err(Error::Figure)
+fn write_table(l: &impl Plan, rows: &[Row], out: &Path, metric: Option<&str>, figures: &dyn Figures) -> Result<(), Error> {
+    write_results(l.layout(), l.files().stem, rows, out)?;
+    l.figure(rows, metric, &out.join("figures"), figures)
 }
 
 /// Joins the results of shards (or of any sweeps of the same file) into one table; returns
 /// the number of cases merged.
 pub fn merge(file: &Path, inputs: &[PathBuf], out: &Path, metric: Option<&str>, figures: &dyn Figures) -> Result<usize, Error> {
-    let l = load(file)?;
+    merge_plan(&load(file)?, inputs, out, metric, figures)
+}
+
+/// [`merge`] for any plan.
+pub fn merge_plan(l: &impl Plan, inputs: &[PathBuf], out: &Path, metric: Option<&str>, figures: &dyn Figures) -> Result<usize, Error> {
     output::prepare_dir(out)?;
     let mut all: BTreeMap<usize, Row> = BTreeMap::new();
     for d in inputs {
-        for (i, r) in read_rows(&l.layout, &d.join(RESULTS))? {
+        for (i, r) in read_rows(l.layout(), &d.join(format!("{}.csv", l.files().stem)))? {
             if let Some(prev) = all.get(&i) {
                 if prev != &r {
-                    return Err(Error::Table(format!("case {i} differs between inputs ({}); they are not shards of one sweep", d.display())));
+                    return Err(Error::Table(format!("case {i} differs between inputs ({}); they are not shards of one {}", d.display(), l.files().noun)));
                 }
             }
             all.insert(i, r);
         }
     }
     let rows: Vec<Row> = all.into_values().collect();
-    write_table(&l.layout, &rows, out, metric, l.spec.mode == SweepMode::Grid, figures)?;
+    write_table(l, &rows, out, metric, figures)?;
     Ok(rows.len())
+}
+
+/// The rows of the finished table of `l` in `out`.
+pub fn read_table(l: &impl Plan, out: &Path) -> Result<Vec<Row>, Error> {
+    Ok(read_rows(l.layout(), &out.join(format!("{}.csv", l.files().stem)))?.into_values().collect())
 }
 
 /// results.csv in `out`.
 pub fn results_path(out: &Path) -> PathBuf {
-    out.join(RESULTS)
+    out.join(format!("{RESULTS}.csv"))
 }

@@ -3,6 +3,7 @@
 pub mod bench;
 pub mod bounds;
 pub mod dynamics;
+pub mod evaluate;
 pub mod observer_study;
 pub mod paper;
 pub mod robot;

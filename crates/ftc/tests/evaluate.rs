@@ -1,0 +1,190 @@
+//! `ftc evaluate` as a user meets it: every problem of a bad campaign file at once, the same
+//! report bytes whatever the threads, shards and interruptions, and detectors that behave as
+//! known in advance at the two ends of the fault size.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn ftc(args: &[&str], threads: Option<&str>) -> Output {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_ftc"));
+    if let Some(t) = threads {
+        c.env("RAYON_NUM_THREADS", t);
+    }
+    c.args(args).output().expect("run ftc")
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("ftc-evaluate-test-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn ok(o: &Output) {
+    assert!(o.status.success(), "ftc failed: {}\n{}", String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr));
+}
+
+const SMALL: &str = r#"
+name = "small"
+base = "paper-fault"
+seed = 11
+duration = 1.2
+warmup = 0.3
+onset = [0.5, 0.8]
+
+[[detectors]]
+observer = "fxtsosmo"
+thresholds = [0.1, 100.0]
+count = 8
+
+[[detectors]]
+observer = "momentum"
+thresholds = [0.1, 100.0]
+count = 8
+
+[[conditions]]
+name = "matched"
+
+[[conditions]]
+name = "noise"
+noise = { position_std = [1e-4, 1e-4, 1e-4], velocity_std = [1e-3, 1e-3, 1e-3] }
+
+[healthy]
+runs = 6
+
+[[faults]]
+name = "step"
+kind = "additive_step"
+runs = 4
+size = [5.0, 50.0]
+
+[[faults]]
+name = "drift"
+kind = "drift"
+runs = 2
+size = [0.01, 0.1]
+"#;
+
+fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+fn read(dir: &Path, f: &str) -> Vec<u8> {
+    std::fs::read(dir.join(f)).unwrap_or_else(|e| panic!("{}: {e}", dir.join(f).display()))
+}
+
+#[test]
+fn a_bad_campaign_gets_every_problem_at_once_with_its_line() {
+    let d = tmp("bad");
+    let text = SMALL.replace("duration = 1.2", "duration = -1.0").replace("count = 8\n\n[[detectors]]", "count = 0\ncolour = 3\n\n[[detectors]]").replace("observer = \"momentum\"", "observer = \"kalman\"").replace("size = [0.01, 0.1]", "size = [0.1, 0.01]");
+    let file = write(&d, "bad.toml", &text);
+    let o = ftc(&["evaluate", file.to_str().unwrap(), "--out", d.join("out").to_str().unwrap()], None);
+    assert_eq!(o.status.code(), Some(2), "{}", String::from_utf8_lossy(&o.stderr));
+    let e = String::from_utf8_lossy(&o.stderr);
+    let line = |needle: &str| text.lines().position(|l| l.trim_start().starts_with(needle)).unwrap() + 1;
+    let f = file.display();
+    for want in [
+        format!("{f}:{}: detectors[0].colour: unknown field", line("colour")),
+        format!("{f}:{}: duration", line("duration")),
+        format!("{f}:{}: detectors[0].count", line("count = 0")),
+        format!("{f}:{}: detectors[1].observer", line("observer = \"kalman\"")),
+        format!("{f}:{}: faults[1].size", line("size = [0.1, 0.01]")),
+    ] {
+        assert!(e.contains(&want), "missing `{want}` in:\n{e}");
+    }
+    assert!(!d.join("out").exists(), "nothing may be written for a bad file");
+    // A condition the base arm cannot take is found before any run, with its line.
+    let text = SMALL.replace("name = \"noise\"\n", "name = \"noise\"\nplant = { payload = 2.0 }\n");
+    let file = write(&d, "payload.toml", &text);
+    let o = ftc(&["evaluate", file.to_str().unwrap(), "--out", d.join("out").to_str().unwrap()], None);
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{e}");
+    let at = text.lines().position(|l| l.starts_with("plant = { payload")).unwrap() + 1;
+    assert!(e.contains(&format!("{}:{at}: conditions[1].plant", file.display())) && e.contains("puma560-akb-links"), "{e}");
+}
+
+#[test]
+fn the_report_is_the_same_bytes_whatever_the_threads_shards_and_interruptions() {
+    let d = tmp("same");
+    let file = write(&d, "small.toml", SMALL);
+    let run = |out: &str, extra: &[&str], threads: &str| {
+        let out = d.join(out);
+        let mut args = vec!["evaluate", file.to_str().unwrap(), "--out", out.to_str().unwrap()];
+        args.extend_from_slice(extra);
+        ok(&ftc(&args, Some(threads)));
+        out
+    };
+    let one = run("one", &[], "1");
+    let two = run("two", &[], "2");
+    let s0 = run("s0", &["--shard", "0/2"], "2");
+    let s1 = run("s1", &["--shard", "1/2"], "1");
+    let merged = d.join("merged");
+    ok(&ftc(&["evaluate", file.to_str().unwrap(), "--out", merged.to_str().unwrap(), "--merge", s0.to_str().unwrap(), s1.to_str().unwrap()], None));
+    // An interrupted campaign: its partial file holds some whole rows and a torn one.
+    let resumed = d.join("resumed");
+    std::fs::create_dir_all(&resumed).unwrap();
+    let table = String::from_utf8(read(&one, "runs.csv")).unwrap();
+    let lines: Vec<&str> = table.lines().collect();
+    let partial = format!("{}\n{}\n{}\n{}", lines[0], lines[3], lines[5], &lines[7][..lines[7].len() / 2]);
+    std::fs::write(resumed.join("runs.partial.csv"), partial).unwrap();
+    let refused = ftc(&["evaluate", file.to_str().unwrap(), "--out", resumed.to_str().unwrap()], None);
+    assert_eq!(refused.status.code(), Some(2), "an unfinished campaign needs --resume");
+    run("resumed", &["--resume"], "2");
+    for f in ["runs.csv", "report.json", "report.md"] {
+        let want = read(&one, f);
+        for other in [&two, &merged, &resumed] {
+            assert!(read(other, f) == want, "{f} differs in {}", other.display());
+        }
+    }
+    for f in ["roc_fxtsosmo.svg", "detection_vs_size_momentum.svg", "delay_vs_size_fxtsosmo.svg"] {
+        assert!(one.join("figures").join(f).is_file(), "figure {f}");
+    }
+    let report: serde_json::Value = serde_json::from_slice(&read(&one, "report.json")).unwrap();
+    assert_eq!(report["runs"], 12);
+    assert_eq!(report["detectors"][0]["populations"][0]["condition"], "matched");
+}
+
+/// At the two ends of the fault size the answer is known in advance: a fault of (almost) size
+/// zero is detected no more often than a healthy run of the same population alarms; a huge
+/// step is detected in every run within the dwell plus the observer's fixed-time bound T_o
+/// (`ftc bounds`).
+#[test]
+fn tiny_faults_alarm_as_healthy_runs_and_huge_steps_always_and_at_once() {
+    let d = tmp("ends");
+    let text = SMALL
+        .replace("[[conditions]]\nname = \"noise\"\nnoise = { position_std = [1e-4, 1e-4, 1e-4], velocity_std = [1e-3, 1e-3, 1e-3] }\n", "")
+        .replace("runs = 6", "runs = 8")
+        .replace("name = \"step\"\nkind = \"additive_step\"\nruns = 4\nsize = [5.0, 50.0]", "name = \"tiny\"\nkind = \"additive_step\"\nruns = 8\nsize = [1e-9, 2e-9]")
+        .replace("name = \"drift\"\nkind = \"drift\"\nruns = 2\nsize = [0.01, 0.1]", "name = \"huge\"\nkind = \"additive_step\"\nruns = 8\nsize = [2000.0, 3000.0]");
+    let file = write(&d, "ends.toml", &text);
+    let out = d.join("out");
+    ok(&ftc(&["evaluate", file.to_str().unwrap(), "--out", out.to_str().unwrap()], None));
+    let r: serde_json::Value = serde_json::from_slice(&read(&out, "report.json")).unwrap();
+    let dwell = 0.02;
+    let bounds = ftc(&["bounds", "--scenario", "paper-fault", "--json"], None);
+    ok(&bounds);
+    let bounds: serde_json::Value = serde_json::from_slice(&bounds.stdout).unwrap();
+    let t_o = bounds["bounds"]["T_o_fxtsmo"]["value"].as_f64().expect("T_o of the FxTSMO");
+    for det in r["detectors"].as_array().unwrap() {
+        let p = &det["populations"][0];
+        let healthy = p["false_alarms"].as_array().unwrap();
+        let tiny = p["classes"][0]["roc"]["points"].as_array().unwrap();
+        for (h, t) in healthy.iter().zip(tiny) {
+            let upper = h["per_run"]["upper"].as_f64().unwrap();
+            assert!(t["detection"].as_f64().unwrap() <= upper + 1e-12, "{}: a size-zero fault detected more often than healthy runs alarm at {}", det["observer"], h["threshold"]);
+        }
+        let huge = &p["classes"][1];
+        let thresholds = det["thresholds"].as_array().unwrap();
+        let huge_roc = huge["roc"]["points"].as_array().unwrap();
+        // Every threshold up to 10 (rad/s^2 or N m) sees a 2000 N m step in every run.
+        for (th, pt) in thresholds.iter().zip(huge_roc) {
+            if th.as_f64().unwrap() <= 10.0 {
+                assert_eq!(pt["detection"].as_f64().unwrap(), 1.0, "{} at {th}", det["observer"]);
+            }
+        }
+        assert_eq!(huge["detected"], 8, "{}", det["observer"]);
+        assert!(huge["delay"]["max"].as_f64().unwrap() <= dwell + t_o, "{}: {} beyond dwell + T_o = {}", det["observer"], huge["delay"], dwell + t_o);
+    }
+}
