@@ -35,6 +35,7 @@ __all__ = [
     "paper",
     "bounds",
     "sweep",
+    "evaluate",
     "names",
 ]
 
@@ -235,6 +236,24 @@ def sweep(path_or_spec, client=None, chunk: Optional[int] = None, out: Union[Non
     n_axes = columns.index("completed") - 1
     schema = _sweep_schema(columns, n_axes)
     return pa.Table.from_pydict({c: [r[c] for r in rows] for c in columns}, schema=schema)
+
+
+def evaluate(campaign: Union[str, "os.PathLike[str]"], out: Union[str, "os.PathLike[str]"], client=None, chunk: Optional[int] = None, resume: bool = False, progress: bool = True) -> Dict[str, Any]:
+    """A detection campaign (a campaign file's path), as ``ftc evaluate CAMPAIGN --out OUT``:
+    every run on the sweep engine, then report.json, report.md and the figures in ``out``;
+    returns report.json as a dict. With ``client`` (a ``dask.distributed.Client``) the runs
+    go to its workers as a sweep's cases do, with the same files byte for byte; ``resume``
+    completes an interrupted campaign either way."""
+    p = Path(campaign)
+    if not p.is_file():
+        raise FileNotFoundError(f"evaluate: no file {p}; give a campaign file's path")
+    if client is not None:
+        from . import _dask
+
+        _dask.sweep(p.read_text(), p.parent, Path(out), client, chunk, resume, progress, kind="campaign")
+        return json.loads((Path(out) / "report.json").read_text())
+    _, report = _native.evaluate_to_dir(os.fspath(p), os.fspath(out), resume)
+    return json.loads(report)
 
 
 def names() -> Dict[str, List[str]]:

@@ -41,9 +41,9 @@ def default_chunk(n_cases: int, threads: int, case_seconds: float = 0.1) -> int:
     return max(floor, min(spread, 64))
 
 
-def run_chunk(spec_text: str, base_dir: str, indices: Sequence[int]) -> List[tuple]:
+def run_chunk(spec_text: str, base_dir: str, indices: Sequence[int], kind: str = "sweep") -> List[tuple]:
     """The task: these cases in Rust on the worker; (index, partial-file line) each."""
-    return _native.sweep_case_lines(spec_text, base_dir, list(indices))
+    return _native.sweep_case_lines(spec_text, base_dir, list(indices), kind)
 
 
 class _Progress:
@@ -84,27 +84,29 @@ def _threads(client) -> int:
         raise ConnectionError(f"sweep: the Dask client cannot reach its scheduler ({e})") from e
 
 
-def sweep(text: str, base: Path, out: Path, client, chunk: Optional[int], resume: bool, progress: bool, on_case: Optional[Callable[[int], None]] = None) -> str:
-    """Runs the sweep on ``client`` into ``out``; returns the CLI's summary line. ``on_case``
-    is called with each case index once its row is on disk (raising there stops the sweep,
-    as an interrupted client would: the tests use it)."""
+def sweep(text: str, base: Path, out: Path, client, chunk: Optional[int], resume: bool, progress: bool, on_case: Optional[Callable[[int], None]] = None, kind: str = "sweep") -> str:
+    """Runs the sweep (``kind="campaign"``: the detection campaign) on ``client`` into
+    ``out``; returns the CLI's summary line. ``on_case`` is called with each case index once
+    its row is on disk (raising there stops the sweep, as an interrupted client would: the
+    tests use it)."""
     from distributed import as_completed
 
     if chunk is not None and chunk < 1:
         raise ValueError(f"sweep: chunk must be >= 1 case per task, got {chunk}")
     threads = _threads(client)  # before touching out: an unreachable cluster changes nothing
-    todo = _native.sweep_begin(text, os.fspath(base), os.fspath(out), resume)
+    todo = _native.sweep_begin(text, os.fspath(base), os.fspath(out), resume, kind)
     if todo is None:
-        return f"sweep already complete in {out}"
-    _, n = _native.sweep_layout(text, os.fspath(base))
+        return f"{kind} already complete in {out}"
+    _, n = _native.sweep_layout(text, os.fspath(base), kind)
     size = chunk or default_chunk(len(todo), threads)
     chunks = [todo[i : i + size] for i in range(0, len(todo), size)]
     start = time.monotonic()
-    futures = [client.submit(run_chunk, text, os.fspath(base), c, pure=False) for c in chunks]
+    futures = [client.submit(run_chunk, text, os.fspath(base), c, kind, pure=False) for c in chunks]
     written = set()
     bar = _Progress(n, n - len(todo), progress)
     try:
-        with open(Path(out) / "cases.partial.csv", "a", encoding="utf-8", newline="") as f:
+        partial = "runs.partial.csv" if kind == "campaign" else "cases.partial.csv"
+        with open(Path(out) / partial, "a", encoding="utf-8", newline="") as f:
             for fut in as_completed(futures):
                 fresh = [(i, line) for i, line in fut.result() if i not in written]
                 f.write("".join(line for _, line in fresh))
@@ -120,4 +122,4 @@ def sweep(text: str, base: Path, out: Path, client, chunk: Optional[int], resume
         raise
     finally:
         bar.close()
-    return _native.sweep_finish(text, os.fspath(base), os.fspath(out), len(written), time.monotonic() - start, threads)
+    return _native.sweep_finish(text, os.fspath(base), os.fspath(out), len(written), time.monotonic() - start, threads, kind)

@@ -116,14 +116,18 @@ def cosimulate(scenario: Union[Scenario, str, Path], plant: Any, controller: Opt
 def paper(out: Optional[Path] = None, figures: bool = True) -> List[Dict[str, Any]]: ...
 def bounds_json(scenario: Union[Scenario, str, Path]) -> str: ...
 def names() -> Dict[str, List[str]]: ...
-def sweep_layout(spec_text: str, base_dir: Path = ".") -> Tuple[List[str], int]:
+def sweep_layout(spec_text: str, base_dir: Path = ".", kind: str = "sweep") -> Tuple[List[str], int]:
     """(results.parquet column names, number of cases)."""
-def sweep_cases(spec_text: str, base_dir: Path, indices: Sequence[int]) -> List[Dict[str, Any]]:
+def sweep_cases(spec_text: str, base_dir: Path, indices: Sequence[int], kind: str = "sweep") -> List[Dict[str, Any]]:
     """Runs these cases (in parallel, GIL released); one dict per case keyed by column name."""
 def sweep_to_dir(file: Path, out: Path, resume: bool = False) -> str: ...
-def sweep_begin(spec_text: str, base_dir: Path, out: Path, resume: bool = False) -> Optional[List[int]]:
+def sweep_begin(spec_text: str, base_dir: Path, out: Path, resume: bool = False, kind: str = "sweep") -> Optional[List[int]]:
     """Prepares `out` as `ftc sweep --out` does; indices still to run, None if already finished."""
-def sweep_case_lines(spec_text: str, base_dir: Path, indices: Sequence[int]) -> List[Tuple[int, str]]:
+def sweep_case_lines(spec_text: str, base_dir: Path, indices: Sequence[int], kind: str = "sweep") -> List[Tuple[int, str]]:
     """Runs these cases one after the other (GIL released); (index, cases.partial.csv line) each."""
-def sweep_finish(spec_text: str, base_dir: Path, out: Path, cases_run: int, seconds: float, threads: int) -> str:
-    """results.csv / results.parquet / figure / timing.json from a complete cases.partial.csv."""
+def sweep_finish(spec_text: str, base_dir: Path, out: Path, cases_run: int, seconds: float, threads: int, kind: str = "sweep") -> str:
+    """results.csv / results.parquet / figure / timing.json from a complete cases.partial.csv
+    (a campaign: runs.csv, runs.parquet, report.json, report.md from runs.partial.csv)."""
+
+def evaluate_to_dir(file: Path, out: Path, resume: bool = False) -> Tuple[str, str]:
+    """``ftc evaluate FILE --out OUT``: (summary line, report.json's text)."""

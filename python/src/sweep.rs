@@ -6,7 +6,10 @@
 
 use std::path::PathBuf;
 
-use ftc_run::sweep::{self, column_name, Layout, Row};
+use ftc_core::run::SharedPrefix;
+use ftc_core::sweep::Case;
+use ftc_run::evaluate::{self, CampaignPlan};
+use ftc_run::sweep::{self, column_name, Layout, Plan, Row, SweepPlan, TableFiles};
 use ftc_run::NoProgress;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -51,28 +54,72 @@ fn row_dict<'py>(py: Python<'py>, names: &[String], r: &Row) -> PyResult<Bound<'
     Ok(d)
 }
 
-fn loaded(spec_text: &str, label: &str, base_dir: &std::path::Path) -> PyResult<sweep::SweepPlan> {
-    sweep::load_text(spec_text, label, base_dir).map_err(err)
+/// A sweep file or a detection campaign: the two tables the sweep engine runs.
+enum AnyPlan {
+    Sweep(SweepPlan),
+    Campaign(CampaignPlan),
+}
+
+macro_rules! each {
+    ($self:ident, $p:ident => $e:expr) => {
+        match $self {
+            AnyPlan::Sweep($p) => $e,
+            AnyPlan::Campaign($p) => $e,
+        }
+    };
+}
+
+impl Plan for AnyPlan {
+    fn layout(&self) -> &Layout {
+        each!(self, p => p.layout())
+    }
+    fn cases(&self) -> Result<Vec<Case>, ftc_run::Error> {
+        each!(self, p => p.cases())
+    }
+    fn check(&self) -> Result<(), ftc_run::Error> {
+        each!(self, p => p.check())
+    }
+    fn shared_prefix(&self, cases: &[&Case]) -> Option<SharedPrefix> {
+        each!(self, p => p.shared_prefix(cases))
+    }
+    fn run_group(&self, prefix: Option<&SharedPrefix>, cases: &[&Case]) -> Vec<Row> {
+        each!(self, p => p.run_group(prefix, cases))
+    }
+    fn files(&self) -> TableFiles {
+        each!(self, p => p.files())
+    }
+    fn figure(&self, rows: &[Row], metric: Option<&str>, dir: &std::path::Path, figures: &dyn ftc_run::Figures) -> Result<(), ftc_run::Error> {
+        each!(self, p => p.figure(rows, metric, dir, figures))
+    }
+}
+
+/// `kind`: "sweep" (a sweep file) or "campaign" (a detection campaign).
+fn loaded(spec_text: &str, label: &str, base_dir: &std::path::Path, kind: &str) -> PyResult<AnyPlan> {
+    match kind {
+        "sweep" => sweep::load_text(spec_text, label, base_dir).map(AnyPlan::Sweep).map_err(err),
+        "campaign" => evaluate::load_text(spec_text, label, base_dir).map(AnyPlan::Campaign).map_err(err),
+        other => Err(PyValueError::new_err(format!("kind '{other}': expected 'sweep' or 'campaign'"))),
+    }
 }
 
 /// (column names, number of cases) of a sweep given as TOML text.
 #[pyfunction]
-#[pyo3(signature = (spec_text, base_dir=PathBuf::from(".")))]
-pub fn sweep_layout(spec_text: &str, base_dir: PathBuf) -> PyResult<(Vec<String>, usize)> {
-    let l = loaded(spec_text, "<sweep>", &base_dir)?;
+#[pyo3(signature = (spec_text, base_dir=PathBuf::from("."), kind="sweep"))]
+pub fn sweep_layout(spec_text: &str, base_dir: PathBuf, kind: &str) -> PyResult<(Vec<String>, usize)> {
+    let l = loaded(spec_text, "<sweep>", &base_dir, kind)?;
     let n = l.cases().map_err(err)?.len();
-    Ok((columns(&l.layout), n))
+    Ok((columns(l.layout()), n))
 }
 
 /// Runs the cases with these indices of a sweep (TOML text; `base_dir` is where its
 /// `base_file` lives), in parallel without the GIL; one dict per case, keyed by the
 /// results.parquet column names, in the order given.
 #[pyfunction]
-#[pyo3(signature = (spec_text, base_dir, indices))]
-pub fn sweep_cases<'py>(py: Python<'py>, spec_text: &str, base_dir: PathBuf, indices: Vec<usize>) -> PyResult<Bound<'py, PyList>> {
-    let l = loaded(spec_text, "<sweep>", &base_dir)?;
+#[pyo3(signature = (spec_text, base_dir, indices, kind="sweep"))]
+pub fn sweep_cases<'py>(py: Python<'py>, spec_text: &str, base_dir: PathBuf, indices: Vec<usize>, kind: &str) -> PyResult<Bound<'py, PyList>> {
+    let l = loaded(spec_text, "<sweep>", &base_dir, kind)?;
     let rows = py.detach(|| sweep::run_cases(&l, &indices)).map_err(err)?;
-    let names = columns(&l.layout);
+    let names = columns(l.layout());
     PyList::new(py, rows.iter().map(|r| row_dict(py, &names, r)).collect::<PyResult<Vec<_>>>()?)
 }
 
@@ -86,9 +133,9 @@ pub fn sweep_to_dir(py: Python<'_>, file: PathBuf, out: PathBuf, resume: bool) -
 /// Prepares `out` as `ftc sweep --out OUT [--resume]` does; the indices of the cases still to
 /// run, or None when `out` holds a finished sweep (and `resume` was asked).
 #[pyfunction]
-#[pyo3(signature = (spec_text, base_dir, out, resume=false))]
-pub fn sweep_begin(spec_text: &str, base_dir: PathBuf, out: PathBuf, resume: bool) -> PyResult<Option<Vec<usize>>> {
-    let l = loaded(spec_text, "<sweep>", &base_dir)?;
+#[pyo3(signature = (spec_text, base_dir, out, resume=false, kind="sweep"))]
+pub fn sweep_begin(spec_text: &str, base_dir: PathBuf, out: PathBuf, resume: bool, kind: &str) -> PyResult<Option<Vec<usize>>> {
+    let l = loaded(spec_text, "<sweep>", &base_dir, kind)?;
     let n = l.cases().map_err(err)?.len();
     Ok(match sweep::begin(&l, &out, resume).map_err(err)? {
         sweep::Begun::Complete(_) => None,
@@ -99,23 +146,42 @@ pub fn sweep_begin(spec_text: &str, base_dir: PathBuf, out: PathBuf, resume: boo
 /// Runs these cases one after the other without the GIL; (case index, its line of
 /// cases.partial.csv, newline included) each, in the order given.
 #[pyfunction]
-#[pyo3(signature = (spec_text, base_dir, indices))]
-pub fn sweep_case_lines(py: Python<'_>, spec_text: &str, base_dir: PathBuf, indices: Vec<usize>) -> PyResult<Vec<(usize, String)>> {
-    let l = loaded(spec_text, "<sweep>", &base_dir)?;
+#[pyo3(signature = (spec_text, base_dir, indices, kind="sweep"))]
+pub fn sweep_case_lines(py: Python<'_>, spec_text: &str, base_dir: PathBuf, indices: Vec<usize>, kind: &str) -> PyResult<Vec<(usize, String)>> {
+    let l = loaded(spec_text, "<sweep>", &base_dir, kind)?;
     py.detach(|| sweep::case_lines(&l, &indices)).map_err(err)
 }
 
 /// Ends a sweep whose cases.partial.csv in `out` holds every case: the CLI's results.csv,
 /// results.parquet, figure and timing.json (`cases_run` in `seconds` on `threads`); returns
 /// the summary line.
+/// A campaign's report.json and report.md are written too.
 #[pyfunction]
-#[pyo3(signature = (spec_text, base_dir, out, cases_run, seconds, threads))]
-pub fn sweep_finish(py: Python<'_>, spec_text: &str, base_dir: PathBuf, out: PathBuf, cases_run: usize, seconds: f64, threads: usize) -> PyResult<String> {
-    let l = loaded(spec_text, "<sweep>", &base_dir)?;
+#[pyo3(signature = (spec_text, base_dir, out, cases_run, seconds, threads, kind="sweep"))]
+#[allow(clippy::too_many_arguments)]
+pub fn sweep_finish(py: Python<'_>, spec_text: &str, base_dir: PathBuf, out: PathBuf, cases_run: usize, seconds: f64, threads: usize, kind: &str) -> PyResult<String> {
+    let l = loaded(spec_text, "<sweep>", &base_dir, kind)?;
     py.detach(|| {
         let rows = sweep::partial_rows(&l, &out)?;
-        sweep::complete(&l, &out, rows, None, sweep::Timing { cases_run, seconds, threads }, figures())
+        let done = sweep::complete(&l, &out, rows, None, sweep::Timing { cases_run, seconds, threads }, figures())?;
+        if let AnyPlan::Campaign(c) = &l {
+            evaluate::write_report(c, &done.rows, &out, figures())?;
+        }
+        Ok(done)
     })
     .map(|o| o.summary)
+    .map_err(err)
+}
+
+/// `ftc evaluate FILE --out OUT [--resume]`: every file the CLI writes; returns the summary
+/// line and report.json's text.
+#[pyfunction]
+#[pyo3(signature = (file, out, resume=false))]
+pub fn evaluate_to_dir(py: Python<'_>, file: PathBuf, out: PathBuf, resume: bool) -> PyResult<(String, String)> {
+    py.detach(|| {
+        let done = evaluate::run(evaluate::Options { file: &file, out: &out, resume, shard: None }, &NoProgress, figures())?;
+        let report = std::fs::read_to_string(out.join("report.json")).map_err(ftc_run::Error::io("read", &out.join("report.json")))?;
+        Ok((done.summary, report))
+    })
     .map_err(err)
 }
