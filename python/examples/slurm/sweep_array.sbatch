@@ -7,6 +7,8 @@
 # N is the array's size unless given as a third argument; give it when re-running some tasks
 # alone (a cancelled or failed task I keeps its rows: --resume), then submit the merge again:
 #   sbatch --array=5 python/examples/slurm/sweep_array.sbatch sweeps/fault-1000.toml /scratch/sweep 16
+# A detection campaign runs the same way with FTC_TASK=evaluate (sbatch --export=ALL,FTC_TASK=evaluate
+# for the array and the merge): `ftc evaluate --shard`, then `ftc evaluate --merge` with the report.
 # ftc sweep uses every CPU Slurm gives the task (rayon); DIR must be on a shared filesystem;
 # FTC_BIN names the ftc binary (default: ftc on PATH). Options given to sbatch on the command
 # line (--cpus-per-task=1, --partition=...) override the #SBATCH lines below.
