@@ -17,6 +17,7 @@ limits               ftc scenario show paper-fault; ftc run FILE (13 cases)     
 sensor               ftc scenario show paper-fault; ftc run FILE (7 cases)       sensor-kinds
 identification-window  ftc scenario show paper-fault; ftc run FILE (2 cases)     identification-window
 cosim                python -m ftc.cosim --study --out C                         cosim-study
+detection            ftc sweep sweeps/fault-1000.toml; ftc evaluate campaigns/paper-robust.toml   detection-configured detection-calibrated detection-classes detection-speed
 """
 from __future__ import annotations
 
@@ -29,7 +30,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from _common import BOOK, ftc  # noqa: E402
+from _common import BOOK, ROOT, ftc  # noqa: E402
 
 GENERATORS: dict[str, list[str]] = {
     "paper": ["paper-rms", "paper-cartesian", "paper-chatter", "paper-estimation", "paper-detection", "identification", "paper-limit-violations"],
@@ -40,6 +41,7 @@ GENERATORS: dict[str, list[str]] = {
     "sensor": ["sensor-kinds"],
     "identification-window": ["identification-window"],
     "cosim": ["cosim-study"],
+    "detection": ["detection-configured", "detection-calibrated", "detection-classes", "detection-speed"],
 }
 
 
@@ -127,6 +129,13 @@ def run(group: str, o: Outputs, book: Path) -> None:
         print(f"running: {o.python} -m ftc.cosim --study --out {out}", flush=True)
         subprocess.run([o.python, "-m", "ftc.cosim", "--study", "--out", str(out)], check=True, stdout=subprocess.DEVNULL)
         cosim_table.main([str(out)] + b)
+    elif group == "detection":
+        import detection_tables
+
+        # The sweep just before the campaign, on the same machine: their speeds compare.
+        sweep = o.get("fault-1000", "sweep", str(ROOT / "sweeps" / "fault-1000.toml"))
+        campaign = o.get("paper-robust", "evaluate", str(ROOT / "campaigns" / "paper-robust.toml"))
+        detection_tables.main([str(campaign), str(sweep)] + b)
 
 
 def main(argv=None) -> None:

@@ -1,0 +1,85 @@
+#!/usr/bin/env python3
+"""The tables of results/detection.md from `ftc evaluate campaigns/paper-robust.toml` and, for
+the speed line, `ftc sweep sweeps/fault-1000.toml` run on the same machine just before.
+
+    python3 scripts/book/detection_tables.py EVALUATE_DIR SWEEP_DIR [--book docs/src] [--print]
+
+EVALUATE_DIR holds report.json and timing.json of the campaign, SWEEP_DIR timing.json of the
+sweep. Standard library only.
+"""
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from _common import book_dir, f, g, load_json, table, write
+
+PAGE = "results/detection.md"
+
+
+def ci(i, digits: int = 3) -> str:
+    if i is None:
+        return "-"
+    return f"{g(i['estimate'], digits=digits)} [{g(i['lower'], digits=digits)}, {g(i['upper'], digits=digits)}]"
+
+
+def spread(s) -> str:
+    return "-" if s is None else f"{f(s['median'])} / {f(s['p90'])} / {f(s['max'])}"
+
+
+def configured(r: dict) -> str:
+    rows = [[v["observer"], v["condition"], ci(v["false_alarms_per_hour"]), ci(v["false_alarm_per_run"]), ci(v["actuator_detection"]), spread(v["actuator_delay"])] for v in r["configured_detector"]]
+    return table(["observer", "population", "false alarms per healthy hour", "P(false alarm per run)", "P(detect an actuator fault)", "delay median / p90 / max, s"], rows)
+
+
+def calibrated(r: dict) -> str:
+    rows = []
+    for d in r["detectors"]:
+        for p in d["populations"]:
+            c = p["calibration"]
+            th = "none in the grid" if c["threshold"] is None else f"{g(c['threshold'])} {d['unit']}"
+            rows.append([d["observer"], p["condition"], f(p["healthy_hours"], 2), th, ci(c["held_out_per_run"]), ci(c["held_out_per_hour"]), f(p["roc_all"]["auc"]), ci(p["isolation"]["accuracy"])])
+    return table(["detector", "population", "healthy h", "calibrated threshold", "held-out P(false alarm per run)", "held-out false alarms / h", "AUC (all faults)", "isolation accuracy"], rows)
+
+
+def classes(r: dict) -> str:
+    rows = []
+    for d in r["detectors"]:
+        for p in d["populations"]:
+            for c in p["classes"]:
+                unit = "" if c["unit"] == "1" else " " + c["unit"]
+                smallest = ", ".join(f"j{j}: {'-' if s is None else g(s) + unit}" for j, s in c["smallest_detected_95"])
+                ident = "-" if c["identification"] is None else ci(c["identification"]["kind_right"])
+                rows.append([d["observer"], p["condition"], c["class"], str(c["runs"]), ci(c["detection"]), spread(c["delay"]), smallest, f(c["roc"]["auc"]), ident])
+    return table(["detector", "population", "class", "runs", "P(detect)", "delay median / p90 / max, s", "smallest size detected in 95 %", "AUC", "kind identified"], rows)
+
+
+def speed(ev: Path, sweep: Path, r: dict) -> str:
+    te, ts = load_json(ev / "timing.json"), load_json(sweep / "timing.json")
+    per40_campaign = te["cases_per_second"] * r["duration"] / 40.0
+    rows = [
+        ["ftc evaluate campaigns/paper-robust.toml", str(te["cases_run"]), f(te["seconds"], 1), f"{te['cases_per_second']:.1f} runs of {g(r['duration'])} s", f"{per40_campaign:.1f}"],
+        ["ftc sweep sweeps/fault-1000.toml", str(ts["cases_run"]), f(ts["seconds"], 1), f"{ts['cases_per_second']:.1f} cases of 40 s", f"{ts['cases_per_second']:.1f}"],
+    ]
+    ratio = per40_campaign / ts["cases_per_second"] if ts["cases_per_second"] > 0 else float("nan")
+    return table(["command", "runs", "seconds", "rate", "per 40 s of simulated time, /s"], rows) + f"\n\nThe campaign runs {ratio:.2f} times as many 40 s-equivalents per second as the sweep, on {te['threads']} threads, the two run one after the other on the same machine."
+
+
+def main(argv=None) -> None:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("evaluate", type=Path)
+    p.add_argument("sweep", type=Path)
+    p.add_argument("--book")
+    p.add_argument("--print", action="store_true")
+    a = p.parse_args(argv)
+    r = load_json(a.evaluate / "report.json")
+    blocks = {"detection-configured": configured(r), "detection-calibrated": calibrated(r), "detection-classes": classes(r), "detection-speed": speed(a.evaluate, a.sweep, r)}
+    for name, text in blocks.items():
+        if a.print:
+            print(f"[{name}]\n{text}\n")
+        else:
+            write(book_dir(a.book), PAGE, name, text)
+
+
+if __name__ == "__main__":
+    main()
