@@ -34,60 +34,112 @@ class MujocoPlant:
     ``scale`` (actuator gain, loss of effectiveness), ``accel`` (additive faults, rad/s^2, applied
     as ``M(q_mid) accel`` with ``q_mid = q + q' dt / 2``), ``dist`` (tau_d, N m). Held inputs at
     the midpoint keep the sub-step second-order accurate in their time variation.
+
+    Each input comes as an array with one row per MuJoCo step of the sample, or with one row
+    when it is the same over the whole sample; ``accel`` and ``dist`` are None when zero. The
+    sample's loop runs here, with every buffer allocated once: M(q_mid) accel is MuJoCo's own
+    product (``mj_mulM``) on a second MjData, so the stepped state is never touched in between.
     """
 
     def __init__(self, mjcf: str):
         mujoco = _mujoco()
         self._mj = mujoco
         self.model = mujoco.MjModel.from_xml_string(mjcf)
-        if self.model.opt.integrator != mujoco.mjtIntegrator.mjINT_RK4:
+        m = self.model
+        if m.opt.integrator != mujoco.mjtIntegrator.mjINT_RK4:
             raise ValueError("MujocoPlant: the model must use integrator=\"RK4\" (as plant_mjcf writes it)")
-        if self.model.nu != self.model.nv:
-            raise ValueError(f"MujocoPlant: {self.model.nu} actuators for {self.model.nv} joints; one motor per joint expected")
-        self.data = mujoco.MjData(self.model)
-        self.dt = float(self.model.opt.timestep)
-        n = self.model.nv
-        self._m = np.zeros((n, n))
+        if m.nu != m.nv:
+            raise ValueError(f"MujocoPlant: {m.nu} actuators for {m.nv} joints; one motor per joint expected")
+        self.data = mujoco.MjData(m)
+        self.dt = float(m.opt.timestep)
+        d = self.data
+        # Where M(q_mid) is computed: the position stages M needs, on data of its own.
+        self._side = mujoco.MjData(m)
+        if m.ntendon == 0 and m.nflex == 0:
+            self._stages = (mujoco.mj_kinematics, mujoco.mj_comPos, mujoco.mj_crb)
+        else:  # tendon armature and flexes enter M after mj_crb
+            self._stages = (mujoco.mj_fwdPosition,)
+        # Views into MuJoCo's memory (fixed for the life of the model and data) and buffers.
+        self._gain = m.actuator_gainprm[:, 0]
+        self._qpos, self._qvel, self._ctrl, self._qfrc = d.qpos, d.qvel, d.ctrl, d.qfrc_applied
+        self._side_qpos = self._side.qpos
+        self._qdd = np.zeros(m.nv)
 
     def reset(self):
         self._mj.mj_resetData(self.model, self.data)
 
-    def _mass(self, q):
-        d = self.data
-        d.qpos[:] = q
-        self._mj.mj_fwdPosition(self.model, d)
-        if hasattr(d, "qM"):  # MuJoCo < 4: mj_fullM(m, dst, qM)
-            self._mj.mj_fullM(self.model, self._m, d.qM)
-        else:  # MuJoCo 4: mj_fullM(m, d, dst)
-            self._mj.mj_fullM(self.model, d, self._m)
-        return self._m
+    def _mass_times(self, q, accel, dist):
+        """qfrc_applied = M(q) accel - dist (dist None: zero), M from the side data."""
+        m, side = self.model, self._side
+        self._side_qpos[:] = q
+        for stage in self._stages:
+            stage(m, side)
+        self._mj.mj_mulM(m, side, self._qfrc, accel)
+        if dist is not None:
+            np.subtract(self._qfrc, dist, out=self._qfrc)
 
-    def _apply(self, q_mid, scale, accel, dist):
-        self.model.actuator_gainprm[:, 0] = scale
-        self.data.qfrc_applied[:] = self._mass(q_mid) @ accel - dist
+    def _forces(self, accel, dist):
+        """qfrc_applied for inputs without an additive fault: -dist, or zero."""
+        if dist is None:
+            self._qfrc[:] = 0.0
+        else:
+            np.negative(dist, out=self._qfrc)
 
     def acceleration(self, q, qd, tau, scale, accel, dist):
-        """q'' at (q, q') under tau and the inputs of row 0 (MuJoCo's qacc, constraints included)."""
-        d = self.data
-        self._apply(q, scale[0], accel[0], dist[0])
-        d.qpos[:] = q
-        d.qvel[:] = qd
-        d.ctrl[:] = tau
-        self._mj.mj_forward(self.model, d)
-        return d.qacc.copy()
+        """q'' at (q, q') under tau and one sample's inputs (MuJoCo's qacc, constraints included).
 
-    def advance(self, q, qd, tau, scale, accel, dist, scale0, accel0, dist0):
-        """One sample: q''(t) under the inputs at t, then one MuJoCo RK4 step per row."""
+        The returned array is a buffer of the plant's, overwritten by the next call."""
+        self._gain[:] = scale
+        if accel is None:
+            self._forces(accel, dist)
+        else:
+            self._mass_times(q, accel, dist)
+        self._qpos[:] = q
+        self._qvel[:] = qd
+        self._ctrl[:] = tau
+        self._mj.mj_forward(self.model, self.data)
+        np.copyto(self._qdd, self.data.qacc)
+        return self._qdd
+
+    def advance(self, q, qd, tau, n, scale, accel, dist, scale0, accel0, dist0):
+        """One sample: q''(t) under the inputs at t, then ``n`` MuJoCo RK4 steps (the inputs'
+        row m at step m; a one-row input is held over the sample). Returns (q, q', q''(t)),
+        views and buffers valid until the next call."""
         qdd0 = self.acceleration(q, qd, tau, scale0, accel0, dist0)
-        d = self.data
-        d.qpos[:] = q
-        d.qvel[:] = qd
-        for m in range(scale.shape[0]):
-            q_now = d.qpos.copy()
-            self._apply(q_now + 0.5 * self.dt * d.qvel, scale[m], accel[m], dist[m])
-            d.qpos[:] = q_now
-            self._mj.mj_step(self.model, d)
-        return d.qpos.copy(), d.qvel.copy(), qdd0
+        m, d, step = self.model, self.data, self._mj.mj_step
+        gain, held_scale = self._gain, scale.shape[0] == 1
+        gain[:] = scale[0]
+        if accel is None and (dist is None or dist.shape[0] == 1):
+            self._forces(None, None if dist is None else dist[0])
+            if held_scale:
+                for _ in range(n):
+                    step(m, d)
+            else:
+                for i in range(n):
+                    gain[:] = scale[i]
+                    step(m, d)
+            return self._qpos, self._qvel, qdd0
+        half, qpos, qvel, qfrc, side, mid = 0.5 * self.dt, self._qpos, self._qvel, self._qfrc, self._side, self._side_qpos
+        mul, stages, multiply, add, subtract = self._mj.mj_mulM, self._stages, np.multiply, np.add, np.subtract
+        a_held = accel is not None and accel.shape[0] == 1
+        d_held = dist is not None and dist.shape[0] == 1
+        for i in range(n):
+            if not held_scale:
+                gain[:] = scale[i]
+            di = None if dist is None else dist[0 if d_held else i]
+            if accel is None:
+                self._forces(None, di)
+            else:
+                # qfrc_applied = M(q_mid) accel - dist, q_mid = q + q' dt / 2
+                multiply(qvel, half, out=mid)
+                add(qpos, mid, out=mid)
+                for stage in stages:
+                    stage(m, side)
+                mul(m, side, qfrc, accel[0 if a_held else i])
+                if di is not None:
+                    subtract(qfrc, di, out=qfrc)
+            step(m, d)
+        return qpos, qvel, qdd0
 
 
 def cosim(scenario, controller: Optional[str] = None, observer: Optional[str] = None, monitors: Optional[Sequence[str]] = None, out: Union[None, str, "os.PathLike[str]"] = None, figures: bool = True):

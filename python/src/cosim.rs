@@ -16,7 +16,7 @@ use ftc_run::jobs::{self, RunOutput};
 use ftc_run::run_files;
 use nalgebra::{SVector, Vector3};
 use numpy::ndarray::Array2;
-use numpy::{IntoPyArray, PyArray1};
+use numpy::{IntoPyArray, PyArray1, PyArray2, PyArrayMethods};
 use pyo3::exceptions::{PyOSError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -34,25 +34,46 @@ struct ExternalPlant<'a, 'py, R, const N: usize> {
     error: &'a RefCell<Option<(f64, PyErr)>>,
 }
 
-/// Per row (sub-step) the inputs of (1): loss-of-effectiveness scale, additive acceleration
-/// (literal `-c tau` faults folded in with the held tau), tau_d.
-fn inputs<R: RobotModel<N>, const N: usize>(ftc: &FaultyPlant<R, N>, times: &[f64], tau: &SVector<f64, N>) -> [Array2<f64>; 3] {
-    let mut out = [Array2::zeros((times.len(), N)), Array2::zeros((times.len(), N)), Array2::zeros((times.len(), N))];
-    for (m, t) in times.iter().enumerate() {
-        let u = ftc.uncertainty().time_inputs(*t);
-        let accel = u.acceleration - u.literal_gain.component_mul(tau);
-        for i in 0..N {
-            out[0][(m, i)] = u.torque_scale[i];
-            out[1][(m, i)] = accel[i];
-            out[2][(m, i)] = u.disturbance[i];
-        }
+/// The inputs of (1) at some times: loss-of-effectiveness scale, additive acceleration (literal
+/// `-c tau` faults folded in with the held tau), tau_d.
+struct Inputs<const N: usize> {
+    scale: Vec<SVector<f64, N>>,
+    accel: Vec<SVector<f64, N>>,
+    dist: Vec<SVector<f64, N>>,
+}
+
+fn inputs<R: RobotModel<N>, const N: usize>(ftc: &FaultyPlant<R, N>, times: impl Iterator<Item = f64>, tau: &SVector<f64, N>) -> Inputs<N> {
+    let mut out = Inputs { scale: Vec::new(), accel: Vec::new(), dist: Vec::new() };
+    for t in times {
+        let u = ftc.uncertainty().time_inputs(t);
+        out.scale.push(u.torque_scale);
+        out.accel.push(u.acceleration - u.literal_gain.component_mul(tau));
+        out.dist.push(u.disturbance);
     }
     out
 }
 
+/// One input over a sample's sub-steps, as the plant receives it: `(substeps, N)`, or `(1, N)`
+/// when it is the same at every sub-step; None when it is zero throughout and `zero_is_none`.
+fn rows<'py, const N: usize>(py: Python<'py>, v: &[SVector<f64, N>], zero_is_none: bool) -> Option<Bound<'py, PyArray2<f64>>> {
+    if zero_is_none && v.iter().all(|r| r.iter().all(|x| *x == 0.0)) {
+        return None;
+    }
+    let v = if v.iter().all(|r| r == &v[0]) { &v[..1] } else { v };
+    Some(Array2::from_shape_fn((v.len(), N), |(m, i)| v[m][i]).into_pyarray(py))
+}
+
+/// One input at one time, `(N,)`; None when zero and `zero_is_none`.
+fn row<'py, const N: usize>(py: Python<'py>, v: &SVector<f64, N>, zero_is_none: bool) -> Option<Bound<'py, PyArray1<f64>>> {
+    if zero_is_none && v.iter().all(|x| *x == 0.0) {
+        return None;
+    }
+    Some(PyArray1::from_slice(py, v.as_slice()))
+}
+
 impl<'py, R: RobotModel<N>, const N: usize> ExternalPlant<'_, 'py, R, N> {
     fn vec(&self, v: &SVector<f64, N>) -> Bound<'py, PyArray1<f64>> {
-        v.as_slice().to_vec().into_pyarray(self.obj.py())
+        PyArray1::from_slice(self.obj.py(), v.as_slice())
     }
 
     fn fail(&self, t: f64, e: PyErr) {
@@ -63,6 +84,16 @@ impl<'py, R: RobotModel<N>, const N: usize> ExternalPlant<'_, 'py, R, N> {
     }
 
     fn vector(&self, t: f64, o: &Bound<'py, PyAny>, what: &str) -> Option<SVector<f64, N>> {
+        // A float64 array (what MujocoPlant returns) is read in place; anything else through
+        // the sequence protocol.
+        if let Ok(a) = o.cast::<PyArray1<f64>>() {
+            let ro = a.readonly();
+            if let Ok(s) = ro.as_slice() {
+                if s.len() == N {
+                    return Some(SVector::from_column_slice(s));
+                }
+            }
+        }
         match o.extract::<Vec<f64>>() {
             Ok(v) if v.len() == N => Some(SVector::from_column_slice(&v)),
             Ok(v) => {
@@ -91,11 +122,21 @@ impl<R: RobotModel<N>, const N: usize> Plant<N> for ExternalPlant<'_, '_, R, N> 
     fn advance(&mut self, t: f64, x: &JointState<N>, tau: &SVector<f64, N>, h: f64, substeps: usize) -> (JointState<N>, SVector<f64, N>) {
         let nan = (JointState { q: SVector::repeat(f64::NAN), qd: SVector::repeat(f64::NAN) }, SVector::repeat(f64::NAN));
         let dt = h / substeps as f64;
-        let mids: Vec<f64> = (0..substeps).map(|m| t + (m as f64 + 0.5) * dt).collect();
         let py = self.obj.py();
-        let [scale, accel, dist] = inputs(self.ftc, &mids, tau);
-        let [scale0, accel0, dist0] = inputs(self.ftc, &[t], tau);
-        let args = (self.vec(&x.q), self.vec(&x.qd), self.vec(tau), scale.into_pyarray(py), accel.into_pyarray(py), dist.into_pyarray(py), scale0.into_pyarray(py), accel0.into_pyarray(py), dist0.into_pyarray(py));
+        let mid = inputs(self.ftc, (0..substeps).map(|m| t + (m as f64 + 0.5) * dt), tau);
+        let now = inputs(self.ftc, std::iter::once(t), tau);
+        let args = (
+            self.vec(&x.q),
+            self.vec(&x.qd),
+            self.vec(tau),
+            substeps,
+            rows(py, &mid.scale, false),
+            rows(py, &mid.accel, true),
+            rows(py, &mid.dist, true),
+            row(py, &now.scale[0], false),
+            row(py, &now.accel[0], true),
+            row(py, &now.dist[0], true),
+        );
         let Some(r) = self.call(t, "advance", args) else { return nan };
         let parts: Vec<Bound<'_, PyAny>> = match r.extract() {
             Ok(p) => p,
@@ -116,8 +157,8 @@ impl<R: RobotModel<N>, const N: usize> Plant<N> for ExternalPlant<'_, '_, R, N> 
 
     fn acceleration(&self, t: f64, x: &JointState<N>, tau: &SVector<f64, N>) -> SVector<f64, N> {
         let py = self.obj.py();
-        let [scale, accel, dist] = inputs(self.ftc, &[t], tau);
-        let args = (self.vec(&x.q), self.vec(&x.qd), self.vec(tau), scale.into_pyarray(py), accel.into_pyarray(py), dist.into_pyarray(py));
+        let now = inputs(self.ftc, std::iter::once(t), tau);
+        let args = (self.vec(&x.q), self.vec(&x.qd), self.vec(tau), row(py, &now.scale[0], false), row(py, &now.accel[0], true), row(py, &now.dist[0], true));
         self.call(t, "acceleration", args).and_then(|r| self.vector(t, &r, "qdd")).unwrap_or(SVector::repeat(f64::NAN))
     }
 
