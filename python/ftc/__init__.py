@@ -238,19 +238,23 @@ def sweep(path_or_spec, client=None, chunk: Optional[int] = None, out: Union[Non
     return pa.Table.from_pydict({c: [r[c] for r in rows] for c in columns}, schema=schema)
 
 
-def evaluate(campaign: Union[str, "os.PathLike[str]"], out: Union[str, "os.PathLike[str]"], client=None, chunk: Optional[int] = None, resume: bool = False, progress: bool = True) -> Dict[str, Any]:
+def evaluate(campaign: Union[str, "os.PathLike[str]"], out: Union[str, "os.PathLike[str]"], client=None, chunk: Optional[int] = None, resume: bool = False, progress: bool = True, plant: str = "ftc") -> Dict[str, Any]:
     """A detection campaign (a campaign file's path), as ``ftc evaluate CAMPAIGN --out OUT``:
     every run on the sweep engine, then report.json, report.md and the figures in ``out``;
     returns report.json as a dict. With ``client`` (a ``dask.distributed.Client``) the runs
     go to its workers as a sweep's cases do, with the same files byte for byte; ``resume``
-    completes an interrupted campaign either way."""
+    completes an interrupted campaign either way. ``plant="mujoco"`` runs every run on
+    MuJoCo as the plant (``ftc.cosim``'s, one run after the other here or on the client's
+    workers); the files are those of ftc's plant, so the two reports compare line by line."""
     p = Path(campaign)
     if not p.is_file():
         raise FileNotFoundError(f"evaluate: no file {p}; give a campaign file's path")
-    if client is not None:
+    if plant not in ("ftc", "mujoco"):
+        raise ValueError(f"evaluate: plant '{plant}': expected 'ftc' or 'mujoco'")
+    if client is not None or plant == "mujoco":
         from . import _dask
 
-        _dask.sweep(p.read_text(), p.parent, Path(out), client, chunk, resume, progress, kind="campaign")
+        _dask.sweep(p.read_text(), p.parent, Path(out), client, chunk, resume, progress, kind="campaign", plant=plant)
         return json.loads((Path(out) / "report.json").read_text())
     _, report = _native.evaluate_to_dir(os.fspath(p), os.fspath(out), resume)
     return json.loads(report)

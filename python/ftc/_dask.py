@@ -41,8 +41,13 @@ def default_chunk(n_cases: int, threads: int, case_seconds: float = 0.1) -> int:
     return max(floor, min(spread, 64))
 
 
-def run_chunk(spec_text: str, base_dir: str, indices: Sequence[int], kind: str = "sweep") -> List[tuple]:
-    """The task: these cases in Rust on the worker; (index, partial-file line) each."""
+def run_chunk(spec_text: str, base_dir: str, indices: Sequence[int], kind: str = "sweep", plant: str = "ftc") -> List[tuple]:
+    """The task: these cases in Rust on the worker; (index, partial-file line) each. A
+    campaign's runs go on MuJoCo with ``plant="mujoco"`` (the worker needs mujoco)."""
+    if plant == "mujoco":
+        from ._cosim import MujocoPlant
+
+        return _native.campaign_lines_on(spec_text, base_dir, list(indices), MujocoPlant)
     return _native.sweep_case_lines(spec_text, base_dir, list(indices), kind)
 
 
@@ -84,16 +89,22 @@ def _threads(client) -> int:
         raise ConnectionError(f"sweep: the Dask client cannot reach its scheduler ({e})") from e
 
 
-def sweep(text: str, base: Path, out: Path, client, chunk: Optional[int], resume: bool, progress: bool, on_case: Optional[Callable[[int], None]] = None, kind: str = "sweep") -> str:
-    """Runs the sweep (``kind="campaign"``: the detection campaign) on ``client`` into
-    ``out``; returns the CLI's summary line. ``on_case`` is called with each case index once
+def _released(fut) -> List[tuple]:
+    """A finished task's lines; the scheduler forgets the task."""
+    lines = fut.result()
+    fut.release()
+    return lines
+
+
+def sweep(text: str, base: Path, out: Path, client, chunk: Optional[int], resume: bool, progress: bool, on_case: Optional[Callable[[int], None]] = None, kind: str = "sweep", plant: str = "ftc") -> str:
+    """Runs the sweep (``kind="campaign"``: the detection campaign; ``plant="mujoco"``: its
+    runs on MuJoCo) on ``client`` into ``out`` (``client=None``: chunk after chunk in this
+    process); returns the CLI's summary line. ``on_case`` is called with each case index once
     its row is on disk (raising there stops the sweep, as an interrupted client would: the
     tests use it)."""
-    from distributed import as_completed
-
     if chunk is not None and chunk < 1:
         raise ValueError(f"sweep: chunk must be >= 1 case per task, got {chunk}")
-    threads = _threads(client)  # before touching out: an unreachable cluster changes nothing
+    threads = 1 if client is None else _threads(client)  # before touching out: an unreachable cluster changes nothing
     todo = _native.sweep_begin(text, os.fspath(base), os.fspath(out), resume, kind)
     if todo is None:
         return f"{kind} already complete in {out}"
@@ -101,24 +112,31 @@ def sweep(text: str, base: Path, out: Path, client, chunk: Optional[int], resume
     size = chunk or default_chunk(len(todo), threads)
     chunks = [todo[i : i + size] for i in range(0, len(todo), size)]
     start = time.monotonic()
-    futures = [client.submit(run_chunk, text, os.fspath(base), c, kind, pure=False) for c in chunks]
+    if client is None:
+        futures = []
+        done = (run_chunk(text, os.fspath(base), c, kind, plant) for c in chunks)
+    else:
+        from distributed import as_completed
+
+        futures = [client.submit(run_chunk, text, os.fspath(base), c, kind, plant, pure=False) for c in chunks]
+        done = (_released(fut) for fut in as_completed(futures))
     written = set()
     bar = _Progress(n, n - len(todo), progress)
     try:
         partial = "runs.partial.csv" if kind == "campaign" else "cases.partial.csv"
         with open(Path(out) / partial, "a", encoding="utf-8", newline="") as f:
-            for fut in as_completed(futures):
-                fresh = [(i, line) for i, line in fut.result() if i not in written]
+            for lines in done:
+                fresh = [(i, line) for i, line in lines if i not in written]
                 f.write("".join(line for _, line in fresh))
                 f.flush()
-                fut.release()
                 bar.update(len(fresh))
                 for i, _ in fresh:
                     written.add(i)
                     if on_case is not None:
                         on_case(i)
     except BaseException:
-        client.cancel(futures)
+        if client is not None:
+            client.cancel(futures)
         raise
     finally:
         bar.close()

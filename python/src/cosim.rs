@@ -8,7 +8,7 @@ use std::time::Instant;
 
 use ftc_core::plant::{FaultyPlant, Plant};
 use ftc_core::robot::{Arm, ArmVisitorMut, RobotModel};
-use ftc_core::run::{Built, BuiltRun, RecordedRun};
+use ftc_core::run::{AnyRun, Built, BuiltRun, GridRun, MetricsWithThresholdGrid, RecordedRun, resolve_robot};
 use ftc_core::scenario::{RunSpec, Scenario as CoreScenario};
 use ftc_core::state::JointState;
 use ftc_run::external_plant;
@@ -251,4 +251,54 @@ pub fn plant_terms<'py>(py: Python<'py>, scenario: &Bound<'py, PyAny>, q: Vec<f6
     d.set_item("M", m)?;
     d.set_item("bias", bias)?;
     Ok(d)
+}
+
+struct CampaignRun<'a, 'py> {
+    plant: Bound<'py, PyAny>,
+    summary: &'a MetricsWithThresholdGrid,
+    spec: &'a RunSpec,
+    scenario: &'a CoreScenario,
+}
+
+impl<'py> ArmVisitorMut<Built> for CampaignRun<'_, 'py> {
+    type Output = (GridRun, Option<(f64, PyErr)>);
+    fn visit<R: Arm<N>, const N: usize>(self, run: &mut BuiltRun<R, N>) -> Self::Output {
+        let error = RefCell::new(None);
+        let obj = self.plant;
+        let g = run.simulate_summary_on(self.summary, self.spec, self.scenario, |ftc| ExternalPlant { obj, ftc, error: &error });
+        (g, error.into_inner())
+    }
+}
+
+/// Runs these runs of a detection campaign (TOML text; `base_dir` is where its `base_file`
+/// lives) one after the other, each on the plant `make_plant(mjcf)` returns for the run's
+/// true plant (its `[plant]` applied, as `plant_mjcf`); (run index, its line of
+/// runs.partial.csv) each, as `sweep_case_lines(kind="campaign")` gives for ftc's plant. A run
+/// whose plant raises is a row with the exception and the time it was raised.
+#[pyfunction]
+#[pyo3(signature = (spec_text, base_dir, indices, make_plant))]
+pub fn campaign_lines_on<'py>(py: Python<'py>, spec_text: &str, base_dir: PathBuf, indices: Vec<usize>, make_plant: &Bound<'py, PyAny>) -> PyResult<Vec<(usize, String)>> {
+    let plan = ftc_run::evaluate::load_text(spec_text, "<campaign>", &base_dir).map_err(|e| PyValueError::new_err(e.to_string()))?;
+    let cases = ftc_run::sweep::Plan::cases(&plan).map_err(|e| PyValueError::new_err(e.to_string()))?;
+    let mut out = Vec::with_capacity(indices.len());
+    for i in indices {
+        let case = cases.get(i).ok_or_else(|| PyValueError::new_err(format!("run {i} does not exist; the campaign has {} runs", cases.len())))?;
+        let result = (|| -> Result<GridRun, String> {
+            let s = plan.scenario(i).ok_or("internal: the run does not exist")?;
+            external_plant::check_external(&s).map_err(|e| e.to_string())?;
+            let mjcf = external_plant::plant_mjcf(&s, plan.base_dir()).map_err(|e| e.to_string())?;
+            let plant = make_plant.call1((mjcf,)).map_err(|e| e.to_string())?;
+            let spec = RunSpec::of(&s);
+            let robot = resolve_robot(&s, plan.base_dir()).map_err(|e| e.to_string())?;
+            let mut run = AnyRun::build(&s, &spec, &robot).map_err(|e| e.to_string())?;
+            match run.visit_mut(CampaignRun { plant, summary: plan.summary(), spec: &spec, scenario: &s }) {
+                (g, None) => Ok(g),
+                (_, Some((t, e))) => Err(format!("the plant raised at t = {t} s: {}", e.value(py))),
+            }
+        })();
+        let layout = ftc_run::sweep::Plan::layout(&plan);
+        let line = layout.format(&plan.row(case, result));
+        out.push((i, line + "\n"));
+    }
+    Ok(out)
 }

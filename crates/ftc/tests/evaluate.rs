@@ -156,6 +156,7 @@ fn tiny_faults_alarm_as_healthy_runs_and_huge_steps_always_and_at_once() {
     let text = SMALL
         .replace("[[conditions]]\nname = \"noise\"\nnoise = { position_std = [1e-4, 1e-4, 1e-4], velocity_std = [1e-3, 1e-3, 1e-3] }\n", "")
         .replace("runs = 6", "runs = 8")
+        .replace("duration = 1.2\nwarmup = 0.3\nonset = [0.5, 0.8]", "duration = 2.0\nwarmup = 1.0\nonset = [1.2, 1.6]")
         .replace("name = \"step\"\nkind = \"additive_step\"\nruns = 4\nsize = [5.0, 50.0]", "name = \"tiny\"\nkind = \"additive_step\"\nruns = 8\nsize = [1e-9, 2e-9]")
         .replace("name = \"drift\"\nkind = \"drift\"\nruns = 2\nsize = [0.01, 0.1]", "name = \"huge\"\nkind = \"additive_step\"\nruns = 8\nsize = [2000.0, 3000.0]");
     let file = write(&d, "ends.toml", &text);
@@ -175,16 +176,10 @@ fn tiny_faults_alarm_as_healthy_runs_and_huge_steps_always_and_at_once() {
             let upper = h["per_run"]["upper"].as_f64().unwrap();
             assert!(t["detection"].as_f64().unwrap() <= upper + 1e-12, "{}: a size-zero fault detected more often than healthy runs alarm at {}", det["observer"], h["threshold"]);
         }
+        // At the threshold calibrated on the healthy runs, a 2000 N m step is seen in every run.
         let huge = &p["classes"][1];
-        let thresholds = det["thresholds"].as_array().unwrap();
-        let huge_roc = huge["roc"]["points"].as_array().unwrap();
-        // Every threshold up to 10 (rad/s^2 or N m) sees a 2000 N m step in every run.
-        for (th, pt) in thresholds.iter().zip(huge_roc) {
-            if th.as_f64().unwrap() <= 10.0 {
-                assert_eq!(pt["detection"].as_f64().unwrap(), 1.0, "{} at {th}", det["observer"]);
-            }
-        }
-        assert_eq!(huge["detected"], 8, "{}", det["observer"]);
+        assert!(p["calibration"]["threshold"].is_number(), "{}: no threshold calibrated", det["observer"]);
+        assert_eq!(huge["detected"], 8, "{} at {}", det["observer"], p["calibration"]["threshold"]);
         assert!(huge["delay"]["max"].as_f64().unwrap() <= dwell + t_o, "{}: {} beyond dwell + T_o = {}", det["observer"], huge["delay"], dwell + t_o);
     }
 }

@@ -61,9 +61,20 @@ impl<R: RobotModel<N>, const N: usize> BuiltRun<R, N> {
     /// (the faults' time inputs, the kinematics); the actuation delay is still applied here.
     pub fn simulate_on<'a, P: Plant<N>>(&'a mut self, make: impl FnOnce(&'a FaultyPlant<R, N>) -> P) -> SimResult<N> {
         let mut sink = RecordingSink::new(self.online.observers(), self.timing.intervals() + 1);
-        let mut plant = make(&self.plant);
-        let o = simulate(&mut plant, &mut self.online, &self.timing, &self.guard, self.x0, self.noise.as_ref(), &self.sensor_faults, self.fault_times, self.actuation_delay, &mut sink);
+        let o = self.simulate_on_into(make, &mut sink);
         SimResult { recording: sink.recording, stop: o.stop, detection: o.detection, joint_limits: o.joint_limits }
+    }
+
+    /// [`BuiltRun::simulate_on`] keeping only `summary` (a campaign's run on MuJoCo).
+    pub fn simulate_summary_on<'a, Su: Summary, P: Plant<N>>(&'a mut self, summary: &Su, run: &RunSpec, scenario: &Scenario, make: impl FnOnce(&'a FaultyPlant<R, N>) -> P) -> Su::Output {
+        let mut recorder = summary.start(scenario, &self.online, self.timing.intervals() + 1);
+        let outcome = self.simulate_on_into(make, &mut recorder);
+        summary.finish(recorder, run, scenario, &outcome)
+    }
+
+    fn simulate_on_into<'a, P: Plant<N>, S: Recorder<N>>(&'a mut self, make: impl FnOnce(&'a FaultyPlant<R, N>) -> P, recorder: &mut S) -> Outcome<N> {
+        let mut plant = make(&self.plant);
+        simulate(&mut plant, &mut self.online, &self.timing, &self.guard, self.x0, self.noise.as_ref(), &self.sensor_faults, self.fault_times, self.actuation_delay, recorder)
     }
 
     /// The run from x0 with its samples handed to `recorder` (see [`crate::sim::advance`]).

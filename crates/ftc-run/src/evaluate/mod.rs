@@ -204,6 +204,29 @@ impl CampaignPlan {
     fn case_of(&self, index: usize) -> Option<(Scenario, Vec<f64>)> {
         self.spec.draw(index, &self.base, &self.qlim).map(|(s, labels)| (s, labels.values()))
     }
+
+    /// Run `index`'s scenario, None past the last run.
+    pub fn scenario(&self, index: usize) -> Option<Scenario> {
+        self.case_of(index).map(|(s, _)| s)
+    }
+
+    /// What each run keeps.
+    pub fn summary(&self) -> &MetricsWithThresholdGrid {
+        &self.summary
+    }
+
+    /// The folder the base scenario's robot files are relative to.
+    pub fn base_dir(&self) -> &Path {
+        &self.base_dir
+    }
+
+    /// A case's row: what its run kept, or why it could not run.
+    pub fn row(&self, case: &Case, result: Result<GridRun, String>) -> Row {
+        match result {
+            Ok(g) => Row { index: case.index, values: case.values.clone(), completed: Some(g.metrics.completed), t_end: Some(g.metrics.t_end), metrics: self.metric_values(&g), error: g.metrics.stop.as_ref().map(|s| s.message.clone()) },
+            Err(error) => Row { index: case.index, values: case.values.clone(), completed: None, t_end: None, metrics: vec![None; self.layout.metrics.len()], error: Some(error) },
+        }
+    }
 }
 
 impl Plan for CampaignPlan {
@@ -225,7 +248,7 @@ impl Plan for CampaignPlan {
     }
 
     fn run_group(&self, _prefix: Option<&SharedPrefix>, cases: &[&Case]) -> Vec<Row> {
-        let empty = |case: &Case, error: String| Row { index: case.index, values: case.values.clone(), completed: None, t_end: None, metrics: vec![None; self.layout.metrics.len()], error: Some(error) };
+        let empty = |case: &Case, error: String| self.row(case, Err(error));
         let mut out: Vec<Option<Row>> = cases.iter().map(|_| None).collect();
         let mut built = Vec::new();
         let mut slots = Vec::new();
@@ -247,9 +270,7 @@ impl Plan for CampaignPlan {
         }
         let runs: Vec<(&RunSpec, &Scenario, AnyRun)> = built.into_iter().filter_map(|(i, run)| drawn[i].as_ref().map(|s| (&specs[i], s, run))).collect();
         for (i, g) in slots.into_iter().zip(AnyRun::summaries_lockstep(&self.summary, runs, None)) {
-            let case = cases[i];
-            let metrics = self.metric_values(&g);
-            out[i] = Some(Row { index: case.index, values: case.values.clone(), completed: Some(g.metrics.completed), t_end: Some(g.metrics.t_end), metrics, error: g.metrics.stop.as_ref().map(|s| s.message.clone()) });
+            out[i] = Some(self.row(cases[i], Ok(g)));
         }
         cases.iter().zip(out).map(|(case, r)| r.unwrap_or_else(|| empty(case, "internal: a run returned no result".into()))).collect()
     }

@@ -1,0 +1,124 @@
+"""ftc.evaluate: the CLI's files byte for byte, on one process, on a Dask cluster and after an
+interruption; and the same campaign with MuJoCo as the plant, which on the matched model
+alarms where ftc's plant does."""
+
+import csv
+import json
+from pathlib import Path
+
+import pytest
+
+import ftc
+
+ROOT = Path(__file__).resolve().parents[2]
+SMOKE = ROOT / "campaigns" / "smoke.toml"
+FILES = ["runs.csv", "runs.parquet", "report.json", "report.md"]
+
+MUJOCO = """
+name = "mujoco-small"
+base_file = "{base}"
+seed = 3
+duration = 1.5
+warmup = 0.5
+onset = [0.8, 1.0]
+
+[[detectors]]
+observer = "fxtsosmo"
+thresholds = [0.5, 50.0]
+count = 6
+
+[[detectors]]
+observer = "momentum"
+thresholds = [0.5, 50.0]
+count = 6
+
+[[conditions]]
+name = "matched"
+
+[healthy]
+runs = 2
+
+[[faults]]
+name = "step"
+kind = "additive_step"
+runs = 3
+size = [20.0, 60.0]
+"""
+
+
+@pytest.fixture(scope="module")
+def cli_out(cli, tmp_path_factory):
+    out = tmp_path_factory.mktemp("cli") / "smoke"
+    cli("evaluate", SMOKE, "--out", out)
+    return out
+
+
+def same(got: Path, want: Path) -> None:
+    for name in FILES:
+        assert (got / name).read_bytes() == (want / name).read_bytes(), name
+    assert not (got / "runs.partial.csv").exists()
+
+
+def test_equals_the_cli_and_returns_the_report(cli_out, tmp_path):
+    report = ftc.evaluate(SMOKE, tmp_path / "o")
+    same(tmp_path / "o", cli_out)
+    assert report == json.loads((cli_out / "report.json").read_text())
+    assert report["runs"] == 22 and [d["observer"] for d in report["detectors"]] == ["fxtsosmo", "momentum"]
+
+
+def test_on_dask_and_after_an_interruption(cli_out, tmp_path):
+    distributed = pytest.importorskip("distributed")
+    from ftc import _dask
+
+    class Stop(Exception):
+        pass
+
+    def stop_after_five(i, seen=[]):
+        seen.append(i)
+        if len(seen) == 5:
+            raise Stop
+
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0") as cluster, distributed.Client(cluster) as client:
+        ftc.evaluate(SMOKE, tmp_path / "dask", client=client, chunk=3, progress=False)
+        same(tmp_path / "dask", cli_out)
+        with pytest.raises(Stop):
+            _dask.sweep(SMOKE.read_text(), SMOKE.parent, tmp_path / "cut", client, 2, False, False, on_case=stop_after_five, kind="campaign")
+    assert (tmp_path / "cut" / "runs.partial.csv").exists()
+    ftc.evaluate(SMOKE, tmp_path / "cut", resume=True)  # the CLI's own resume, in this process
+    same(tmp_path / "cut", cli_out)
+
+
+def test_bad_arguments_are_named(tmp_path):
+    with pytest.raises(FileNotFoundError, match="no file"):
+        ftc.evaluate(tmp_path / "missing.toml", tmp_path / "o")
+    with pytest.raises(ValueError, match="plant 'gazebo'"):
+        ftc.evaluate(SMOKE, tmp_path / "o", plant="gazebo")
+    bad = tmp_path / "bad.toml"
+    bad.write_text(SMOKE.read_text().replace("duration = 2.0", "duration = 0.0"))
+    with pytest.raises(ValueError, match=r"bad.toml:\d+: duration"):
+        ftc.evaluate(bad, tmp_path / "o")
+
+
+def rows(path: Path):
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def test_on_mujoco_the_matched_model_alarms_where_ftc_plant_does(cli, tmp_path):
+    pytest.importorskip("mujoco")
+    spec = tmp_path / "mujoco-small.toml"
+    spec.write_text(MUJOCO.format(base=ROOT / "campaigns" / "bases" / "paper-fault-links.toml"))
+    cli("evaluate", spec, "--out", tmp_path / "ftc")
+    report = ftc.evaluate(spec, tmp_path / "mujoco", plant="mujoco", progress=False)
+    assert report["runs"] == 5 and report["failed_runs"] == 0
+    a, b = rows(tmp_path / "ftc" / "runs.csv"), rows(tmp_path / "mujoco" / "runs.csv")
+    grid = [c for c in a[0] if c.startswith("grid_")]
+    assert len(grid) == 2 * 3 * 6
+    for ra, rb in zip(a, b):
+        for c in grid:
+            x, y = ra[c], rb[c]
+            if "detection" in c and x and y:
+                assert abs(float(x) - float(y)) <= 1e-3 + 1e-9, (ra["case"], c, x, y)  # within one sample
+            else:
+                assert x == y, (ra["case"], c, x, y)
+        assert abs(float(ra["tracking_rms_mean_w1"]) - float(rb["tracking_rms_mean_w1"])) < 1e-6
