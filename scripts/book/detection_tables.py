@@ -3,9 +3,11 @@
 the speed line, `ftc sweep sweeps/fault-1000.toml` run on the same machine just before.
 
     python3 scripts/book/detection_tables.py EVALUATE_DIR SWEEP_DIR [--book docs/src] [--print]
+    python3 scripts/book/detection_tables.py --mujoco FTC_DIR MUJOCO_DIR [--book docs/src] [--print]
 
 EVALUATE_DIR holds report.json and timing.json of the campaign, SWEEP_DIR timing.json of the
-sweep. Standard library only.
+sweep. With --mujoco: the reports of campaigns/paper-robust-mujoco.toml on ftc's plant and
+on MuJoCo's, side by side. Standard library only.
 """
 from __future__ import annotations
 
@@ -65,15 +67,36 @@ def speed(ev: Path, sweep: Path, r: dict) -> str:
     return table(["command", "runs", "seconds", "rate", "per 40 s of simulated time, /s"], rows) + f"\n\nThe campaign runs {ratio:.2f} times as many 40 s-equivalents per second as the sweep, on {te['threads']} threads, the two run one after the other on the same machine."
 
 
+def plants(ftc_dir: Path, mujoco_dir: Path) -> str:
+    reports = [("ftc", load_json(ftc_dir / "report.json")), ("MuJoCo", load_json(mujoco_dir / "report.json"))]
+    rows = []
+    for d in range(len(reports[0][1]["detectors"])):
+        for p in range(len(reports[0][1]["detectors"][d]["populations"])):
+            for plant, r in reports:
+                det = r["detectors"][d]
+                pop = det["populations"][p]
+                c = pop["calibration"]
+                th = "none in the grid" if c["threshold"] is None else f"{g(c['threshold'])} {det['unit']}"
+                pd = {k["class"]: ci(k["detection"], 2) for k in pop["classes"]}
+                rows.append([det["observer"], pop["condition"], plant, th, ci(c["held_out_per_run"], 2), f(pop["roc_all"]["auc"]), pd.get("additive step", "-"), pd.get("loss", "-"), pd.get("bias", "-")])
+    t = table(["detector", "population", "plant", "calibrated threshold", "held-out P(false alarm per run)", "AUC (all faults)", "P(detect) additive step", "P(detect) loss", "P(detect) bias"], rows)
+    te = [load_json(x / "timing.json") for x in (ftc_dir, mujoco_dir)]
+    return t + f"\n\n{te[0]['cases_run']} runs in {f(te[0]['seconds'], 1)} s on ftc's plant ({te[0]['threads']} threads), {te[1]['cases_run']} in {f(te[1]['seconds'], 1)} s on MuJoCo ({te[1]['threads']} worker threads)."
+
+
 def main(argv=None) -> None:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("evaluate", type=Path)
     p.add_argument("sweep", type=Path)
+    p.add_argument("--mujoco", action="store_true", help="the two arguments are the ftc-plant and MuJoCo outputs of paper-robust-mujoco")
     p.add_argument("--book")
     p.add_argument("--print", action="store_true")
     a = p.parse_args(argv)
-    r = load_json(a.evaluate / "report.json")
-    blocks = {"detection-configured": configured(r), "detection-calibrated": calibrated(r), "detection-classes": classes(r), "detection-speed": speed(a.evaluate, a.sweep, r)}
+    if a.mujoco:
+        blocks = {"detection-mujoco": plants(a.evaluate, a.sweep)}
+    else:
+        r = load_json(a.evaluate / "report.json")
+        blocks = {"detection-configured": configured(r), "detection-calibrated": calibrated(r), "detection-classes": classes(r), "detection-speed": speed(a.evaluate, a.sweep, r)}
     for name, text in blocks.items():
         if a.print:
             print(f"[{name}]\n{text}\n")

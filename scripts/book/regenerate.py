@@ -18,6 +18,7 @@ sensor               ftc scenario show paper-fault; ftc run FILE (7 cases)      
 identification-window  ftc scenario show paper-fault; ftc run FILE (2 cases)     identification-window
 cosim                python -m ftc.cosim --study --out C                         cosim-study
 detection            ftc sweep sweeps/fault-1000.toml; ftc evaluate campaigns/paper-robust.toml   detection-configured detection-calibrated detection-classes detection-speed
+detection-mujoco     ftc evaluate campaigns/paper-robust-mujoco.toml; ftc.evaluate(plant="mujoco")  detection-mujoco
 """
 from __future__ import annotations
 
@@ -42,6 +43,7 @@ GENERATORS: dict[str, list[str]] = {
     "identification-window": ["identification-window"],
     "cosim": ["cosim-study"],
     "detection": ["detection-configured", "detection-calibrated", "detection-classes", "detection-speed"],
+    "detection-mujoco": ["detection-mujoco"],
 }
 
 
@@ -136,6 +138,24 @@ def run(group: str, o: Outputs, book: Path) -> None:
         sweep = o.get("fault-1000", "sweep", str(ROOT / "sweeps" / "fault-1000.toml"))
         campaign = o.get("paper-robust", "evaluate", str(ROOT / "campaigns" / "paper-robust.toml"))
         detection_tables.main([str(campaign), str(sweep)] + b)
+    elif group == "detection-mujoco":
+        if not o.python:
+            print("skipped: detection-mujoco (give --python PY, a Python with the ftc package, mujoco and dask)")
+            return
+        import detection_tables
+
+        spec = ROOT / "campaigns" / "paper-robust-mujoco.toml"
+        on_ftc = o.get("pr-mujoco-ftc", "evaluate", str(spec))
+        on_mujoco = o.tmp / "pr-mujoco-mujoco"
+        # Two worker processes: MuJoCo's runs go through Python, one per process at a time.
+        script = (
+            "import sys, distributed, ftc\n"
+            "with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=':0') as c, distributed.Client(c) as client:\n"
+            "    ftc.evaluate(sys.argv[1], sys.argv[2], client=client, plant='mujoco', progress=False)\n"
+        )
+        print(f"running: {o.python} ftc.evaluate({spec.name}, plant='mujoco') into {on_mujoco}", flush=True)
+        subprocess.run([o.python, "-c", script, str(spec), str(on_mujoco)], check=True)
+        detection_tables.main(["--mujoco", str(on_ftc), str(on_mujoco)] + b)
 
 
 def main(argv=None) -> None:
