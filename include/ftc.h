@@ -164,6 +164,14 @@ int ftc_controller_sensor_diagnosis(const struct FtcController *h,
                                     int *alarm,
                                     int *label);
 
+// Observer slot `observer`'s residual at the last step, per joint (N elements): Omega_hat
+// (rad/s^2) for the sliding-mode observers, the generalized-momentum residual r (N m, the
+// external joint torque it estimates) for `momentum`. Zeros before the first step.
+//
+// # Safety
+// `h` is NULL or a live handle; `residual` is NULL or valid for N writes.
+int ftc_controller_residual(const struct FtcController *h, size_t observer, double *residual);
+
 // Builds the true plant of a scenario from its TOML text, at time 0 in the initial state
 // x0 (q_d(0) plus the scenario's offset, its initial velocity). Errors as
 // `ftc_controller_new`: NULL, with the full message in `err`.

@@ -94,3 +94,23 @@ def test_the_sensor_residual_settings_are_addressable_by_key_path():
     assert (s["detection.sensor_window"], s["detection.sensor_threshold"]) == (0.1, 1e-4)
     s["detection.sensor_threshold"] = 2e-4
     assert s["detection.sensor_threshold"] == 2e-4
+
+
+def test_the_momentum_observer_is_a_monitor_with_its_residual_in_newton_metres(fault_run):
+    s = ftc.Scenario.builtin("paper-fault")
+    s["run.monitors"] = ["fxtsmo", "momentum"]
+    c = ftc.OnlineController(s)
+    r = fault_run
+    healthy, faulty = 0.0, 0.0
+    for k in range(0, 12_001):
+        q, qd = states(r, k)
+        c.step(r.t[k], q, qd)
+        if k % 100 == 0:
+            m = {o["name"]: o for o in c.diagnosis()}["momentum"]
+            assert m["role"] == "monitor" and m["residual_unit"] == "N m"
+            if 2_000 <= k < 10_000:
+                healthy = max(healthy, float(np.max(np.abs(m["residual"]))))
+            if k >= 11_000:
+                faulty = max(faulty, abs(float(m["residual"][0])))
+    assert healthy < 0.5, healthy
+    assert faulty > 5 * max(healthy, 0.1), (healthy, faulty)

@@ -51,9 +51,9 @@ def classes(r: dict) -> str:
             for c in p["classes"]:
                 unit = "" if c["unit"] == "1" else " " + c["unit"]
                 smallest = ", ".join(f"j{j}: {'-' if s is None else g(s) + unit}" for j, s in c["smallest_detected_95"])
-                ident = "-" if c["identification"] is None else ci(c["identification"]["kind_right"])
+                ident = "-" if c["identification"] is None else f"{ci(c['identification']['identified'])} / {ci(c['identification']['kind_right'])}"
                 rows.append([d["observer"], p["condition"], c["class"], str(c["runs"]), ci(c["detection"]), spread(c["delay"]), smallest, f(c["roc"]["auc"]), ident])
-    return table(["detector", "population", "class", "runs", "P(detect)", "delay median / p90 / max, s", "smallest size detected in 95 %", "AUC", "kind identified"], rows)
+    return table(["detector", "population", "class", "runs", "P(detect)", "delay median / p90 / max, s", "smallest size detected in 95 %", "AUC", "identified / kind right"], rows)
 
 
 def speed(ev: Path, sweep: Path, r: dict) -> str:

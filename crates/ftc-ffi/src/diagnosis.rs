@@ -153,3 +153,32 @@ pub unsafe extern "C" fn ftc_controller_sensor_diagnosis(h: *const FtcController
         }
     })
 }
+
+/// # Safety
+/// `residual` is NULL or valid for N writes.
+unsafe fn observer_residual<R: RobotModel<N>, const N: usize>(o: &FaultTolerantController<R, N>, observer: usize, residual: *mut f64) -> c_int {
+    let Some(slot) = o.observers().get(observer) else { return FTC_ERR_ARGUMENT };
+    for i in 0..N {
+        // SAFETY: per the contract, and i < N.
+        unsafe { put(residual, i, slot.diagnosis().residual[i]) };
+    }
+    FTC_OK
+}
+
+/// Observer slot `observer`'s residual at the last step, per joint (N elements): Omega_hat
+/// (rad/s^2) for the sliding-mode observers, the generalized-momentum residual r (N m, the
+/// external joint torque it estimates) for `momentum`. Zeros before the first step.
+///
+/// # Safety
+/// `h` is NULL or a live handle; `residual` is NULL or valid for N writes.
+#[no_mangle]
+pub unsafe extern "C" fn ftc_controller_residual(h: *const FtcController, observer: usize, residual: *mut f64) -> c_int {
+    guard(FTC_ERR_PANIC, || {
+        // SAFETY: forwarded caller contract.
+        match unsafe { get(h) } {
+            // SAFETY: forwarded caller contract on the output.
+            Ok(c) => with_arm!(&c.online, o => unsafe { observer_residual(o, observer, residual) }),
+            Err(e) => e,
+        }
+    })
+}

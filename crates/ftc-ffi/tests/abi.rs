@@ -266,3 +266,37 @@ fn an_engine_robot_runs_through_the_abi() {
         ftc_plant_free(p);
     }
 }
+
+/// The momentum observer as a monitor through the ABI: its residual r (N m) is zero on the
+/// healthy arm and carries the joint-1 fault once it acts (paper-fault: from 10 s).
+#[test]
+fn the_momentum_residual_reads_through_the_abi() {
+    let text = paper_fault().replacen("duration = 40.0", "duration = 12.0", 1).replacen("monitors = [\"fxtsmo\"]", "monitors = [\"fxtsmo\", \"momentum\"]", 1);
+    let c = new_controller(&text).unwrap();
+    let p = new_plant(&text);
+    let (mut q, mut qd, mut tau, mut r) = ([0.0; 3], [0.0; 3], [0.0; 3], [f64::NAN; 3]);
+    unsafe {
+        assert_eq!(ftc_controller_observer_count(c), 3);
+        assert_eq!(ftc_controller_residual(null(), 2, r.as_mut_ptr()), FTC_ERR_NULL);
+        assert_eq!(ftc_controller_residual(c, 3, r.as_mut_ptr()), FTC_ERR_ARGUMENT);
+        let h = ftc_controller_sample_period(c);
+        let (mut before, mut after) = (0.0f64, 0.0f64);
+        for k in 0..=ftc_plant_intervals(p) {
+            ftc_plant_state(p, q.as_mut_ptr(), qd.as_mut_ptr());
+            assert_eq!(ftc_controller_step(c, k as f64 * h, q.as_ptr(), qd.as_ptr(), tau.as_mut_ptr()), FTC_OK);
+            assert_eq!(ftc_controller_residual(c, 2, r.as_mut_ptr()), FTC_OK);
+            let t = k as f64 * h;
+            if (2.0..10.0).contains(&t) {
+                before = before.max(r.iter().fold(0.0f64, |m, v| m.max(v.abs())));
+            }
+            if t >= 11.0 {
+                after = after.max(r[0].abs());
+            }
+            ftc_plant_step(p, tau.as_ptr(), null_mut(), null_mut());
+        }
+        assert!(before < 0.5, "healthy arm: |r| up to {before} N m");
+        assert!(after > 5.0 * before.max(0.1), "the joint-1 fault: |r1| up to {after} N m");
+        ftc_controller_free(c);
+        ftc_plant_free(p);
+    }
+}

@@ -174,10 +174,14 @@ pub struct Isolation {
     pub accuracy: Interval,
 }
 
-/// Identification of actuator faults on the faulty joint, at the end of the run.
+/// Identification of actuator faults on the faulty joint, at the end of the run. The online
+/// identification runs while the scenario's own detector alarms, so a fault it never alarms
+/// on is never identified.
 #[derive(Clone, Debug, Serialize)]
 pub struct Identification {
-    /// Runs identified with the class's kind (additive, loss).
+    /// Runs with a kind identified on the faulty joint.
+    pub identified: Interval,
+    /// Of those, the share identified with the class's kind (additive, loss).
     pub kind_right: Interval,
     /// |identified loss - true loss| (loss classes).
     pub loss_error: Option<Spread>,
@@ -334,10 +338,13 @@ fn class_report(plan: &CampaignPlan, d: usize, k: usize, ci: usize, healthy: &[&
     let identification = (!f.kind.is_sensor()).then(|| {
         let o = &plan.spec.detectors[d].observer;
         let expect = if f.kind == ftc_core::campaign::FaultClassKind::Loss { 2.0 } else { 1.0 };
-        let right = runs.iter().filter(|s| value(plan, s.row, &format!("identified_kind_{o}_j{}", s.joint)) == Some(expect)).count();
+        let kind = |s: &Scored| value(plan, s.row, &format!("identified_kind_{o}_j{}", s.joint)).filter(|&k| k > 0.0);
+        let identified = runs.iter().filter(|s| kind(s).is_some()).count();
+        let right = runs.iter().filter(|s| kind(s) == Some(expect)).count();
         let loss = f.kind == ftc_core::campaign::FaultClassKind::Loss;
         Identification {
-            kind_right: clopper_pearson(right as u64, runs.len() as u64, CONFIDENCE),
+            identified: clopper_pearson(identified as u64, runs.len() as u64, CONFIDENCE),
+            kind_right: clopper_pearson(right as u64, identified as u64, CONFIDENCE),
             loss_error: loss.then(|| spread(&mut runs.iter().filter_map(|s| value(plan, s.row, &format!("identified_loss_{o}_j{}", s.joint)).map(|l| (l - s.size).abs())).collect::<Vec<_>>())).flatten(),
             settle: loss.then(|| spread(&mut runs.iter().filter_map(|s| value(plan, s.row, &format!("loss_settled_{o}_j{}", s.joint)).map(|t| t - s.onset)).collect::<Vec<_>>())).flatten(),
         }
@@ -415,7 +422,7 @@ fn delay(s: &Option<Spread>) -> String {
 impl Report {
     /// report.md: the tables a reader looks at first; report.json holds everything.
     pub fn markdown(&self) -> String {
-        let mut m = format!("# Campaign `{}`\n\n{} runs of {} s ({} failed or stopped early); alarms scored from {} s; intervals at {} % (Clopper-Pearson for probabilities, exact Poisson for rates).\n\n", self.campaign, self.runs, self.duration, self.failed_runs, self.warmup, self.confidence * 100.0);
+        let mut m = format!("# Campaign `{}`\n\n{} runs of {} s ({} failed or stopped early); alarms scored from {} s; intervals at {} % (Clopper-Pearson for probabilities, exact Poisson for rates). A calibrated threshold at the grid's lowest value means the grid's lower end binds.\n\n", self.campaign, self.runs, self.duration, self.failed_runs, self.warmup, self.confidence * 100.0);
         m += "## The configured detector (the scenario's threshold on Omega_hat, alarms from t = 0)\n\n| observer | population | false alarms / h | P(false alarm per run) | P(detect actuator fault) | delay median / p90 / max, s |\n|---|---|---|---|---|---|\n";
         for v in &self.configured_detector {
             m += &format!("| {} | {} | {} | {} | {} | {} |\n", v.observer, v.condition, ci_opt(&v.false_alarms_per_hour), ci(&v.false_alarm_per_run), ci(&v.actuator_detection), delay(&v.actuator_delay));
@@ -425,13 +432,14 @@ impl Report {
             m += "| population | healthy h | threshold | held-out P(FA per run) | held-out FA / h | AUC (all faults) | isolation accuracy |\n|---|---|---|---|---|---|---|\n";
             for p in &d.populations {
                 let c = &p.calibration;
-                m += &format!("| {} | {:.2} | {} | {} | {} | {:.3} | {} |\n", p.condition, p.healthy_hours, c.threshold.map_or("none in grid".into(), |t| format!("{t:.4}")), ci_opt(&c.held_out_per_run), ci_opt(&c.held_out_per_hour), p.roc_all.auc, ci(&p.isolation.accuracy));
+                m += &format!("| {} | {:.3} | {} | {} | {} | {:.3} | {} |\n", p.condition, p.healthy_hours, c.threshold.map_or("none in grid".into(), |t| format!("{t:.4}")), ci_opt(&c.held_out_per_run), ci_opt(&c.held_out_per_hour), p.roc_all.auc, ci(&p.isolation.accuracy));
             }
-            m += "\n| population | class | runs | P(detect) | delay median / p90 / max, s | smallest size detected in 95 % (per joint) | AUC | kind identified |\n|---|---|---|---|---|---|---|---|\n";
+            m += "\n| population | class | runs | P(detect) | delay median / p90 / max, s | smallest size detected in 95 % (per joint) | AUC | identified / kind right |\n|---|---|---|---|---|---|---|---|\n";
             for p in &d.populations {
                 for c in &p.classes {
-                    let smallest = c.smallest_detected_95.iter().map(|(j, s)| format!("j{j}: {}", s.map_or("-".into(), |v| format!("{v:.3} {}", c.unit)))).collect::<Vec<_>>().join(", ");
-                    let kind = c.identification.as_ref().map_or("-".into(), |i| ci(&i.kind_right));
+                    let unit = if c.unit == "1" { String::new() } else { format!(" {}", c.unit) };
+                    let smallest = c.smallest_detected_95.iter().map(|(j, s)| format!("j{j}: {}", s.map_or("-".into(), |v| format!("{v:.3}{unit}")))).collect::<Vec<_>>().join(", ");
+                    let kind = c.identification.as_ref().map_or("-".into(), |i| format!("{} / {}", ci(&i.identified), ci(&i.kind_right)));
                     m += &format!("| {} | {} | {} | {} | {} | {} | {:.3} | {} |\n", p.condition, c.class, c.runs, ci(&c.detection), delay(&c.delay), smallest, c.roc.auc, kind);
                 }
             }
