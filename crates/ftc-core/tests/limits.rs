@@ -1,6 +1,5 @@
 //! Input constraints (torque and rate limits, the torque the observers see, anti-windup of (26))
-//! and output constraints (qlim against the reference, violations in the metrics): issue 12,
-//! items 1 and 2.
+//! and output constraints (qlim against the reference, violations in the metrics).
 
 use std::sync::OnceLock;
 
@@ -53,7 +52,7 @@ fn saturated_samples(r: &SimResult<3>, limit: &[f64]) -> usize {
     (0..tau[0].len()).filter(|&k| (0..3).any(|i| tau[i][k].abs() >= limit[i])).count()
 }
 
-/// Issue 12: saturation alone never makes the detector raise an alarm on a fault-free run, with
+/// Saturation alone never makes the detector raise an alarm on a fault-free run, with
 /// torque limits at 25 % of the peak GFxTSMC torque on `paper-fault`. The applied-torque
 /// observers see no mismatch to estimate, so this holds without any rule in the detector; the
 /// naive variant shows what it guards against.

@@ -60,7 +60,7 @@ fn a_hand_written_loop_through_the_block_equals_the_simulator() {
     }
 }
 
-/// Issue 8's target on `paper-fault`: joint 1 additive, joints 2 and 3 losses of 0.5 and 0.35.
+/// The identification's target on `paper-fault`: joint 1 additive, joints 2 and 3 losses of 0.5 and 0.35.
 #[test]
 fn identification_names_the_paper_faults_and_sizes_the_losses() {
     let s = Scenario::paper_fault();

@@ -1,4 +1,4 @@
-//! Sensor faults (issue 12 items 3-4): each corrupts only the measurement, the consistency
+//! Sensor faults: each corrupts only the measurement, the consistency
 //! residual alarms on its joint, and alarms are labelled `sensor`; the paper's actuator faults
 //! stay `actuator`.
 

@@ -89,11 +89,7 @@ impl CampaignSpec {
         let c = &self.conditions[condition];
         s.plant = c.plant.clone();
         s.noise = c.noise.as_ref().map(|n| SensorNoise { seed: rng.random(), position_std: n.position_std.clone(), velocity_std: n.velocity_std.clone() });
-        for d in &self.detectors {
-            if s.run.observer.as_deref() != Some(d.observer.as_str()) && !s.run.monitors.contains(&d.observer) {
-                s.run.monitors.push(d.observer.clone());
-            }
-        }
+        self.add_detectors(&mut s);
         let mut labels = Labels { condition, class, joint: None, size: 0.0, onset: None, motion, calibration: class.is_none() && self.calibration.calibrates(p / conditions) };
         if let Some(c) = class {
             let f = &self.faults[c];
@@ -140,6 +136,15 @@ impl CampaignSpec {
             labels.onset = Some(onset);
         }
         Some((s, labels))
+    }
+
+    /// Adds every detector's observer that `s`'s run lacks to its monitors.
+    pub fn add_detectors(&self, s: &mut Scenario) {
+        for d in &self.detectors {
+            if s.run.observer.as_deref() != Some(d.observer.as_str()) && !s.run.monitors.contains(&d.observer) {
+                s.run.monitors.push(d.observer.clone());
+            }
+        }
     }
 
     /// The reference of one run: drawn around the base's, inside `qlim` less the margin.

@@ -182,10 +182,24 @@ impl crate::robot::ArmVisitorRef<Built> for JointLimits {
     }
 }
 
+struct ResidualUnits;
+
+impl crate::robot::ArmVisitorRef<Built> for ResidualUnits {
+    type Output = Vec<(&'static str, &'static str)>;
+    fn visit<R: Arm<N>, const N: usize>(self, run: &BuiltRun<R, N>) -> Self::Output {
+        run.online.observers().iter().map(|s| (s.name(), s.observer.residual_unit())).collect()
+    }
+}
+
 impl AnyRun {
     /// The model's joint ranges (qlim), None where it gives none.
     pub fn joint_limits(&self) -> Vec<Option<[f64; 2]>> {
         self.visit_ref(JointLimits)
+    }
+
+    /// Per observer slot (driver first): its name and its residual's unit.
+    pub fn residual_units(&self) -> Vec<(&'static str, &'static str)> {
+        self.visit_ref(ResidualUnits)
     }
 }
 

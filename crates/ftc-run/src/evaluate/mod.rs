@@ -37,6 +37,10 @@ pub struct CampaignPlan {
     /// The table's columns: the labels, then the run's metrics, then per detector its grid and
     /// identification.
     pub layout: Layout,
+    /// The run's metric columns alone (the start of `layout`'s).
+    standard: Layout,
+    /// The observers of every run, driver first.
+    observers: Vec<String>,
     column: HashMap<String, usize>,
 }
 
@@ -60,11 +64,7 @@ fn base_of(spec: &CampaignSpec, dir: &Path) -> Result<(Scenario, PathBuf), Strin
 /// The observers of `base`'s run with the campaign's detectors added as monitors.
 fn with_detectors(spec: &CampaignSpec, base: &Scenario) -> Scenario {
     let mut s = base.clone();
-    for d in &spec.detectors {
-        if s.run.observer.as_deref() != Some(d.observer.as_str()) && !s.run.monitors.contains(&d.observer) {
-            s.run.monitors.push(d.observer.clone());
-        }
-    }
+    spec.add_detectors(&mut s);
     s
 }
 
@@ -88,13 +88,15 @@ pub fn load_text(text: &str, label: &str, dir: &Path) -> Result<CampaignPlan, Er
     let job = Job { spec: run.clone(), scenario: base.clone(), base_dir: base_dir.clone() };
     let built = job.build().map_err(|e| Error::Input(format!("{label}: the base scenario with the detectors as monitors: {e}")))?;
     let qlim = built.joint_limits();
-    let units = spec.detectors.iter().map(|d| unit_of(&d.observer)).collect();
+    let slots = built.residual_units();
+    let units = spec.detectors.iter().map(|d| slots.iter().find(|(name, _)| *name == d.observer).map_or("", |(_, unit)| *unit)).collect();
     let summary = MetricsWithThresholdGrid { detectors: spec.detectors.iter().map(|d| (d.observer.clone(), d.values())).collect() };
     let observers: Vec<String> = run.observer.iter().chain(&run.monitors).cloned().collect();
-    let mut layout = Layout::new(LABELS.iter().map(|s| s.to_string()).collect(), base.dof(), 1, observers.clone());
+    let standard = Layout::new(LABELS.iter().map(|s| s.to_string()).collect(), base.dof(), 1, observers.clone());
+    let mut layout = standard.clone();
     layout.metrics.extend(extra_columns(&spec, &observers, base.dof()));
     let column = layout.metrics.iter().enumerate().map(|(i, m)| (m.clone(), i)).collect();
-    Ok(CampaignPlan { spec, base, base_dir, qlim, summary, units, layout, column })
+    Ok(CampaignPlan { spec, base, base_dir, qlim, summary, units, layout, standard, observers, column })
 }
 
 /// Conditions the base arm cannot take (a payload on the closed-form PUMA 560, say): found
@@ -111,11 +113,6 @@ fn unbuildable_conditions(spec: &CampaignSpec, base: &Scenario, base_dir: &Path)
             job.build().err().map(|e| FieldError { field: format!("conditions[{i}].plant"), value: format!("{:?}", c.name), allowed: format!("the base arm cannot take it: {e}") })
         })
         .collect()
-}
-
-/// The residual's unit of a detector, as its observer states it.
-fn unit_of(observer: &str) -> &'static str {
-    if observer == "momentum" { "N m" } else { "rad/s^2" }
 }
 
 /// Per detector and threshold k (1-based): false alarms, detection time, first alarmed joint;
@@ -160,9 +157,8 @@ impl CampaignPlan {
     }
 
     /// The observers of every run, driver first.
-    pub(crate) fn observers(&self) -> Vec<String> {
-        let run = RunSpec::of(&self.base);
-        run.observer.iter().chain(&run.monitors).cloned().collect()
+    pub(crate) fn observers(&self) -> &[String] {
+        &self.observers
     }
 
     /// The joint count of the base arm.
@@ -171,7 +167,7 @@ impl CampaignPlan {
     }
 
     fn metric_values(&self, g: &GridRun) -> Vec<Option<f64>> {
-        let mut v = self.layout_standard(&g.metrics);
+        let mut v = self.standard.metric_values(&g.metrics);
         let field = |o: &ThresholdOutcome, what: usize| match what {
             0 => Some(f64::from(o.false_alarms)),
             1 => o.detection,
@@ -185,8 +181,8 @@ impl CampaignPlan {
         }
         let n = self.dof();
         for o in self.observers() {
-            let id = g.metrics.identification.get(&o);
-            let det = g.metrics.detection.get(&o);
+            let id = g.metrics.identification.get(o);
+            let det = g.metrics.detection.get(o);
             v.extend((0..n).map(|j| id.and_then(|i| i.kind.get(j).copied()).map(IdentifiedKind::code)));
             v.extend((0..n).map(|j| id.and_then(|i| i.loss.get(j).copied().flatten())));
             v.extend((0..n).map(|j| id.and_then(|i| i.settled.get(j).copied().flatten())));
@@ -194,11 +190,6 @@ impl CampaignPlan {
         }
         v.extend((0..n).map(|j| g.metrics.sensor_detection.time.get(j).copied().flatten()));
         v
-    }
-
-    fn layout_standard(&self, m: &ftc_core::metrics::RunMetrics) -> Vec<Option<f64>> {
-        let standard = Layout::new(self.layout.axes.clone(), self.dof(), 1, self.observers());
-        standard.metric_values(m)
     }
 
     fn case_of(&self, index: usize) -> Option<(Scenario, Vec<f64>)> {
