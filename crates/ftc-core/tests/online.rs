@@ -15,7 +15,7 @@ fn spec(id: &str) -> RunSpec {
 
 /// Every metric of `ftc paper`, byte for byte as the golden file `golden/paper_metrics.json`
 /// holds them (the metrics.json `ftc paper` writes). A change meant to move them regenerates
-/// the file with `FTC_BLESS=1 cargo test -p ftc-core --test online`, and the diff shows what
+/// the file with `FTC_BLESS=1 cargo test -p ftc-core --test suite online::`, and the diff shows what
 /// moved.
 #[test]
 fn paper_metrics_equal_the_golden_file() {

@@ -1,8 +1,7 @@
 //! The explicit AKB model against `puma560_armstrong.json`, every field, 1e-9 relative.
 
-mod common;
 
-use common::*;
+use crate::common::*;
 use ftc_core::robot::{Puma560Akb, RobotModel};
 use nalgebra::Vector3;
 

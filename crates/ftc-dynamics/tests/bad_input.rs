@@ -8,7 +8,6 @@
 //! them, so `<include>` resolves: a fragment (a file another fixture
 //! includes) is loaded through the file that includes it.
 
-mod common;
 
 use std::path::{Path, PathBuf};
 
@@ -16,14 +15,14 @@ use ftc_dynamics::{to_mjcf, InertiaChecks, MjcfOptions, Model, UrdfOptions};
 
 /// Every fixture (name, text), sorted; at least one of each kind.
 fn fixtures() -> Vec<(String, String)> {
-    let dir = common::fixture("");
+    let dir = crate::common::fixture("");
     let mut v: Vec<(String, String)> = std::fs::read_dir(&dir)
         .unwrap_or_else(|e| panic!("fixtures folder {}: {e}", dir.display()))
         .map(|e| e.unwrap().path())
         .filter(|p| p.extension().is_some_and(|e| e == "urdf" || e == "xml"))
         .map(|p| {
             let name = p.file_name().unwrap().to_string_lossy().into_owned();
-            let text = common::fixture_text(&name);
+            let text = crate::common::fixture_text(&name);
             (name, text)
         })
         .collect();

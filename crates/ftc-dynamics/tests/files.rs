@@ -2,12 +2,11 @@
 //! word (they are the command-line tool's and must not drift), and that good
 //! files load the same as the text loaders give.
 
-mod common;
 
 use std::path::{Path, PathBuf};
 
 use ftc_dynamics::{builtin, builtin_table, load_dh_file, load_mjcf_file, load_urdf_file, read_text, Data, DhTable, FileError, InertiaChecks, Model, RobotFileError, UrdfOptions, MAX_FILE_BYTES};
-use common::fixture;
+use crate::common::fixture;
 use nalgebra::DVector;
 
 /// A fresh folder for this test's files.

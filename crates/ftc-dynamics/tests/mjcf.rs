@@ -6,15 +6,14 @@
 
 use std::path::PathBuf;
 
-mod common;
 
-use common::{fixture, fixture_text};
+use crate::common::{fixture, fixture_text};
 use ftc_dynamics::{builtin, to_mjcf, Data, InertiaChecks, Integrator, MjcfOptions, Model, BUILTIN_NAMES};
 use nalgebra::DVector;
 
 /// Deterministic pseudo-random states.
 fn states(n: usize, count: usize) -> Vec<(DVector<f64>, DVector<f64>)> {
-    let mut next = common::uniform(0x9E3779B97F4A7C15);
+    let mut next = crate::common::uniform(0x9E3779B97F4A7C15);
     (0..count).map(|_| (DVector::from_fn(n, |_, _| 3.0 * next()), DVector::from_fn(n, |_, _| 2.0 * next()))).collect()
 }
 

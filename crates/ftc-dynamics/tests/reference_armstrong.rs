@@ -11,9 +11,8 @@
 //! Measure: per sample ‖engine − AKB‖ / ‖AKB‖ (Frobenius for matrices),
 //! maximum over the 100 samples; plus the entrywise max |a−b|/max(1,|b|).
 
-mod common;
 
-use common::{col, load, matrix, rel_err, vector};
+use crate::common::{col, load, matrix, rel_err, vector};
 use ftc_dynamics::{builtin, Data, Model};
 use nalgebra::{DMatrix, DVector};
 

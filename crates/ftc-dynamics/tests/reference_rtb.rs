@@ -1,11 +1,10 @@
 //! `puma560` against the Robotics Toolbox reference file, 6 joints and the
 //! wrist locked at 0 (3 joints), on both the fixed and the dynamic path.
 
-mod common;
 
 use std::collections::BTreeMap;
 
-use common::{load, matrix, rel_err, rel_err_v, vector};
+use crate::common::{load, matrix, rel_err, rel_err_v, vector};
 use ftc_dynamics::{builtin, Data, FixedModel};
 use nalgebra::{DMatrix, DVector, SMatrix, SVector};
 

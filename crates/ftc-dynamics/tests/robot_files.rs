@@ -4,9 +4,8 @@
 //! degenerate ones as before; what no engine can use is refused by default
 //! too, naming the link and the value.
 
-mod common;
 
-use common::fixture_text as text;
+use crate::common::fixture_text as text;
 use ftc_dynamics::{InertiaChecks, Model, UrdfOptions};
 
 fn load(name: &str, checks: InertiaChecks) -> Result<ftc_dynamics::LoadedModel, String> {

@@ -2,16 +2,15 @@
 //! file with fixed joints, rotated frames and general axes checked against
 //! an independent mass matrix (Σ Jᵀ I J), and the error messages.
 
-mod common;
 
-use common::{col, rel_err as rel};
+use crate::common::{col, rel_err as rel};
 use ftc_dynamics::spatial::Iso;
 use ftc_dynamics::{builtin, to_urdf, Data, InertiaChecks, Model, ModelError, UrdfOptions};
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 
 /// Deterministic pseudo-random states (no extra dependency).
 fn states(n: usize, count: usize) -> Vec<(DVector<f64>, DVector<f64>, DVector<f64>)> {
-    let mut next = common::uniform(0x2545F4914F6CDD1D);
+    let mut next = crate::common::uniform(0x2545F4914F6CDD1D);
     (0..count).map(|_| (DVector::from_fn(n, |_, _| 3.0 * next()), DVector::from_fn(n, |_, _| 2.0 * next()), DVector::from_fn(n, |_, _| 2.0 * next()))).collect()
 }
 

@@ -1,5 +1,5 @@
 //! `include/ftc.h` is what cbindgen generates from this crate today: C users never compile
-//! against a stale header. Regenerate with `FTC_BLESS=1 cargo test -p ftc-ffi --test header`.
+//! against a stale header. Regenerate with `FTC_BLESS=1 cargo test -p ftc-ffi --test suite header::`.
 
 use std::path::Path;
 
@@ -20,6 +20,6 @@ fn header_is_up_to_date() {
     let committed = std::fs::read_to_string(&committed_path).unwrap_or_default();
     if committed != generated {
         let line = committed.lines().zip(generated.lines()).position(|(a, b)| a != b).map_or_else(|| "the end".to_string(), |i| format!("line {}", i + 1));
-        panic!("include/ftc.h is out of date with crates/ftc-ffi (first difference at {line}); regenerate it with `FTC_BLESS=1 cargo test -p ftc-ffi --test header` and commit it");
+        panic!("include/ftc.h is out of date with crates/ftc-ffi (first difference at {line}); regenerate it with `FTC_BLESS=1 cargo test -p ftc-ffi --test suite header::` and commit it");
     }
 }

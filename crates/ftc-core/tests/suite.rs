@@ -1,0 +1,20 @@
+//! Every integration test of this crate in one binary (one link instead of one per file);
+//! the allocation-counting tests stay apart because they install their own global allocator.
+
+mod common;
+mod bounds;
+mod campaign;
+mod closed_loop;
+mod control_laws;
+mod fault_kinds;
+mod lanes;
+mod limits;
+mod metrics_stream;
+mod mismatch;
+mod momentum;
+mod observers;
+mod online;
+mod reference_akb;
+mod scenario_fuzz;
+mod sensor;
+mod threshold_grid;

@@ -1,0 +1,10 @@
+//! Every integration test of this crate in one binary (one link instead of one per file);
+//! the allocation-counting tests stay apart because they install their own global allocator.
+
+mod cli;
+mod evaluate;
+mod robot_files;
+mod robots;
+mod robustness;
+mod scenario_files;
+mod sweep;
