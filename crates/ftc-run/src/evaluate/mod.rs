@@ -266,6 +266,11 @@ impl Plan for CampaignPlan {
         cases.iter().zip(out).map(|(case, r)| r.unwrap_or_else(|| empty(case, "internal: a run returned no result".into()))).collect()
     }
 
+    /// The condition: runs of one condition share the plant model, and integrate in lanes.
+    fn lockstep_key(&self, case: &Case) -> u64 {
+        case.values.first().map_or(0, |&c| c as u64)
+    }
+
     fn files(&self) -> TableFiles {
         TableFiles { stem: "runs", partial: "runs.partial.csv", noun: "campaign" }
     }

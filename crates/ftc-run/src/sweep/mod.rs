@@ -70,6 +70,12 @@ pub trait Plan: Sync {
     /// each what it gives alone. Never fails: a case that cannot be built or run is a row with
     /// its error.
     fn run_group(&self, prefix: Option<&SharedPrefix>, cases: &[&Case]) -> Vec<Row>;
+    /// Cases with equal keys run best together: a lockstep group of cases on one plant model
+    /// integrates in SIMD lanes, a mixed group one case after the other. Cases are grouped
+    /// by key (in index order within a key); the rows are the same bits in any grouping.
+    fn lockstep_key(&self, _case: &Case) -> u64 {
+        0
+    }
     /// Its file names and what messages call it.
     fn files(&self) -> TableFiles;
     /// The table's figure, in `dir`.
@@ -202,12 +208,19 @@ fn group_size(n: usize) -> usize {
     n.div_ceil(rayon::current_num_threads().max(1)).clamp(1, LANES)
 }
 
+/// `cases` in the order they run: by [`Plan::lockstep_key`], stable.
+fn lockstep_order<'a>(l: &impl Plan, mut cases: Vec<&'a Case>) -> Vec<&'a Case> {
+    cases.sort_by_cached_key(|c| l.lockstep_key(c));
+    cases
+}
+
 /// The cases with these indices, in parallel, in the order given.
 pub fn run_cases(l: &impl Plan, indices: &[usize]) -> Result<Vec<Row>, Error> {
     let cases = pick(l, indices)?;
     let prefix = l.shared_prefix(&cases.iter().collect::<Vec<_>>());
-    let refs: Vec<&Case> = cases.iter().collect();
-    Ok(refs.par_chunks(group_size(refs.len())).flat_map_iter(|g| l.run_group(prefix.as_ref(), g)).collect())
+    let refs = lockstep_order(l, cases.iter().collect());
+    let rows: BTreeMap<usize, Row> = refs.par_chunks(group_size(refs.len())).flat_map_iter(|g| l.run_group(prefix.as_ref(), g)).map(|r| (r.index, r)).collect();
+    Ok(cases.iter().filter_map(|c| rows.get(&c.index).cloned()).collect())
 }
 
 /// The partial-file lines of the cases with these indices, one after the other on this
@@ -215,7 +228,7 @@ pub fn run_cases(l: &impl Plan, indices: &[usize]) -> Result<Vec<Row>, Error> {
 pub fn case_lines(l: &impl Plan, indices: &[usize]) -> Result<Vec<(usize, String)>, Error> {
     let cases = pick(l, indices)?;
     let prefix = l.shared_prefix(&cases.iter().collect::<Vec<_>>());
-    let refs: Vec<&Case> = cases.iter().collect();
+    let refs = lockstep_order(l, cases.iter().collect());
     Ok(refs.chunks(LANES).flat_map(|g| group_lines(l, prefix.as_ref(), g)).map(|(row, line)| (row.index, line)).collect())
 }
 
@@ -286,7 +299,7 @@ pub fn run_plan(l: &impl Plan, out: &Path, resume: bool, shard: Option<Shard>, m
         Begun::Partial(done) => done,
     };
     let partial = out.join(l.files().partial);
-    let todo: Vec<&Case> = cases.iter().filter(|c| !done.contains_key(&c.index)).collect();
+    let todo = lockstep_order(l, cases.iter().filter(|c| !done.contains_key(&c.index)).collect());
     progress.start(cases.len(), cases.len() - todo.len());
     let sink = Mutex::new(OpenOptions::new().append(true).open(&partial).map_err(Error::io("append to", &partial))?);
     let start = Instant::now();
