@@ -134,13 +134,15 @@ def _result_or_raise(pair) -> Result:
     return r
 
 
-def cosim(scenario: ScenarioLike, controller: Optional[str] = None, observer: Optional[str] = None, monitors: Optional[Sequence[str]] = None, out: Union[None, str, "os.PathLike[str]"] = None, figures: bool = True) -> Result:
+def cosim(scenario: ScenarioLike, controller: Optional[str] = None, observer: Optional[str] = None, monitors: Optional[Sequence[str]] = None, out: Union[None, str, "os.PathLike[str]"] = None, figures: bool = True, plant_substeps: Optional[int] = None) -> Result:
     """Run one scenario with MuJoCo as the plant in place of ftc's (see ``ftc._cosim``): the
     same online block, faults applied on MuJoCo's side, the same metrics and files as ``run``.
+    ``plant_substeps`` sets MuJoCo's RK4 steps per sample (None: the scenario's; 1 is about
+    5x faster than the default 10 and agrees with ftc's plant to about 3e-8 rad).
     ``python -m ftc.cosim --study --out DIR`` runs the mismatch study."""
     from ._cosim import cosim as _run
 
-    return _run(scenario, controller=controller, observer=observer, monitors=monitors, out=out, figures=figures)
+    return _run(scenario, controller=controller, observer=observer, monitors=monitors, out=out, figures=figures, plant_substeps=plant_substeps)
 
 
 def run(scenario: ScenarioLike, controller: Union[None, str, ControllerFn] = None, observer: Optional[str] = None, monitors: Optional[Sequence[str]] = None) -> Result:
@@ -238,23 +240,30 @@ def sweep(path_or_spec, client=None, chunk: Optional[int] = None, out: Union[Non
     return pa.Table.from_pydict({c: [r[c] for r in rows] for c in columns}, schema=schema)
 
 
-def evaluate(campaign: Union[str, "os.PathLike[str]"], out: Union[str, "os.PathLike[str]"], client=None, chunk: Optional[int] = None, resume: bool = False, progress: bool = True, plant: str = "ftc") -> Dict[str, Any]:
+def evaluate(campaign: Union[str, "os.PathLike[str]"], out: Union[str, "os.PathLike[str]"], client=None, chunk: Optional[int] = None, resume: bool = False, progress: bool = True, plant: str = "ftc", plant_substeps: Optional[int] = None) -> Dict[str, Any]:
     """A detection campaign (a campaign file's path), as ``ftc evaluate CAMPAIGN --out OUT``:
     every run on the sweep engine, then report.json, report.md and the figures in ``out``;
     returns report.json as a dict. With ``client`` (a ``dask.distributed.Client``) the runs
     go to its workers as a sweep's cases do, with the same files byte for byte; ``resume``
     completes an interrupted campaign either way. ``plant="mujoco"`` runs every run on
     MuJoCo as the plant (``ftc.cosim``'s, one run after the other here or on the client's
-    workers); the files are those of ftc's plant, so the two reports compare line by line."""
+    workers); the files are those of ftc's plant, so the two reports compare line by line.
+    ``plant_substeps`` (MuJoCo only; None: the scenario's) sets MuJoCo's RK4 steps per sample."""
     p = Path(campaign)
     if not p.is_file():
         raise FileNotFoundError(f"evaluate: no file {p}; give a campaign file's path")
     if plant not in ("ftc", "mujoco"):
         raise ValueError(f"evaluate: plant '{plant}': expected 'ftc' or 'mujoco'")
+    if plant_substeps is not None:
+        if plant != "mujoco":
+            raise ValueError("evaluate: plant_substeps is for plant='mujoco' (ftc's plant takes timing.plant_substeps from the campaign's base scenario)")
+        from ._cosim import check_plant_substeps
+
+        check_plant_substeps(plant_substeps, "evaluate")
     if client is not None or plant == "mujoco":
         from . import _dask
 
-        _dask.sweep(p.read_text(), p.parent, Path(out), client, chunk, resume, progress, kind="campaign", plant=plant)
+        _dask.sweep(p.read_text(), p.parent, Path(out), client, chunk, resume, progress, kind="campaign", plant=plant, plant_substeps=plant_substeps)
         return json.loads((Path(out) / "report.json").read_text())
     _, report = _native.evaluate_to_dir(os.fspath(p), os.fspath(out), resume)
     return json.loads(report)

@@ -148,16 +148,41 @@ class MujocoPlant:
         return qpos, qvel, qdd0
 
 
-def cosim(scenario, controller: Optional[str] = None, observer: Optional[str] = None, monitors: Optional[Sequence[str]] = None, out: Union[None, str, "os.PathLike[str]"] = None, figures: bool = True):
+def check_plant_substeps(plant_substeps, what: str) -> None:
+    """A clear error unless ``plant_substeps`` is a whole number >= 1."""
+    if isinstance(plant_substeps, bool) or not isinstance(plant_substeps, int) or plant_substeps < 1:
+        raise ValueError(f"{what}: plant_substeps {plant_substeps!r}: expected a whole number of RK4 steps per sample, at least 1")
+
+
+def with_plant_substeps(scenario, plant_substeps: Optional[int], what: str = "cosim"):
+    """``scenario`` (Scenario, built-in name or path), its plant at ``plant_substeps`` RK4
+    steps per sample (MuJoCo's timestep h / plant_substeps); unchanged for None."""
+    if plant_substeps is None:
+        return scenario
+    check_plant_substeps(plant_substeps, what)
+    if isinstance(scenario, _native.Scenario):
+        s = scenario.copy()
+    elif os.path.exists(os.fspath(scenario)):
+        s = _native.Scenario.load(os.fspath(scenario))
+    else:
+        s = _native.Scenario.builtin(str(scenario))
+    s["timing.plant_substeps"] = plant_substeps
+    return s
+
+
+def cosim(scenario, controller: Optional[str] = None, observer: Optional[str] = None, monitors: Optional[Sequence[str]] = None, out: Union[None, str, "os.PathLike[str]"] = None, figures: bool = True, plant_substeps: Optional[int] = None):
     """Run ``scenario`` (Scenario, built-in name or path) with MuJoCo as the plant.
 
     Same arguments and Result as ``ftc.run`` (``controller`` by name); with ``out``, writes the
     files of ``ftc run --out`` (metrics.json, timing.json, runs/<id>.csv, figures). The run's id
     ends in ``-mujoco``. The scenario's robot must be a rigid-body model (not the closed-form
-    ``puma560-akb``: use ``puma560-akb-links`` with the wrist locked).
+    ``puma560-akb``: use ``puma560-akb-links`` with the wrist locked). ``plant_substeps``
+    (None: the scenario's ``timing.plant_substeps``) sets MuJoCo's RK4 steps per sample; the
+    controller and observers keep the scenario's own timing.
     """
     from . import Result
 
+    scenario = with_plant_substeps(scenario, plant_substeps)
     plant = MujocoPlant(_native.plant_mjcf(scenario))
     d, err, t = _native.cosimulate(scenario, plant, controller, observer, list(monitors) if monitors is not None else None, None if out is None else os.fspath(out), figures)
     r = Result(d)

@@ -41,13 +41,14 @@ def default_chunk(n_cases: int, threads: int, case_seconds: float = 0.1) -> int:
     return max(floor, min(spread, 64))
 
 
-def run_chunk(spec_text: str, base_dir: str, indices: Sequence[int], kind: str = "sweep", plant: str = "ftc") -> List[tuple]:
+def run_chunk(spec_text: str, base_dir: str, indices: Sequence[int], kind: str = "sweep", plant: str = "ftc", plant_substeps: Optional[int] = None) -> List[tuple]:
     """The task: these cases in Rust on the worker; (index, partial-file line) each. A
-    campaign's runs go on MuJoCo with ``plant="mujoco"`` (the worker needs mujoco)."""
+    campaign's runs go on MuJoCo with ``plant="mujoco"`` (the worker needs mujoco), at
+    ``plant_substeps`` RK4 steps per sample (None: the scenario's)."""
     if plant == "mujoco":
         from ._cosim import MujocoPlant
 
-        return _native.campaign_lines_on(spec_text, base_dir, list(indices), MujocoPlant)
+        return _native.campaign_lines_on(spec_text, base_dir, list(indices), MujocoPlant, plant_substeps)
     return _native.sweep_case_lines(spec_text, base_dir, list(indices), kind)
 
 
@@ -96,7 +97,7 @@ def _released(fut) -> List[tuple]:
     return lines
 
 
-def sweep(text: str, base: Path, out: Path, client, chunk: Optional[int], resume: bool, progress: bool, on_case: Optional[Callable[[int], None]] = None, kind: str = "sweep", plant: str = "ftc") -> str:
+def sweep(text: str, base: Path, out: Path, client, chunk: Optional[int], resume: bool, progress: bool, on_case: Optional[Callable[[int], None]] = None, kind: str = "sweep", plant: str = "ftc", plant_substeps: Optional[int] = None) -> str:
     """Runs the sweep (``kind="campaign"``: the detection campaign; ``plant="mujoco"``: its
     runs on MuJoCo) on ``client`` into ``out`` (``client=None``: chunk after chunk in this
     process); returns the CLI's summary line. ``on_case`` is called with each case index once
@@ -114,11 +115,11 @@ def sweep(text: str, base: Path, out: Path, client, chunk: Optional[int], resume
     start = time.monotonic()
     if client is None:
         futures = []
-        done = (run_chunk(text, os.fspath(base), c, kind, plant) for c in chunks)
+        done = (run_chunk(text, os.fspath(base), c, kind, plant, plant_substeps) for c in chunks)
     else:
         from distributed import as_completed
 
-        futures = [client.submit(run_chunk, text, os.fspath(base), c, kind, plant, pure=False) for c in chunks]
+        futures = [client.submit(run_chunk, text, os.fspath(base), c, kind, plant, plant_substeps, pure=False) for c in chunks]
         done = (_released(fut) for fut in as_completed(futures))
     written = set()
     bar = _Progress(n, n - len(todo), progress)

@@ -275,16 +275,24 @@ impl<'py> ArmVisitorMut<Built> for CampaignRun<'_, 'py> {
 /// true plant (its `[plant]` applied, as `plant_mjcf`); (run index, its line of
 /// runs.partial.csv) each, as `sweep_case_lines(kind="campaign")` gives for ftc's plant. A run
 /// whose plant raises is a row with the exception and the time it was raised.
+/// `plant_substeps` (None: the scenario's) sets the plant's RK4 steps per sample, MuJoCo's
+/// timestep with it; the controller and observers keep their own timing.
 #[pyfunction]
-#[pyo3(signature = (spec_text, base_dir, indices, make_plant))]
-pub fn campaign_lines_on<'py>(py: Python<'py>, spec_text: &str, base_dir: PathBuf, indices: Vec<usize>, make_plant: &Bound<'py, PyAny>) -> PyResult<Vec<(usize, String)>> {
+#[pyo3(signature = (spec_text, base_dir, indices, make_plant, plant_substeps=None))]
+pub fn campaign_lines_on<'py>(py: Python<'py>, spec_text: &str, base_dir: PathBuf, indices: Vec<usize>, make_plant: &Bound<'py, PyAny>, plant_substeps: Option<usize>) -> PyResult<Vec<(usize, String)>> {
+    if plant_substeps == Some(0) {
+        return Err(PyValueError::new_err("plant_substeps: 0: expected a whole number of RK4 steps per sample, at least 1"));
+    }
     let plan = ftc_run::evaluate::load_text(spec_text, "<campaign>", &base_dir).map_err(|e| PyValueError::new_err(e.to_string()))?;
     let cases = ftc_run::sweep::Plan::cases(&plan).map_err(|e| PyValueError::new_err(e.to_string()))?;
     let mut out = Vec::with_capacity(indices.len());
     for i in indices {
         let case = cases.get(i).ok_or_else(|| PyValueError::new_err(format!("run {i} does not exist; the campaign has {} runs", cases.len())))?;
         let result = (|| -> Result<GridRun, String> {
-            let s = plan.scenario(i).ok_or("internal: the run does not exist")?;
+            let mut s = plan.scenario(i).ok_or("internal: the run does not exist")?;
+            if let Some(k) = plant_substeps {
+                s.timing.plant_substeps = k;
+            }
             external_plant::check_external(&s).map_err(|e| e.to_string())?;
             let mjcf = external_plant::plant_mjcf(&s, plan.base_dir()).map_err(|e| e.to_string())?;
             let plant = make_plant.call1((mjcf,)).map_err(|e| e.to_string())?;

@@ -48,6 +48,23 @@ def test_matched_ctc_agrees_with_ftc_plant(ctc_pair):
         assert rel.max() < 0.01, f"{key}: {a} vs {b}"
 
 
+def test_one_mujoco_step_per_sample_still_agrees(ctc_pair):
+    """MuJoCo's RK4 at h (plant_substeps=1) against ftc's at h/10: the torque is held over the
+    sample, so the plant is smooth there and RK4's error at 1 ms stays far under the
+    tracking errors (measured 2.6e-8 rad RMS)."""
+    own, _ = ctc_pair
+    coarse = ftc.cosim(study_base(), controller="ctc", plant_substeps=1)
+    assert coarse.metrics["completed"] and len(coarse) == len(own)
+    for j in (1, 2, 3):
+        d = own[f"e{j}"] - coarse[f"e{j}"]
+        assert float(np.sqrt(np.mean(d * d))) < 1e-6, f"joint {j}"
+    from ftc._cosim import with_plant_substeps
+
+    assert MujocoPlant(ftc._native.plant_mjcf(with_plant_substeps(study_base(), 1))).dt == pytest.approx(1e-3)
+    with pytest.raises(ValueError, match=r"plant_substeps 0: .*at least 1"):
+        ftc.cosim(study_base(), plant_substeps=0)
+
+
 def test_mismatched_plant_is_the_same_in_both_engines():
     s = case_scenario("inertia")
     plant = MujocoPlant(ftc._native.plant_mjcf(s))

@@ -104,12 +104,14 @@ def rows(path: Path):
         return list(csv.DictReader(f))
 
 
-def test_on_mujoco_the_matched_model_alarms_where_ftc_plant_does(cli, tmp_path):
+@pytest.mark.parametrize("plant_substeps", [None, 1], ids=["mujoco-at-scenario-step", "mujoco-one-step-per-sample"])
+def test_on_mujoco_the_matched_model_alarms_where_ftc_plant_does(cli, tmp_path, plant_substeps):
+    """MuJoCo at the scenario's 10 RK4 steps per sample, and at one (10x its step, 5x faster)."""
     pytest.importorskip("mujoco")
     spec = tmp_path / "mujoco-small.toml"
     spec.write_text(MUJOCO.format(base=ROOT / "campaigns" / "bases" / "paper-fault-links.toml"))
     cli("evaluate", spec, "--out", tmp_path / "ftc")
-    report = ftc.evaluate(spec, tmp_path / "mujoco", plant="mujoco", progress=False)
+    report = ftc.evaluate(spec, tmp_path / "mujoco", plant="mujoco", progress=False, plant_substeps=plant_substeps)
     assert report["runs"] == 5 and report["failed_runs"] == 0
     a, b = rows(tmp_path / "ftc" / "runs.csv"), rows(tmp_path / "mujoco" / "runs.csv")
     grid = [c for c in a[0] if c.startswith("grid_")]
@@ -122,3 +124,14 @@ def test_on_mujoco_the_matched_model_alarms_where_ftc_plant_does(cli, tmp_path):
             else:
                 assert x == y, (ra["case"], c, x, y)
         assert abs(float(ra["tracking_rms_mean_w1"]) - float(rb["tracking_rms_mean_w1"])) < 1e-6
+
+
+def test_plant_substeps_is_refused_where_it_means_nothing(tmp_path):
+    spec = tmp_path / "mujoco-small.toml"
+    spec.write_text(MUJOCO.format(base=ROOT / "campaigns" / "bases" / "paper-fault-links.toml"))
+    with pytest.raises(ValueError, match="plant_substeps is for plant='mujoco'"):
+        ftc.evaluate(spec, tmp_path / "a", plant_substeps=1, progress=False)
+    for bad in (0, -2, 1.5, True):
+        with pytest.raises(ValueError, match=r"plant_substeps .*at least 1"):
+            ftc.evaluate(spec, tmp_path / "b", plant="mujoco", plant_substeps=bad, progress=False)
+    assert not (tmp_path / "a").exists() and not (tmp_path / "b").exists()
