@@ -114,3 +114,26 @@ def test_the_momentum_observer_is_a_monitor_with_its_residual_in_newton_metres(f
                 faulty = max(faulty, abs(float(m["residual"][0])))
     assert healthy < 0.5, healthy
     assert faulty > 5 * max(healthy, 0.1), (healthy, faulty)
+
+
+def test_the_diagnosis_carries_the_bound_of_a_healthy_residual():
+    """[uncertainty] declares 5 N m of dry friction per joint: the momentum residual's bound
+    (N m) holds at least that, the sliding-mode observers' bound (rad/s^2) is positive; without
+    it both are zero. The adaptive threshold (detection.threshold_mode) adds this bound."""
+    base = ftc.Scenario.builtin("paper-fault")
+    base["run.monitors"] = ["fxtsmo", "momentum"]
+    # Keys of absent sections (and defaults a file leaves out) are written in the text.
+    text = base.to_toml().replace("[detection]\n", '[detection]\nthreshold_mode = "adaptive"\n') + "\n[uncertainty]\nfrictionloss = [5.0, 5.0, 5.0]\n"
+    declared = ftc.Scenario.from_toml(text)
+    assert declared["detection.threshold_mode"] == "adaptive"
+    for s, has in ((base, False), (declared, True)):
+        c = ftc.OnlineController(s)
+        q0 = np.array([0.1, -0.1, 0.1])
+        for k in range(50):
+            c.step(k * 1e-3, q0, np.zeros(3))
+        d = {o["name"]: o for o in c.diagnosis()}
+        m, f = d["momentum"]["residual_bound"], d["fxtsosmo"]["residual_bound"]
+        if has:
+            assert np.all(m >= 5.0) and np.all(f > 0.0), (m, f)
+        else:
+            assert np.all(m == 0.0) and np.all(f == 0.0), (m, f)

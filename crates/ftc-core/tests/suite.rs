@@ -7,6 +7,7 @@ mod campaign;
 mod closed_loop;
 mod control_laws;
 mod fault_kinds;
+mod healthy_bound;
 mod lanes;
 mod limits;
 mod metrics_stream;

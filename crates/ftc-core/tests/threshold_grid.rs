@@ -36,11 +36,51 @@ fn by_detectors(thresholds: &[f64], dwell: f64, onsets: [Option<f64>; 2], sample
 }
 
 fn by_grid(thresholds: &[f64], dwell: f64, onsets: [Option<f64>; 2], samples: &[(f64, [f64; 2])]) -> Vec<ThresholdOutcome> {
-    let mut g = ThresholdGridRecorder::<2>::new(vec![GridDetector { slot: 0, thresholds: thresholds.to_vec() }], dwell, onsets);
+    let mut g = ThresholdGridRecorder::<2>::new(vec![GridDetector { slot: 0, thresholds: thresholds.to_vec(), adaptive: false }], dwell, onsets);
     for (t, r) in samples {
         g.update(0, *t, r);
     }
     g.outcomes()[0].clone()
+}
+
+/// The adaptive variant: every threshold raised by a bound that moves sample by sample, on
+/// both sides (a grid of FaultDetector::update_with_margin).
+fn adaptive_by_detectors(thresholds: &[f64], dwell: f64, samples: &[(f64, [f64; 2], [f64; 2])]) -> Vec<u32> {
+    thresholds
+        .iter()
+        .map(|&theta| {
+            let mut d = FaultDetector::<2>::new(SVector::repeat(theta), dwell);
+            let mut raised = 0;
+            for (t, r, b) in samples {
+                d.update_with_margin(*t, &SVector::from(*r), &SVector::from(*b));
+                raised += d.raised().iter().filter(|&&x| x).count() as u32;
+            }
+            raised
+        })
+        .collect()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(400))]
+    #[test]
+    fn adaptive_grid_equals_one_detector_with_margin_per_threshold(
+        raw in prop::collection::vec((-5.0f64..5.0, -5.0f64..5.0, 0.0f64..3.0, 0.0f64..3.0), 1..300),
+        mut thresholds in prop::collection::vec(0.05f64..4.5, 1..12),
+        dwell_samples in 0usize..6,
+    ) {
+        thresholds.sort_by(f64::total_cmp);
+        thresholds.dedup();
+        let h = 1e-3;
+        let samples: Vec<(f64, [f64; 2], [f64; 2])> = raw.iter().enumerate().map(|(k, &(a, b, ba, bb))| (k as f64 * h, [a, b], [ba, bb])).collect();
+        let dwell = dwell_samples as f64 * h;
+        // No fault: every raise is a false alarm, counted per threshold.
+        let mut g = ThresholdGridRecorder::<2>::new(vec![GridDetector { slot: 0, thresholds: thresholds.clone(), adaptive: true }], dwell, [None, None]);
+        for (t, r, b) in &samples {
+            g.update_with_bound(0, *t, r, b);
+        }
+        let by_grid: Vec<u32> = g.outcomes()[0].iter().map(|o| o.false_alarms).collect();
+        prop_assert_eq!(by_grid, adaptive_by_detectors(&thresholds, dwell, &samples));
+    }
 }
 
 proptest! {

@@ -156,11 +156,13 @@ pub unsafe extern "C" fn ftc_controller_sensor_diagnosis(h: *const FtcController
 
 /// # Safety
 /// `residual` is NULL or valid for N writes.
-unsafe fn observer_residual<R: RobotModel<N>, const N: usize>(o: &FaultTolerantController<R, N>, observer: usize, residual: *mut f64) -> c_int {
+unsafe fn observer_residual<R: RobotModel<N>, const N: usize>(o: &FaultTolerantController<R, N>, observer: usize, residual: *mut f64, bound: bool) -> c_int {
     let Some(slot) = o.observers().get(observer) else { return FTC_ERR_ARGUMENT };
+    let d = slot.diagnosis();
+    let v = if bound { &d.residual_bound } else { &d.residual };
     for i in 0..N {
         // SAFETY: per the contract, and i < N.
-        unsafe { put(residual, i, slot.diagnosis().residual[i]) };
+        unsafe { put(residual, i, v[i]) };
     }
     FTC_OK
 }
@@ -177,7 +179,26 @@ pub unsafe extern "C" fn ftc_controller_residual(h: *const FtcController, observ
         // SAFETY: forwarded caller contract.
         match unsafe { get(h) } {
             // SAFETY: forwarded caller contract on the output.
-            Ok(c) => with_arm!(&c.online, o => unsafe { observer_residual(o, observer, residual) }),
+            Ok(c) => with_arm!(&c.online, o => unsafe { observer_residual(o, observer, residual, false) }),
+            Err(e) => e,
+        }
+    })
+}
+
+/// Observer slot `observer`'s bound of a healthy residual at the last step, per joint (N
+/// elements), in the residual's unit: from the scenario's `[uncertainty]` (zeros without one);
+/// with `detection.threshold_mode = "adaptive"` the detector's threshold is the configured one
+/// plus this. Zeros before the first step.
+///
+/// # Safety
+/// `h` is NULL or a live handle; `bound` is NULL or valid for N writes.
+#[no_mangle]
+pub unsafe extern "C" fn ftc_controller_residual_bound(h: *const FtcController, observer: usize, bound: *mut f64) -> c_int {
+    guard(FTC_ERR_PANIC, || {
+        // SAFETY: forwarded caller contract.
+        match unsafe { get(h) } {
+            // SAFETY: forwarded caller contract on the output.
+            Ok(c) => with_arm!(&c.online, o => unsafe { observer_residual(o, observer, bound, true) }),
             Err(e) => e,
         }
     })

@@ -267,6 +267,36 @@ fn an_engine_robot_runs_through_the_abi() {
     }
 }
 
+/// The bound of a healthy residual through the ABI: zeros without `[uncertainty]`; with a
+/// declared dry friction of 5 N m per joint, the momentum residual's bound (N m) holds at least
+/// that at every step, and the Omega_hat bound of the driving observer is positive.
+#[test]
+fn the_residual_bound_reads_through_the_abi() {
+    let base = paper_fault().replacen("duration = 40.0", "duration = 0.5", 1).replacen("monitors = [\"fxtsmo\"]", "monitors = [\"fxtsmo\", \"momentum\"]", 1);
+    let declared = format!("{base}\n[uncertainty]\nfrictionloss = [5.0, 5.0, 5.0]\n");
+    for (text, declared) in [(base, false), (declared, true)] {
+        let c = new_controller(&text).unwrap();
+        let p = new_plant(&text);
+        let (mut q, mut qd, mut tau, mut b) = ([0.0; 3], [0.0; 3], [0.0; 3], [f64::NAN; 3]);
+        unsafe {
+            assert_eq!(ftc_controller_residual_bound(null(), 2, b.as_mut_ptr()), FTC_ERR_NULL);
+            assert_eq!(ftc_controller_residual_bound(c, 3, b.as_mut_ptr()), FTC_ERR_ARGUMENT);
+            let h = ftc_controller_sample_period(c);
+            for k in 0..=ftc_plant_intervals(p) {
+                ftc_plant_state(p, q.as_mut_ptr(), qd.as_mut_ptr());
+                assert_eq!(ftc_controller_step(c, k as f64 * h, q.as_ptr(), qd.as_ptr(), tau.as_mut_ptr()), FTC_OK);
+                assert_eq!(ftc_controller_residual_bound(c, 2, b.as_mut_ptr()), FTC_OK);
+                assert!(b.iter().all(|v| if declared { *v >= 5.0 } else { *v == 0.0 }), "momentum bound {b:?} (declared: {declared})");
+                assert_eq!(ftc_controller_residual_bound(c, 0, b.as_mut_ptr()), FTC_OK);
+                assert!(b.iter().all(|v| if declared { *v > 0.0 } else { *v == 0.0 }), "Omega_hat bound {b:?} (declared: {declared})");
+                ftc_plant_step(p, tau.as_ptr(), null_mut(), null_mut());
+            }
+            ftc_controller_free(c);
+            ftc_plant_free(p);
+        }
+    }
+}
+
 /// The momentum observer as a monitor through the ABI: its residual r (N m) is zero on the
 /// healthy arm and carries the joint-1 fault once it acts (paper-fault: from 10 s).
 #[test]

@@ -14,8 +14,9 @@ use crate::plot::{self, Drawing, PlotArea};
 use crate::theme::{self, font, size};
 use crate::FigureError;
 
-/// Writes, per detector, `roc_<observer>`, `detection_vs_size_<observer>` and
-/// `delay_vs_size_<observer>` (SVG and PNG) into `dir`.
+/// Writes, per detector, `roc_<label>`, `detection_vs_size_<label>` and
+/// `delay_vs_size_<label>` (SVG and PNG) into `dir` (the label: the observer, with `_adaptive`
+/// for an adaptive detector).
 pub fn render(report: &Report, dir: &Path) -> Result<Vec<PathBuf>, FigureError> {
     theme::ensure_font()?;
     let mut out = Vec::new();
@@ -50,7 +51,7 @@ fn roc(d: &DetectorReport) -> Charts {
             (p.condition.clone(), curves)
         })
         .collect();
-    Charts { name: format!("roc_{}", d.observer), title: format!("ROC of {} over its threshold grid", d.observer), x_label: "P(false alarm per healthy run)".into(), y_label: "P(detection)".into(), log_x: false, y_range: Some((0.0, 1.0)), panels }
+    Charts { name: format!("roc_{}", d.label()), title: format!("ROC of {} over its threshold grid", d.label()), x_label: "P(false alarm per healthy run)".into(), y_label: "P(detection)".into(), log_x: false, y_range: Some((0.0, 1.0)), panels }
 }
 
 fn by_size(d: &DetectorReport, delay: bool) -> Charts {
@@ -78,7 +79,7 @@ fn by_size(d: &DetectorReport, delay: bool) -> Charts {
         })
         .collect();
     let (what, file, y_label, y_range) = if delay { ("median detection delay", "delay_vs_size", "delay, s", None) } else { ("detection probability", "detection_vs_size", "P(detection)", Some((0.0, 1.0))) };
-    Charts { name: format!("{file}_{}", d.observer), title: format!("{} of {} against fault size, at the calibrated threshold", what, d.observer), x_label: "|size| (bin centre)".into(), y_label: y_label.into(), log_x: true, y_range, panels }
+    Charts { name: format!("{file}_{}", d.label()), title: format!("{} of {} against fault size, at the calibrated threshold", what, d.label()), x_label: "|size| (bin centre)".into(), y_label: y_label.into(), log_x: true, y_range, panels }
 }
 
 const PANEL_WIDTH: u32 = 420;

@@ -183,3 +183,52 @@ fn tiny_faults_alarm_as_healthy_runs_and_huge_steps_always_and_at_once() {
         assert!(huge["delay"]["max"].as_f64().unwrap() <= dwell + t_o, "{}: {} beyond dwell + T_o = {}", det["observer"], huge["delay"], dwell + t_o);
     }
 }
+
+/// One observer scored at fixed and at adaptive thresholds on the same runs: on a plant with
+/// the friction the campaign declares, no threshold of the grid gives the adaptive detector a
+/// healthy run with a false alarm that the fixed one does not have; its columns, figures and
+/// report carry its own label. An
+/// adaptive detector without a declared uncertainty, or a bad bound, is refused with its line.
+#[test]
+fn an_adaptive_detector_beside_the_fixed_one_on_the_same_runs() {
+    let d = tmp("adaptive");
+    let text = SMALL
+        .replace("duration = 1.2", "duration = 3.0")
+        .replace("warmup = 0.3", "warmup = 1.0")
+        .replace("onset = [0.5, 0.8]", "onset = [2.0, 2.5]")
+        .replace("[[detectors]]\nobserver = \"momentum\"", "[[detectors]]\nobserver = \"fxtsosmo\"\nthreshold_mode = \"adaptive\"\nthresholds = [0.1, 100.0]\ncount = 8\n\n[[detectors]]\nobserver = \"momentum\"")
+        .replace("name = \"noise\"\nnoise = { position_std = [1e-4, 1e-4, 1e-4], velocity_std = [1e-3, 1e-3, 1e-3] }", "name = \"friction\"\nplant = { damping = [2.0, 2.0, 2.0], frictionloss = [5.0, 5.0, 5.0] }")
+        + "\n[uncertainty]\ndamping = [2.0, 2.0, 2.0]\nfrictionloss = [5.0, 5.0, 5.0]\n";
+    let file = write(&d, "adaptive.toml", &text);
+    let out = d.join("out");
+    ok(&ftc(&["evaluate", file.to_str().unwrap(), "--out", out.to_str().unwrap()], None));
+    let report: serde_json::Value = serde_json::from_slice(&read(&out, "report.json")).unwrap();
+    let dets = report["detectors"].as_array().unwrap();
+    assert_eq!(dets.len(), 3);
+    assert_eq!(dets[1]["observer"], "fxtsosmo");
+    assert_eq!(dets[1]["threshold_mode"], "adaptive");
+    assert!(dets[0].get("threshold_mode").is_none(), "a fixed detector's report is as before");
+    // The adaptive threshold is never below the fixed one, so a run it alarms the fixed one
+    // alarms too (more raise events are possible: a varying threshold can split an excursion).
+    let friction = |det: &serde_json::Value| det["populations"].as_array().unwrap().iter().find(|p| p["condition"] == "friction").unwrap()["false_alarms"].as_array().unwrap().iter().map(|f| f["runs_with_alarm"].as_u64().unwrap()).collect::<Vec<_>>();
+    let (fixed, adaptive) = (friction(&dets[0]), friction(&dets[1]));
+    assert!(fixed.iter().zip(&adaptive).all(|(f, a)| a <= f), "runs with a false alarm: fixed {fixed:?} adaptive {adaptive:?}");
+    let header = String::from_utf8(read(&out, "runs.csv")).unwrap();
+    let header = header.lines().next().unwrap();
+    assert!(header.contains(",grid_false_alarms_fxtsosmo_t1,") && header.contains(",grid_false_alarms_fxtsosmo_adaptive_t1,"), "{header}");
+    assert!(out.join("figures").join("roc_fxtsosmo_adaptive.svg").exists() && out.join("figures").join("roc_fxtsosmo.svg").exists());
+    // Refusals, each with its line.
+    let bad = text.replace("\n[uncertainty]\ndamping = [2.0, 2.0, 2.0]\nfrictionloss = [5.0, 5.0, 5.0]\n", "\n[uncertainty]\ndamping = [2.0, -2.0, 2.0]\nhold = 0.0\n");
+    let f2 = write(&d, "bad-bound.toml", &bad);
+    let e = ftc(&["evaluate", f2.to_str().unwrap(), "--out", d.join("x").to_str().unwrap()], None);
+    let msg = String::from_utf8_lossy(&e.stderr);
+    assert_eq!(e.status.code(), Some(2), "{msg}");
+    let line = |t: &str, needle: &str| t.lines().position(|l| l.starts_with(needle)).unwrap() + 1;
+    assert!(msg.contains(&format!("{}:{}: uncertainty.damping[1]", f2.display(), line(&bad, "damping = [2.0, -2.0"))), "{msg}");
+    assert!(msg.contains(&format!("{}:{}: uncertainty.hold", f2.display(), line(&bad, "hold = 0.0"))), "{msg}");
+    let none = text.replace("\n[uncertainty]\ndamping = [2.0, 2.0, 2.0]\nfrictionloss = [5.0, 5.0, 5.0]\n", "\n");
+    let f3 = write(&d, "no-bound.toml", &none);
+    let e = ftc(&["evaluate", f3.to_str().unwrap(), "--out", d.join("y").to_str().unwrap()], None);
+    let msg = String::from_utf8_lossy(&e.stderr);
+    assert!(e.status.code() == Some(2) && msg.contains(&format!("{}:{}: detectors[1].threshold_mode", f3.display(), line(&none, "threshold_mode"))) && msg.contains("[uncertainty]"), "{msg}");
+}

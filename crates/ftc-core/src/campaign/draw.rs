@@ -88,6 +88,9 @@ impl CampaignSpec {
         s.trajectory = self.motion_of(motion, base, qlim, &mut rng);
         let c = &self.conditions[condition];
         s.plant = c.plant.clone();
+        if self.uncertainty.is_some() {
+            s.uncertainty = self.uncertainty.clone();
+        }
         s.noise = c.noise.as_ref().map(|n| SensorNoise { seed: rng.random(), position_std: n.position_std.clone(), velocity_std: n.velocity_std.clone() });
         self.add_detectors(&mut s);
         let mut labels = Labels { condition, class, joint: None, size: 0.0, onset: None, motion, calibration: class.is_none() && self.calibration.calibrates(p / conditions) };

@@ -11,7 +11,7 @@ pub use draw::{Labels, LABELS};
 
 use serde::{Deserialize, Serialize};
 
-use crate::scenario::PlantMismatch;
+use crate::scenario::{PlantMismatch, ThresholdMode, UncertaintySpec};
 
 /// Most runs one campaign may hold.
 pub const MAX_RUNS: usize = 10_000_000;
@@ -39,6 +39,10 @@ pub struct CampaignSpec {
     pub onset: [f64; 2],
     /// The detectors scored, each at every threshold of its grid.
     pub detectors: Vec<DetectorGrid>,
+    /// The model's declared uncertainty, given to every run (the base's otherwise): what an
+    /// adaptive detector's bound covers.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub uncertainty: Option<UncertaintySpec>,
     /// How the threshold for a target false-alarm probability is chosen.
     #[serde(default)]
     pub calibration: Calibration,
@@ -67,6 +71,9 @@ pub struct DetectorGrid {
     /// Log-spaced thresholds over that range, both ends included.
     #[serde(default = "default_threshold_count")]
     pub count: usize,
+    /// `adaptive`: each threshold plus the bound of a healthy residual from `[uncertainty]`.
+    #[serde(default, skip_serializing_if = "ThresholdMode::is_fixed")]
+    pub threshold_mode: ThresholdMode,
 }
 
 fn default_threshold_count() -> usize {
@@ -74,6 +81,15 @@ fn default_threshold_count() -> usize {
 }
 
 impl DetectorGrid {
+    /// Its name in columns and reports: the observer's, with `_adaptive` for an adaptive one
+    /// (so one observer can be scored both ways on the same runs).
+    pub fn label(&self) -> String {
+        match self.threshold_mode {
+            ThresholdMode::Fixed => self.observer.clone(),
+            ThresholdMode::Adaptive => format!("{}_adaptive", self.observer),
+        }
+    }
+
     /// The grid, ascending.
     pub fn values(&self) -> Vec<f64> {
         let [lo, hi] = self.thresholds;

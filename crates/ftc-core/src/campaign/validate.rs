@@ -38,10 +38,23 @@ impl CampaignSpec {
         for (i, d) in self.detectors.iter().enumerate() {
             let at = |k: &str| format!("detectors[{i}].{k}");
             p.check(OBSERVERS.contains(&d.observer.as_str()), at("observer"), &d.observer, &format!("one of {}", OBSERVERS.join(", ")));
-            p.check(seen.insert(d.observer.clone()), at("observer"), &d.observer, "each observer once");
+            p.check(seen.insert(d.label()), at("observer"), &d.observer, "each observer once per threshold_mode");
+            p.check(
+                d.threshold_mode.is_fixed() || self.uncertainty.is_some() || base.uncertainty.is_some(),
+                at("threshold_mode"),
+                "\"adaptive\"",
+                "needs an [uncertainty] section (in the campaign, or in its base scenario) declaring what the model may get wrong",
+            );
             p.range(&at("thresholds"), d.thresholds, 0.0, false);
             p.check((1..=256).contains(&d.count), at("count"), d.count, "1..=256 thresholds");
             p.check(d.count > 1 || d.thresholds[0] == d.thresholds[1], at("count"), d.count, "2 or more for a range of thresholds");
+        }
+        if let Some(u) = &self.uncertainty {
+            let mut s = base.clone();
+            s.uncertainty = Some(u.clone());
+            if let Err(ScenarioError::Invalid { errors, .. }) = s.validate() {
+                p.0.extend(errors.into_iter().filter(|e| e.field.starts_with("uncertainty.")));
+            }
         }
         let c = &self.calibration;
         p.check(c.target > 0.0 && c.target < 1.0, "calibration.target", c.target, "a probability in (0, 1)");

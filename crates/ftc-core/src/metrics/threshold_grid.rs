@@ -20,6 +20,9 @@ pub struct GridDetector {
     pub slot: usize,
     /// Ascending, positive thresholds, in the residual's unit.
     pub thresholds: Vec<f64>,
+    /// Each threshold plus the slot's `residual_bound` at the sample (the adaptive threshold):
+    /// what is tested is then `|r| - bound`.
+    pub adaptive: bool,
 }
 
 /// What one detector did at one threshold in one run.
@@ -105,12 +108,28 @@ impl<const N: usize> ThresholdGridRecorder<N> {
     }
 }
 
+impl<const N: usize> ThresholdGridRecorder<N> {
+    /// Feeds detector `d`'s residual and the bound of a healthy one at sample time t: every
+    /// threshold raised by the bound, as `FaultDetector::update_with_margin` raises it.
+    pub fn update_with_bound(&mut self, d: usize, t: f64, residual: &[f64; N], bound: &[f64; N]) {
+        // |r| > theta + b  <=>  max(|r| - b, 0) > theta for theta > 0 (the excess, not its
+        // absolute value: under the bound nothing is exceeded); NaN gives 0, which exceeds
+        // nothing, as a NaN residual does.
+        let excess: [f64; N] = std::array::from_fn(|j| (residual[j].abs() - bound[j]).max(0.0));
+        self.update(d, t, &excess);
+    }
+}
+
 impl<const N: usize> Recorder<N> for ThresholdGridRecorder<N> {
     fn record(&mut self, s: &Sample<'_, N>) {
         for d in 0..self.detectors.len() {
             let Some(slot) = s.observers.get(self.detectors[d].slot) else { continue };
-            let r: [f64; N] = slot.diagnosis().residual.into();
-            self.update(d, s.t, &r);
+            let diagnosis = slot.diagnosis();
+            if self.detectors[d].adaptive {
+                self.update_with_bound(d, s.t, &diagnosis.residual.into(), &diagnosis.residual_bound.into());
+            } else {
+                self.update(d, s.t, &diagnosis.residual.into());
+            }
         }
     }
 }

@@ -38,9 +38,15 @@ impl<const N: usize> FaultDetector<N> {
 
     /// Feeds the estimate at sample time t; returns the alarm flags after this sample.
     pub fn update(&mut self, t: f64, estimate: &SVector<f64, N>) -> [bool; N] {
+        self.update_with_margin(t, estimate, &SVector::zeros())
+    }
+
+    /// As [`Self::update`], each threshold raised by `margin` at this sample (the adaptive
+    /// threshold: the bound of a healthy residual).
+    pub fn update_with_margin(&mut self, t: f64, estimate: &SVector<f64, N>, margin: &SVector<f64, N>) -> [bool; N] {
         for i in 0..N {
             self.raised[i] = false;
-            if estimate[i].abs() > self.threshold[i] {
+            if estimate[i].abs() > self.threshold[i] + margin[i] {
                 let since = *self.above_since[i].get_or_insert(t);
                 if !self.alarm[i] && t - since >= self.dwell - 1e-12 {
                     self.alarm[i] = true;

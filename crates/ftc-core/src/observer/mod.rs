@@ -5,6 +5,7 @@ pub mod consistency;
 pub mod detector;
 pub mod fxtsmo;
 pub mod fxtsosmo;
+pub mod healthy_bound;
 pub mod identification;
 pub mod momentum;
 
@@ -17,6 +18,7 @@ pub use consistency::{classify, AlarmKind, ConsistencyParams, SensorConsistencyM
 pub use detector::{DetectionScore, DetectionSummary, FaultDetector};
 pub use fxtsmo::{FixedTimeSlidingModeObserver, FxtsmoParams};
 pub use fxtsosmo::{Compensation, FixedTimeSuperTwistingObserver, FxtsosmoParams};
+pub use healthy_bound::{HealthyResidualBound, UncertaintySpec};
 pub use identification::{FaultIdentifier, IdentifiedKind, JointIdentification};
 pub use momentum::{GeneralizedMomentumObserver, MomentumParams};
 

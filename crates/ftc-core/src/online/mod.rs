@@ -22,7 +22,7 @@ pub use input_limits::{AntiWindup, InputLimits, ObserverTorque};
 pub use status::{SafeOutput, Status, StepError};
 
 use crate::control::{Controller, Reference};
-use crate::observer::{classify, AlarmKind, FaultDetector, FaultIdentifier, JointIdentification, Observer, ObserverInput, SensorConsistencyMonitor};
+use crate::observer::{classify, AlarmKind, FaultDetector, FaultIdentifier, HealthyResidualBound, JointIdentification, Observer, ObserverInput, SensorConsistencyMonitor};
 use crate::robot::RobotModel;
 use crate::state::{DivergenceGuard, JointState};
 use crate::trajectory::{AnyTrajectory, Trajectory};
@@ -47,6 +47,10 @@ pub struct ObserverDiagnosis<const N: usize> {
     pub residual: SVector<f64, N>,
     /// The adaptive gain k(t) of (26).
     pub gain: SVector<f64, N>,
+    /// The bound of a healthy `residual` at this step, in its unit, from the scenario's
+    /// `[uncertainty]` (zero without one; `observer::healthy_bound`). The detector adds it to
+    /// its threshold when `detection.threshold_mode = "adaptive"`.
+    pub residual_bound: SVector<f64, N>,
     /// The detector's alarms (Remark 3).
     pub alarm: [bool; N],
     /// Joints whose alarm rose at this step.
@@ -59,7 +63,7 @@ pub struct ObserverDiagnosis<const N: usize> {
 
 impl<const N: usize> Default for ObserverDiagnosis<N> {
     fn default() -> Self {
-        Self { estimate: SVector::zeros(), residual: SVector::zeros(), gain: SVector::zeros(), alarm: [false; N], raised: [false; N], identification: [JointIdentification::default(); N], kind: [None; N] }
+        Self { estimate: SVector::zeros(), residual: SVector::zeros(), residual_bound: SVector::zeros(), gain: SVector::zeros(), alarm: [false; N], raised: [false; N], identification: [JointIdentification::default(); N], kind: [None; N] }
     }
 }
 
@@ -131,6 +135,8 @@ pub struct FaultTolerantController<M, const N: usize> {
     guard: DivergenceGuard,
     sample_period: f64,
     safe_output: SafeOutput,
+    healthy_bound: Option<HealthyResidualBound<M, N>>,
+    adaptive_threshold: bool,
     /// Observers start from the first measured q' after a reset.
     fresh: bool,
     diverged: Option<usize>,
@@ -162,6 +168,10 @@ pub struct OnlineParts<M, const N: usize> {
     pub sample_period: f64,
     /// The torque of a step that fails.
     pub safe_output: SafeOutput,
+    /// The bound of a healthy residual, from the declared uncertainty; None: none declared.
+    pub healthy_bound: Option<HealthyResidualBound<M, N>>,
+    /// The detectors' thresholds grow by that bound (`threshold_mode = "adaptive"`).
+    pub adaptive_threshold: bool,
 }
 
 impl<M: RobotModel<N>, const N: usize> FaultTolerantController<M, N> {
@@ -183,6 +193,8 @@ impl<M: RobotModel<N>, const N: usize> FaultTolerantController<M, N> {
             guard: p.guard,
             sample_period: p.sample_period,
             safe_output: p.safe_output,
+            healthy_bound: p.healthy_bound,
+            adaptive_threshold: p.adaptive_threshold,
             fresh: true,
             diverged: None,
             last_tau: SVector::zeros(),
@@ -210,6 +222,8 @@ impl<M: RobotModel<N>, const N: usize> FaultTolerantController<M, N> {
             guard: self.guard,
             sample_period: self.sample_period,
             safe_output: self.safe_output,
+            healthy_bound: self.healthy_bound.clone(),
+            adaptive_threshold: self.adaptive_threshold,
             fresh: self.fresh,
             diverged: self.diverged,
             last_tau: self.last_tau,
@@ -270,6 +284,9 @@ impl<M: RobotModel<N>, const N: usize> FaultTolerantController<M, N> {
         self.diverged = None;
         self.last_tau = SVector::zeros();
         self.sensor.reset();
+        if let Some(b) = &mut self.healthy_bound {
+            b.reset();
+        }
         for s in &mut self.slots {
             s.first_alarm = [None; N];
             s.detector.reset();
@@ -357,9 +374,19 @@ impl<M: RobotModel<N>, const N: usize> FaultTolerantController<M, N> {
             AntiWindup::Conditional => saturated,
             AntiWindup::None => [false; N],
         };
+        // The reference's acceleration stands for the arm's: a healthy arm tracks it, and
+        // unlike the observers' estimate it does not grow with a fault (which would raise the
+        // threshold with the fault it should reveal).
+        if let Some(b) = &mut self.healthy_bound {
+            b.update(&x.q, &x.qd, &r.qdd, &tau_fed, &d);
+        }
         for s in &mut self.slots {
             let estimate = s.observer.estimate();
-            let alarm = s.detector.update(t, &estimate);
+            let (margin, residual_bound) = match &self.healthy_bound {
+                Some(b) => (*b.acceleration(), *b.in_unit(s.observer.residual_unit())),
+                None => (SVector::zeros(), SVector::zeros()),
+            };
+            let alarm = if self.adaptive_threshold { s.detector.update_with_margin(t, &estimate, &margin) } else { s.detector.update(t, &estimate) };
             let raised = *s.detector.raised();
             s.identifier.update(&d.m, &estimate, &tau_fed, &alarm, &raised);
             for (first, up) in s.first_alarm.iter_mut().zip(raised) {
@@ -368,7 +395,7 @@ impl<M: RobotModel<N>, const N: usize> FaultTolerantController<M, N> {
                 }
             }
             let kind = std::array::from_fn(|i| classify(i, s.first_alarm[i], self.sensor.alarm_time(), self.sensor.window()));
-            s.diagnosis = ObserverDiagnosis { estimate, residual: s.observer.residual(), gain: s.observer.gain(), alarm, raised, identification: *s.identifier.joints(), kind };
+            s.diagnosis = ObserverDiagnosis { estimate, residual: s.observer.residual(), residual_bound, gain: s.observer.gain(), alarm, raised, identification: *s.identifier.joints(), kind };
         }
         self.output = StepOutput { tau, commanded, saturated, reference: *r, nominal_acceleration: a_nom };
         self.last_tau = tau;

@@ -5,7 +5,7 @@ use nalgebra::SVector;
 use super::BuiltRun;
 use crate::control::{ComputedTorque, Controller, NonsingularFastTerminalSmc, NonsingularFixedTimeSmc};
 use crate::fault::{Friction, FrictionTerm, JointFriction, SensorFault, SensorFaults, Uncertainty};
-use crate::observer::{ConsistencyParams, FaultDetector, FaultIdentifier, FixedTimeSlidingModeObserver, FixedTimeSuperTwistingObserver, GeneralizedMomentumObserver, Observer, SensorConsistencyMonitor};
+use crate::observer::{ConsistencyParams, FaultDetector, FaultIdentifier, FixedTimeSlidingModeObserver, FixedTimeSuperTwistingObserver, GeneralizedMomentumObserver, HealthyResidualBound, Observer, SensorConsistencyMonitor};
 use crate::online::{FaultTolerantController, InputLimits, ObserverSlot, OnlineParts, Role};
 use crate::plant::FaultyPlant;
 use crate::robot::{MismatchedModel, Puma560Akb, RobotModel};
@@ -42,7 +42,7 @@ fn sensor_consistency<const M: usize>(scenario: &Scenario) -> ConsistencyParams<
 /// The online block of a run: reference, observers, detector, identification, controller and
 /// torque limits from the scenario's robot, `[run]`, gains, timing and trajectory (no plant, no
 /// faults). `nominal` is the controllers' model. Validates the scenario first.
-pub fn online_block<R: RobotModel<M>, const M: usize>(scenario: &Scenario, run: &RunSpec, nominal: R) -> Result<FaultTolerantController<R, M>, ScenarioError> {
+pub fn online_block<R: RobotModel<M> + MismatchedModel, const M: usize>(scenario: &Scenario, run: &RunSpec, nominal: R) -> Result<FaultTolerantController<R, M>, ScenarioError> {
     scenario.validate()?;
     if scenario.dof() != M {
         return Err(ScenarioError::Combination(format!("scenario '{}' describes {} joints but the model has {M}", scenario.name, scenario.dof())));
@@ -70,6 +70,7 @@ pub fn online_block<R: RobotModel<M>, const M: usize>(scenario: &Scenario, run: 
         let identifier = FaultIdentifier::new(scenario.detection.identification_window, h, run.observer.is_some());
         observers.push(ObserverSlot::new(observer(scenario, name)?, detector, identifier, *role));
     }
+    let healthy_bound = scenario.uncertainty.as_ref().map(|u| HealthyResidualBound::new(&nominal, u, h)).transpose().map_err(|e| ScenarioError::Combination(e.to_string()))?;
     Ok(FaultTolerantController::new(OnlineParts {
         nominal,
         trajectory: scenario.trajectory::<M>(),
@@ -82,6 +83,8 @@ pub fn online_block<R: RobotModel<M>, const M: usize>(scenario: &Scenario, run: 
         guard: scenario.guard,
         sample_period: h,
         safe_output: scenario.online.bad_measurement,
+        healthy_bound,
+        adaptive_threshold: !scenario.detection.threshold_mode.is_fixed(),
     }))
 }
 

@@ -14,7 +14,7 @@ pub use any_run::{AnyRun, Built, ControllerFactory, RecordedRun, SharedPrefix};
 pub use build::online_block;
 pub use prefix::Prefix;
 pub use robot::{lock, resolve_robot, RobotError, RobotSource};
-pub use summary::{GridRun, Metrics, MetricsWithThresholdGrid, Summary};
+pub use summary::{GridRun, GridSpec, Metrics, MetricsWithThresholdGrid, Summary};
 
 use crate::fault::SensorFaults;
 use crate::metrics::RunMetrics;

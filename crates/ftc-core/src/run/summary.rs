@@ -41,9 +41,20 @@ impl Summary for Metrics {
 /// The metrics and, per detector, the outcome at every threshold of its grid: what a detection
 /// campaign keeps of a run.
 pub struct MetricsWithThresholdGrid {
-    /// Per detector: the observer's name (driver or monitor of the run) and its ascending
-    /// thresholds in the residual's unit. A name the run does not have gets no outcomes.
-    pub detectors: Vec<(String, Vec<f64>)>,
+    /// The detectors, in order.
+    pub detectors: Vec<GridSpec>,
+}
+
+/// One detector of a [`MetricsWithThresholdGrid`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct GridSpec {
+    /// The observer's name (driver or monitor of the run); a name the run does not have gets
+    /// no outcomes.
+    pub observer: String,
+    /// Ascending thresholds in the residual's unit.
+    pub thresholds: Vec<f64>,
+    /// Each threshold plus the run's bound of a healthy residual (`[uncertainty]`).
+    pub adaptive: bool,
 }
 
 /// What [`MetricsWithThresholdGrid`] gives of a run.
@@ -64,9 +75,9 @@ impl Summary for MetricsWithThresholdGrid {
         let detectors = self
             .detectors
             .iter()
-            .map(|(name, thresholds)| match slots.iter().position(|s| s.name() == name) {
-                Some(slot) => GridDetector { slot, thresholds: thresholds.clone() },
-                None => GridDetector { slot: usize::MAX, thresholds: Vec::new() },
+            .map(|g| match slots.iter().position(|s| s.name() == g.observer) {
+                Some(slot) => GridDetector { slot, thresholds: g.thresholds.clone(), adaptive: g.adaptive },
+                None => GridDetector { slot: usize::MAX, thresholds: Vec::new(), adaptive: false },
             })
             .collect();
         // Actuator and sensor faults alike: an alarm after either is not a false one.

@@ -19,6 +19,7 @@ use crate::trajectory::{AnyTrajectory, HarmonicJoint, HarmonicTrajectory, Quinti
 
 pub use file::{parse_checked, ScenarioDiagnostic, ScenarioTextError};
 pub use validate::{FieldError, MAX_ACTUATION_DELAY};
+pub use crate::observer::healthy_bound::{default_uncertainty_hold, UncertaintySpec};
 
 /// Joints of the paper's arm (the closed-form PUMA 560).
 pub const PAPER_JOINTS: usize = 3;
@@ -178,7 +179,30 @@ pub struct DetectionConfig {
     /// Alarm level of that residual, rad (raised by the residual's noise floor under `[noise]`).
     #[serde(default = "default_sensor_threshold")]
     pub sensor_threshold: f64,
+    /// `fixed`: `threshold` alone (the paper's); `adaptive`: `threshold` plus the bound of a
+    /// healthy residual at the current state from `[uncertainty]` (beyond the paper).
+    #[serde(default, skip_serializing_if = "ThresholdMode::is_fixed")]
+    pub threshold_mode: ThresholdMode,
 }
+
+/// How the detector's threshold is set.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ThresholdMode {
+    /// The threshold as given (Remark 3).
+    #[default]
+    Fixed,
+    /// The threshold plus [`crate::observer::HealthyResidualBound`] at each sample.
+    Adaptive,
+}
+
+impl ThresholdMode {
+    /// The default, the paper's.
+    pub fn is_fixed(&self) -> bool {
+        *self == ThresholdMode::Fixed
+    }
+}
+
 
 fn default_identification_window() -> f64 {
     1.0
@@ -343,6 +367,9 @@ pub struct Scenario {
     /// The plant's differences from the controllers' model; none: matched.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub plant: Option<PlantMismatch>,
+    /// The model's declared uncertainty, for `detection.threshold_mode = "adaptive"`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub uncertainty: Option<UncertaintySpec>,
     /// Observer gains.
     pub observers: ObserverConfig,
     /// Controller gains.

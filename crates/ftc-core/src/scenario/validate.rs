@@ -53,6 +53,17 @@ impl Checker {
             self.finite(&format!("{field}[{i}]"), *x);
         }
     }
+    /// `SECTION.damping` and `SECTION.frictionloss`: empty, or one finite value >= 0 per joint.
+    fn joint_friction(&mut self, section: &str, damping: &[f64], frictionloss: &[f64]) {
+        for (key, v) in [("damping", damping), ("frictionloss", frictionloss)] {
+            let field = format!("{section}.{key}");
+            if !v.is_empty() && self.joints(&field, v.len()) {
+                for (i, x) in v.iter().enumerate() {
+                    self.non_negative(&format!("{field}[{i}]"), *x);
+                }
+            }
+        }
+    }
     fn joint_number(&mut self, field: String, j: usize) {
         let n = self.n;
         self.check((1..=n).contains(&j), field, j, &format!("must be a joint number 1..={n}"));
@@ -69,17 +80,19 @@ pub const MAX_ACTUATION_DELAY: usize = 1000;
 pub const MAX_SENSOR_WINDOW: f64 = 10.0;
 
 fn validate_plant(p: &PlantMismatch, c: &mut Checker) {
-    for (field, v) in [("plant.damping", &p.damping), ("plant.frictionloss", &p.frictionloss)] {
-        if !v.is_empty() && c.joints(field, v.len()) {
-            for (i, x) in v.iter().enumerate() {
-                c.non_negative(&format!("{field}[{i}]"), *x);
-            }
-        }
-    }
+    c.joint_friction("plant", &p.damping, &p.frictionloss);
     c.positive("plant.coulomb_velocity", p.coulomb_velocity);
     c.above("plant.armature_error", p.armature_error, -1.0, "the plant's motor inertia (1 + e) Jm G^2 must stay positive");
     c.non_negative("plant.payload", p.payload);
     c.check(p.actuation_delay <= MAX_ACTUATION_DELAY, "plant.actuation_delay", p.actuation_delay, &format!("must be at most {MAX_ACTUATION_DELAY} samples"));
+}
+
+fn validate_declared_uncertainty(u: &UncertaintySpec, c: &mut Checker) {
+    c.joint_friction("uncertainty", &u.damping, &u.frictionloss);
+    c.check(u.armature_error.is_finite() && (0.0..1.0).contains(&u.armature_error), "uncertainty.armature_error", u.armature_error, "must lie in [0, 1): the largest relative error of the motor inertia, either sign");
+    c.non_negative("uncertainty.payload", u.payload);
+    c.check(u.actuation_delay <= MAX_ACTUATION_DELAY, "uncertainty.actuation_delay", u.actuation_delay, &format!("must be at most {MAX_ACTUATION_DELAY} samples"));
+    c.positive("uncertainty.hold", u.hold);
 }
 
 impl Scenario {
@@ -140,6 +153,15 @@ impl Scenario {
         if let Some(p) = &self.plant {
             validate_plant(p, &mut c);
         }
+        if let Some(u) = &self.uncertainty {
+            validate_declared_uncertainty(u, &mut c);
+        }
+        c.check(
+            self.detection.threshold_mode.is_fixed() || self.uncertainty.is_some(),
+            "detection.threshold_mode",
+            "\"adaptive\"",
+            "needs an [uncertainty] section declaring what the model may get wrong (damping, frictionloss, armature_error, payload, actuation_delay)",
+        );
         self.validate_observers(&mut c);
         self.validate_controllers(&mut c);
         if c.joints("detection.threshold", self.detection.threshold.len()) {

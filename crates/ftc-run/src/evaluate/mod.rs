@@ -16,7 +16,7 @@ use std::path::{Path, PathBuf};
 use ftc_core::campaign::{CampaignSpec, LABELS};
 use ftc_core::metrics::ThresholdOutcome;
 use ftc_core::observer::IdentifiedKind;
-use ftc_core::run::{AnyRun, GridRun, MetricsWithThresholdGrid, SharedPrefix};
+use ftc_core::run::{AnyRun, GridRun, GridSpec, MetricsWithThresholdGrid, SharedPrefix};
 use ftc_core::scenario::{parse_checked, FieldError, RunSpec, Scenario};
 use ftc_core::sweep::Case;
 
@@ -65,6 +65,9 @@ fn base_of(spec: &CampaignSpec, dir: &Path) -> Result<(Scenario, PathBuf), Strin
 fn with_detectors(spec: &CampaignSpec, base: &Scenario) -> Scenario {
     let mut s = base.clone();
     spec.add_detectors(&mut s);
+    if spec.uncertainty.is_some() {
+        s.uncertainty = spec.uncertainty.clone();
+    }
     s
 }
 
@@ -90,7 +93,7 @@ pub fn load_text(text: &str, label: &str, dir: &Path) -> Result<CampaignPlan, Er
     let qlim = built.joint_limits();
     let slots = built.residual_units();
     let units = spec.detectors.iter().map(|d| slots.iter().find(|(name, _)| *name == d.observer).map_or("", |(_, unit)| *unit)).collect();
-    let summary = MetricsWithThresholdGrid { detectors: spec.detectors.iter().map(|d| (d.observer.clone(), d.values())).collect() };
+    let summary = MetricsWithThresholdGrid { detectors: spec.detectors.iter().map(|d| GridSpec { observer: d.observer.clone(), thresholds: d.values(), adaptive: !d.threshold_mode.is_fixed() }).collect() };
     let observers: Vec<String> = run.observer.iter().chain(&run.monitors).cloned().collect();
     let standard = Layout::new(LABELS.iter().map(|s| s.to_string()).collect(), base.dof(), 1, observers.clone());
     let mut layout = standard.clone();
@@ -123,7 +126,7 @@ fn extra_columns(spec: &CampaignSpec, observers: &[String], dof: usize) -> Vec<S
     for d in &spec.detectors {
         for what in ["false_alarms", "detection", "first_joint"] {
             for k in 1..=d.values().len() {
-                c.push(format!("grid_{what}_{}_t{k}", d.observer));
+                c.push(format!("grid_{what}_{}_t{k}", d.label()));
             }
         }
     }
@@ -148,7 +151,7 @@ impl CampaignPlan {
 
     /// The thresholds of detector `d`.
     pub(crate) fn thresholds(&self, d: usize) -> &[f64] {
-        &self.summary.detectors[d].1
+        &self.summary.detectors[d].thresholds
     }
 
     /// The residual unit of detector `d`.

@@ -3,6 +3,7 @@
 //! size, delays, isolation and identification; and a verdict on the base scenario's own
 //! detector at its own threshold.
 
+use ftc_core::scenario::ThresholdMode;
 use serde::Serialize;
 
 use super::stats::{auc, clopper_pearson, poisson_rate, spread, Interval, RocPoint, Spread};
@@ -46,12 +47,25 @@ pub struct Report {
 pub struct DetectorReport {
     /// The observer.
     pub observer: String,
+    /// `adaptive`: every threshold plus the bound of a healthy residual (absent: fixed).
+    #[serde(skip_serializing_if = "ThresholdMode::is_fixed")]
+    pub threshold_mode: ThresholdMode,
     /// The residual's unit.
     pub unit: String,
     /// The threshold grid.
     pub thresholds: Vec<f64>,
     /// Per condition of the campaign.
     pub populations: Vec<PopulationReport>,
+}
+
+impl DetectorReport {
+    /// Its name in files: the observer's, with `_adaptive` for an adaptive detector.
+    pub fn label(&self) -> String {
+        match self.threshold_mode {
+            ThresholdMode::Fixed => self.observer.clone(),
+            ThresholdMode::Adaptive => format!("{}_adaptive", self.observer),
+        }
+    }
 }
 
 /// One detector on one population (a condition: matched, a mismatch, a noise level).
@@ -232,7 +246,7 @@ impl Report {
             })
             .collect();
         let failed = rows.iter().filter(|r| r.completed != Some(true)).count();
-        let detectors = spec.detectors.iter().enumerate().map(|(d, g)| DetectorReport { observer: g.observer.clone(), unit: plan.unit(d).into(), thresholds: plan.thresholds(d).to_vec(), populations: (0..spec.conditions.len()).map(|c| population(plan, d, c, &scored)).collect() }).collect();
+        let detectors = spec.detectors.iter().enumerate().map(|(d, g)| DetectorReport { observer: g.observer.clone(), threshold_mode: g.threshold_mode, unit: plan.unit(d).into(), thresholds: plan.thresholds(d).to_vec(), populations: (0..spec.conditions.len()).map(|c| population(plan, d, c, &scored)).collect() }).collect();
         let mut configured = Vec::new();
         for o in plan.observers() {
             for c in 0..spec.conditions.len() {
@@ -248,7 +262,7 @@ fn value(plan: &CampaignPlan, r: &Row, column: &str) -> Option<f64> {
 }
 
 fn grid(plan: &CampaignPlan, d: usize, what: &str, k: usize) -> String {
-    format!("grid_{what}_{}_t{}", plan.spec.detectors[d].observer, k + 1)
+    format!("grid_{what}_{}_t{}", plan.spec.detectors[d].label(), k + 1)
 }
 
 fn false_alarms_at(plan: &CampaignPlan, d: usize, k: usize, runs: &[&Scored]) -> FalseAlarms {
@@ -428,7 +442,8 @@ impl Report {
             m += &format!("| {} | {} | {} | {} | {} | {} |\n", v.observer, v.condition, ci_opt(&v.false_alarms_per_hour), ci(&v.false_alarm_per_run), ci(&v.actuator_detection), delay(&v.actuator_delay));
         }
         for d in &self.detectors {
-            m += &format!("\n## Detector `{}` (residual in {}), threshold calibrated to P(false alarm per run) <= {}\n\n", d.observer, d.unit, self.calibration_target);
+            let mode = if d.threshold_mode.is_fixed() { "" } else { ", adaptive: each threshold plus the bound of a healthy residual" };
+            m += &format!("\n## Detector `{}` (residual in {}{mode}), threshold calibrated to P(false alarm per run) <= {}\n\n", d.observer, d.unit, self.calibration_target);
             m += "| population | healthy h | threshold | held-out P(FA per run) | held-out FA / h | AUC (all faults) | isolation accuracy |\n|---|---|---|---|---|---|---|\n";
             for p in &d.populations {
                 let c = &p.calibration;
