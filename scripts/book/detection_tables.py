@@ -4,10 +4,12 @@ the speed line, `ftc sweep sweeps/fault-1000.toml` run on the same machine just 
 
     python3 scripts/book/detection_tables.py EVALUATE_DIR SWEEP_DIR [--book docs/src] [--print]
     python3 scripts/book/detection_tables.py --mujoco FTC_DIR MUJOCO_DIR [--book docs/src] [--print]
+    python3 scripts/book/detection_tables.py --adaptive ADAPTIVE_DIR [--book docs/src] [--print]
 
 EVALUATE_DIR holds report.json and timing.json of the campaign, SWEEP_DIR timing.json of the
 sweep. With --mujoco: the reports of campaigns/paper-robust-mujoco.toml on ftc's plant and
-on MuJoCo's, side by side. Standard library only.
+on MuJoCo's, side by side. With --adaptive: the report of campaigns/paper-robust-adaptive.toml,
+each observer at fixed and at adaptive thresholds. Standard library only.
 """
 from __future__ import annotations
 
@@ -84,15 +86,46 @@ def plants(ftc_dir: Path, mujoco_dir: Path) -> str:
     return t + f"\n\n{te[0]['cases_run']} runs in {f(te[0]['seconds'], 1)} s on ftc's plant ({te[0]['threads']} threads), {te[1]['cases_run']} in {f(te[1]['seconds'], 1)} s on MuJoCo ({te[1]['threads']} worker threads)."
 
 
+def fixed_and_adaptive(r: dict) -> str:
+    """Per observer and population, its fixed and its adaptive detector on the same runs: at the
+    grid threshold nearest the paper's 2 (rad/s^2, or N m for the momentum residual) and at the
+    calibrated one."""
+    rows = []
+    by = {(d["observer"], d.get("threshold_mode", "fixed")): d for d in r["detectors"]}
+    for obs in dict.fromkeys(d["observer"] for d in r["detectors"]):
+        for p in range(len(by[(obs, "fixed")]["populations"])):
+            for mode in ("fixed", "adaptive"):
+                det = by.get((obs, mode))
+                if det is None:
+                    continue
+                pop = det["populations"][p]
+                k = min(range(len(det["thresholds"])), key=lambda i: abs(det["thresholds"][i] - 2.0))
+                fa = pop["false_alarms"][k]
+                roc = pop["roc_all"]["points"][k]
+                c = pop["calibration"]
+                th = "none in the grid" if c["threshold"] is None else f"{g(c['threshold'])}"
+                pd = {x["class"]: x for x in pop["classes"]}
+                step, loss = pd.get("additive step"), pd.get("loss")
+                delay = lambda x: "-" if x is None or x["delay"] is None else f(x["delay"]["median"])
+                rows.append([obs, mode, pop["condition"], ci(fa["per_hour"], 3), f(roc["detection"]), th, ci(c["held_out_per_hour"], 3), f(pop["roc_all"]["auc"]), "-" if step is None else f"{ci(step['detection'], 2)}, {delay(step)}", "-" if loss is None else f"{ci(loss['detection'], 2)}, {delay(loss)}"])
+    unit = {d["observer"]: d["unit"] for d in r["detectors"]}
+    head = ["observer", "threshold", "population", f"false alarms / h at {g(2.0)} (nearest grid value)", "P(detect), all faults, there", "calibrated threshold", "held-out false alarms / h there", "AUC", "additive step: P(detect), median delay s", "loss: P(detect), median delay s"]
+    units = ", ".join(f"{o} in {u}" for o, u in unit.items())
+    return table(head, rows) + f"\n\nThresholds in the residual's unit ({units}); an adaptive threshold is the grid value plus the bound of a healthy residual at each sample."
+
+
 def main(argv=None) -> None:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("evaluate", type=Path)
-    p.add_argument("sweep", type=Path)
+    p.add_argument("sweep", type=Path, nargs="?")
     p.add_argument("--mujoco", action="store_true", help="the two arguments are the ftc-plant and MuJoCo outputs of paper-robust-mujoco")
+    p.add_argument("--adaptive", action="store_true", help="the argument is the output of paper-robust-adaptive")
     p.add_argument("--book")
     p.add_argument("--print", action="store_true")
     a = p.parse_args(argv)
-    if a.mujoco:
+    if a.adaptive:
+        blocks = {"detection-adaptive": fixed_and_adaptive(load_json(a.evaluate / "report.json"))}
+    elif a.mujoco:
         blocks = {"detection-mujoco": plants(a.evaluate, a.sweep)}
     else:
         r = load_json(a.evaluate / "report.json")

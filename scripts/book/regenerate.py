@@ -19,6 +19,7 @@ identification-window  ftc scenario show paper-fault; ftc run FILE (2 cases)    
 cosim                python -m ftc.cosim --study --out C                         cosim-study
 detection            ftc sweep sweeps/fault-1000.toml; ftc evaluate campaigns/paper-robust.toml   detection-configured detection-calibrated detection-classes detection-speed
 detection-mujoco     ftc evaluate campaigns/paper-robust-mujoco.toml; ftc.evaluate(plant="mujoco")  detection-mujoco
+detection-adaptive   ftc evaluate campaigns/paper-robust-adaptive.toml              detection-adaptive
 """
 from __future__ import annotations
 
@@ -44,6 +45,7 @@ GENERATORS: dict[str, list[str]] = {
     "cosim": ["cosim-study"],
     "detection": ["detection-configured", "detection-calibrated", "detection-classes", "detection-speed"],
     "detection-mujoco": ["detection-mujoco"],
+    "detection-adaptive": ["detection-adaptive"],
 }
 
 
@@ -156,6 +158,11 @@ def run(group: str, o: Outputs, book: Path) -> None:
         print(f"running: {o.python} ftc.evaluate({spec.name}, plant='mujoco') into {on_mujoco}", flush=True)
         subprocess.run([o.python, "-c", script, str(spec), str(on_mujoco)], check=True)
         detection_tables.main(["--mujoco", str(on_ftc), str(on_mujoco)] + b)
+    elif group == "detection-adaptive":
+        import detection_tables
+
+        out = o.get("paper-robust-adaptive", "evaluate", str(ROOT / "campaigns" / "paper-robust-adaptive.toml"))
+        detection_tables.main(["--adaptive", str(out)] + b)
 
 
 def main(argv=None) -> None:
