@@ -111,7 +111,21 @@ def fixed_and_adaptive(r: dict) -> str:
     unit = {d["observer"]: d["unit"] for d in r["detectors"]}
     head = ["observer", "threshold", "population", f"false alarms / h at {g(2.0)} (nearest grid value)", "P(detect), all faults, there", "calibrated threshold", "held-out false alarms / h there", "AUC", "additive step: P(detect), median delay s", "loss: P(detect), median delay s"]
     units = ", ".join(f"{o} in {u}" for o, u in unit.items())
-    return table(head, rows) + f"\n\nThresholds in the residual's unit ({units}); an adaptive threshold is the grid value plus the bound of a healthy residual at each sample."
+    out = table(head, rows) + f"\n\nThresholds in the residual's unit ({units}); an adaptive threshold is the grid value plus the bound of a healthy residual at each sample."
+    # The smallest fault detected in 95 % of its runs, per joint, at the calibrated thresholds.
+    small = []
+    for obs in dict.fromkeys(d["observer"] for d in r["detectors"]):
+        for p in range(len(by[(obs, "fixed")]["populations"])):
+            cond = by[(obs, "fixed")]["populations"][p]["condition"]
+            for cls in ("additive step", "loss"):
+                cells = []
+                for mode in ("fixed", "adaptive"):
+                    det = by.get((obs, mode))
+                    c = None if det is None else next((x for x in det["populations"][p]["classes"] if x["class"] == cls), None)
+                    unit = "" if c is None or c["unit"] == "1" else f" {c['unit']}"
+                    cells.append("-" if c is None else ", ".join(f"j{j}: {'-' if v is None else g(v) + unit}" for j, v in c["smallest_detected_95"]))
+                small.append([obs, cond, cls] + cells)
+    return out + "\n\nThe smallest fault detected in 95 % of its runs, per joint, at the calibrated threshold (- : no size bin reached 95 %):\n\n" + table(["observer", "population", "class", "fixed", "adaptive"], small)
 
 
 def main(argv=None) -> None:
