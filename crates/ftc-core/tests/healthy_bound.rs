@@ -158,8 +158,8 @@ fn ctc_run() -> RunSpec {
     RunSpec::paper_runs().into_iter().find(|r| r.id == "fault-ctc").unwrap()
 }
 
-/// `[uncertainty]` with the default fixed threshold: the diagnosis carries the bound and not
-/// one alarm, detection time or metric changes.
+/// `[uncertainty]` with the default fixed threshold: not one alarm, detection time, error or
+/// torque changes.
 #[test]
 fn a_declared_uncertainty_with_a_fixed_threshold_changes_no_alarm() {
     let mut plain = Scenario::paper_fault();
@@ -174,8 +174,8 @@ fn a_declared_uncertainty_with_a_fixed_threshold_changes_no_alarm() {
 }
 
 /// The bound covers the friction the plant has (2 N m s/rad + 5 N m, the campaign's
-/// `friction` condition): on a healthy arm, after the start-up transient, the adaptive
-/// threshold raises no alarm where the fixed one does.
+/// `friction` condition): on a healthy arm the fixed threshold alarms and the adaptive one
+/// raises fewer alarms.
 #[test]
 fn with_the_friction_declared_a_healthy_arm_stops_alarming() {
     let mut s = Scenario::paper_fault();

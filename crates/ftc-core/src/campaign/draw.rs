@@ -88,9 +88,6 @@ impl CampaignSpec {
         s.trajectory = self.motion_of(motion, base, qlim, &mut rng);
         let c = &self.conditions[condition];
         s.plant = c.plant.clone();
-        if self.uncertainty.is_some() {
-            s.uncertainty = self.uncertainty.clone();
-        }
         s.noise = c.noise.as_ref().map(|n| SensorNoise { seed: rng.random(), position_std: n.position_std.clone(), velocity_std: n.velocity_std.clone() });
         self.add_detectors(&mut s);
         let mut labels = Labels { condition, class, joint: None, size: 0.0, onset: None, motion, calibration: class.is_none() && self.calibration.calibrates(p / conditions) };
@@ -141,12 +138,16 @@ impl CampaignSpec {
         Some((s, labels))
     }
 
-    /// Adds every detector's observer that `s`'s run lacks to its monitors.
+    /// Adds every detector's observer that `s`'s run lacks to its monitors, and the
+    /// campaign's declared uncertainty (what adaptive detectors bound), if it has one.
     pub fn add_detectors(&self, s: &mut Scenario) {
         for d in &self.detectors {
             if s.run.observer.as_deref() != Some(d.observer.as_str()) && !s.run.monitors.contains(&d.observer) {
                 s.run.monitors.push(d.observer.clone());
             }
+        }
+        if self.uncertainty.is_some() {
+            s.uncertainty = self.uncertainty.clone();
         }
     }
 

@@ -81,13 +81,9 @@ fn default_threshold_count() -> usize {
 }
 
 impl DetectorGrid {
-    /// Its name in columns and reports: the observer's, with `_adaptive` for an adaptive one
-    /// (so one observer can be scored both ways on the same runs).
+    /// Its name in columns and reports ([`ThresholdMode::label`]).
     pub fn label(&self) -> String {
-        match self.threshold_mode {
-            ThresholdMode::Fixed => self.observer.clone(),
-            ThresholdMode::Adaptive => format!("{}_adaptive", self.observer),
-        }
+        self.threshold_mode.label(&self.observer)
     }
 
     /// The grid, ascending.

@@ -98,7 +98,6 @@ impl<R: RobotModel<N> + MismatchedModel, const N: usize> HealthyResidualBound<R,
             torque: SVector::zeros(),
         })
     }
-
 }
 
 impl<R: RobotModel<N>, const N: usize> HealthyResidualBound<R, N> {

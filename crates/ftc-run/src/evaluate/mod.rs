@@ -61,13 +61,10 @@ fn base_of(spec: &CampaignSpec, dir: &Path) -> Result<(Scenario, PathBuf), Strin
     }
 }
 
-/// The observers of `base`'s run with the campaign's detectors added as monitors.
+/// `base` with the campaign's detectors added as monitors and its declared uncertainty.
 fn with_detectors(spec: &CampaignSpec, base: &Scenario) -> Scenario {
     let mut s = base.clone();
     spec.add_detectors(&mut s);
-    if spec.uncertainty.is_some() {
-        s.uncertainty = spec.uncertainty.clone();
-    }
     s
 }
 

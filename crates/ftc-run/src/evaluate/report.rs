@@ -59,12 +59,9 @@ pub struct DetectorReport {
 }
 
 impl DetectorReport {
-    /// Its name in files: the observer's, with `_adaptive` for an adaptive detector.
+    /// Its name in files ([`ThresholdMode::label`]).
     pub fn label(&self) -> String {
-        match self.threshold_mode {
-            ThresholdMode::Fixed => self.observer.clone(),
-            ThresholdMode::Adaptive => format!("{}_adaptive", self.observer),
-        }
+        self.threshold_mode.label(&self.observer)
     }
 }
 
