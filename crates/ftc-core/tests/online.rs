@@ -60,26 +60,38 @@ fn a_hand_written_loop_through_the_block_equals_the_simulator() {
     }
 }
 
-/// The identification's target on `paper-fault`: joint 1 additive, joints 2 and 3 losses of 0.5 and 0.35.
+/// The identification's target on `paper-fault`: from 2 s after each onset on (joint 1 at
+/// 10 s, joints 2 and 3 at 20 s), joint 1 reads additive, joints 2 and 3 read losses within
+/// 10 % of 0.5 and 0.35, sample after sample to the end.
 #[test]
-fn identification_names_the_paper_faults_and_sizes_the_losses() {
+fn identification_names_the_paper_faults_and_sizes_the_losses_within_two_seconds() {
     let s = Scenario::paper_fault();
     let run = spec("fault-gfxtsmc");
     let result = BuiltRun::akb(&s, &run).unwrap().simulate();
     let m = metrics::compute(&run, &s, &result);
     let rec = &result.recording;
+    let h = s.timing.sample_period;
+    let additive = IdentifiedKind::code(Some(IdentifiedKind::Additive));
+    let loss_code = IdentifiedKind::code(Some(IdentifiedKind::Loss));
     for obs in ["fxtsosmo", "fxtsmo"] {
         let id = &m.identification[obs];
         assert_eq!(id.kind, vec![Some(IdentifiedKind::Additive), Some(IdentifiedKind::Loss), Some(IdentifiedKind::Loss)], "{obs}");
-        for (j, truth) in [(1, 0.5), (2, 0.35)] {
-            let end = id.loss[j].unwrap();
-            assert!((end - truth).abs() <= 0.1 * truth, "{obs} joint {}: final loss {end}, true {truth}", j + 1);
-            assert!(id.loss_std[j].unwrap() < 0.05, "{obs} joint {}: std {:?}", j + 1, id.loss_std[j]);
-            // Within 10 % of the truth from 2.5 s after the onset at 20 s (2 s is the issue's
-            // target; joint 3 gets there at about 22.2 s, see the README).
+        for (j, onset, truth) in [(0, 10.0, None), (1, 20.0, Some(0.5)), (2, 20.0, Some(0.35))] {
+            let kind = rec.column(&format!("{obs}.kind{}", j + 1)).unwrap();
             let loss = rec.column(&format!("{obs}.loss{}", j + 1)).unwrap();
-            let worst = (22_500..rec.rows()).map(|k| (loss[k] - truth).abs() / truth).fold(0.0, f64::max);
-            assert!(worst <= 0.1, "{obs} joint {}: worst relative error after 22.5 s {worst}", j + 1);
+            let from = ((onset + 2.0) / h).round() as usize;
+            for k in from..rec.rows() {
+                match truth {
+                    None => assert_eq!(kind[k], additive, "{obs} joint {} at {} s", j + 1, k as f64 * h),
+                    Some(t) => {
+                        assert_eq!(kind[k], loss_code, "{obs} joint {} at {} s", j + 1, k as f64 * h);
+                        assert!((loss[k] - t).abs() <= 0.1 * t, "{obs} joint {} at {} s: loss {}, true {t}", j + 1, k as f64 * h, loss[k]);
+                    }
+                }
+            }
+            if truth.is_some() {
+                assert!(id.loss_std[j].unwrap() < 0.05, "{obs} joint {}: std {:?}", j + 1, id.loss_std[j]);
+            }
         }
     }
 }

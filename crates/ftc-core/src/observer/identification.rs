@@ -24,18 +24,37 @@
 //!
 //! and without compensation z_i = tau_i and theta_i = beta_i. Both are one-parameter least
 //! squares fits over exponentially weighted sums with time constant `window` (the additive
-//! model is local: an additive fault need only be constant over a window), restarted when the
-//! joint's alarm first rises (fault-free samples would pull theta to 0). Each alarmed sample
-//! adds the log ratio of the two residuals, `ln(rss_additive / rss_loss)`, to the joint's
-//! evidence; the kind is a loss while the evidence is positive and theta lies in [0, 1). The
-//! loss estimate is the current window's. A later alarm of the same joint (|Omega_hat| dipping
-//! under the threshold while a loss acts on a torque crossing zero) does not restart the fit.
-//! Uncertainty: the standard error of beta, `sqrt(s^2 / sum z^2)`, carried to theta by the
-//! delta method; residuals of a sampled sliding-mode observer are correlated in time, so this
-//! understates the real uncertainty.
+//! model is local: an additive fault need only be constant over a window), restarted at the
+//! joint's first alarm (fault-free samples would pull theta to 0; a later alarm of the same
+//! joint, |Omega_hat| dipping under the threshold while a loss acts on a torque crossing
+//! zero, is the same fault). Before the fits, r is cleared of the joint's nuisance terms
+//! (constant, viscous and dry friction) fitted on its healthy window and held from the
+//! alarm ([`super::nuisance`]), so that friction and an offset are not read as a fault.
+//!
+//! **The kind, by a sequential probability ratio test** (Wald): each alarmed sample adds
+//! the log-likelihood ratio, loss over additive, of its one-step prediction errors under the
+//! two fits of the window before it, Gaussian with the fits' own mean squares:
+//!
+//! ```text
+//! lambda = 1/2 ln(s_A^2 / s_L^2) + e_A^2 / (2 s_A^2) - e_L^2 / (2 s_L^2)
+//! ```
+//!
+//! weighted by `h / correlation_time` (samples of a sampled observer are not independent:
+//! one independent sample per correlation time). The sum decides "loss" at
+//! `ln((1 - p) / p)` and "additive" at `ln(p / (1 - p))`, p = `error_probability` for both
+//! errors, and is held between the two (a repeated test, as Page's CUSUM: evidence older
+//! than the last decision cannot outweigh new evidence by more than the distance between
+//! the thresholds, so the observer's transient after an onset costs at most one crossing).
+//! Until the first crossing the kind is undecided. A "loss" outside [0, 1) is not a loss.
+//! The error probabilities hold for independent Gaussian errors; those of an observer's
+//! residual are neither, so they are a design value, not a measured rate.
+//! Uncertainty of the loss: the standard error of beta, `sqrt(s^2 / sum z^2)`, carried to
+//! theta by the delta method; it understates the real one for the same reason.
 
 use nalgebra::{SMatrix, SVector};
 use serde::{Deserialize, Serialize};
+
+use super::nuisance::NuisanceFit;
 
 /// What the identification says of one joint.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -61,13 +80,30 @@ impl IdentifiedKind {
 /// The current identification of one joint.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct JointIdentification {
-    /// None until the joint's first alarm has gathered enough samples.
+    /// None until the sequential test first decides, after the joint's first alarm.
     pub kind: Option<IdentifiedKind>,
     /// theta = c gamma, the fraction of torque lost (meaningful when `kind` is a loss).
     pub loss: f64,
     /// Standard error of `loss` by the delta method (an understatement, see the module doc);
     /// `f64::MAX` when no finite fit exists yet.
     pub loss_std: f64,
+}
+
+/// How the identification weighs its data (`[detection]`'s `identification_*`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct IdentificationParams {
+    /// Time constant of the fits' exponential window after the alarm, s.
+    pub window: f64,
+    /// Time constant of the healthy window's nuisance fit, s.
+    pub nuisance_window: f64,
+    /// Probability of each wrong decision of the sequential test (loss for additive and
+    /// additive for loss), in (0, 0.5).
+    pub error_probability: f64,
+    /// Time over which the residual's errors count as one independent sample, s.
+    pub correlation_time: f64,
+    /// Time after the first alarm that the fits and the test leave to the fault's onset and
+    /// the observer's convergence, s.
+    pub settle: f64,
 }
 
 /// Sums of one joint's two fits: loss `y = -beta z` and additive `y = b`.
@@ -81,6 +117,18 @@ struct Sums {
     yy: f64,
 }
 
+/// One window's two fits.
+struct Fit {
+    beta: f64,
+    /// Variance of beta.
+    var: f64,
+    /// The additive model's constant.
+    b: f64,
+    /// Mean squared errors of the loss and the additive model.
+    ms_loss: f64,
+    ms_add: f64,
+}
+
 impl Sums {
     #[inline]
     fn add(&mut self, l: f64, z: f64, y: f64) {
@@ -92,8 +140,7 @@ impl Sums {
         self.yy = l * self.yy + y * y;
     }
 
-    /// beta, its variance, and the residuals of the loss and the additive model.
-    fn fit(&self) -> Option<(f64, f64, f64, f64)> {
+    fn fit(&self) -> Option<Fit> {
         if !(self.zz > 0.0 && self.w > 1.0) {
             return None;
         }
@@ -101,13 +148,26 @@ impl Sums {
         let rss_loss = (self.yy - self.zy * self.zy / self.zz).max(0.0);
         let rss_add = (self.yy - self.y * self.y / self.w).max(0.0);
         let var = rss_loss / (self.w - 1.0) / self.zz;
-        Some((beta, var, rss_loss, rss_add))
+        Some(Fit { beta, var, b: self.y / self.w, ms_loss: rss_loss / self.w, ms_add: rss_add / self.w })
     }
 }
 
-/// Bound on one sample's log residual ratio, so that a window with a residual of exactly 0
-/// (noise-free data) cannot outweigh everything before it.
-const LOG_RATIO_CAP: f64 = 10.0;
+/// The variance floor of the test, relative to the window's mean square of y: a fit that
+/// is exact (noise-free data) is not infinitely sure.
+const RELATIVE_VARIANCE_FLOOR: f64 = 1e-12;
+
+/// One joint's state.
+#[derive(Clone, Copy, Debug)]
+struct Joint {
+    started: bool,
+    /// Samples since the first alarm.
+    since: u64,
+    window: Sums,
+    nuisance: NuisanceFit,
+    /// Log-likelihood ratio of the sequential test.
+    llr: f64,
+    state: JointIdentification,
+}
 
 /// Fault identifier of all joints; no allocation, O(N^2) per sample.
 #[derive(Clone, Debug)]
@@ -116,44 +176,67 @@ pub struct FaultIdentifier<const N: usize> {
     /// Effective number of samples before an estimate is reported.
     min_weight: f64,
     compensated: bool,
-    window: [Sums; N],
-    /// Accumulated log-likelihood ratio, loss over additive, since the first alarm.
-    evidence: [f64; N],
-    state: [JointIdentification; N],
+    /// h / correlation_time.
+    evidence_weight: f64,
+    /// Samples after the first alarm at which the fits restart and the test begins.
+    settle_samples: u64,
+    /// The test's thresholds: decide a loss at or above, additive at or below minus it.
+    decide: f64,
+    fresh: Joint,
+    joints: [Joint; N],
+    ids: [JointIdentification; N],
 }
 
 impl<const N: usize> FaultIdentifier<N> {
-    /// `window`: time constant of the exponential weighting, s; `h`: sample period, s;
-    /// `compensated`: whether the controller subtracts a driving observer's estimate.
-    pub fn new(window: f64, h: f64, compensated: bool) -> Self {
-        let samples = (window / h).max(1.0);
+    /// `h`: sample period, s; `compensated`: whether the controller subtracts a driving
+    /// observer's estimate.
+    pub fn new(p: &IdentificationParams, h: f64, compensated: bool) -> Self {
+        let samples = (p.window / h).max(1.0);
+        let fresh = Joint { started: false, since: 0, window: Sums::default(), nuisance: NuisanceFit::new(p.nuisance_window, h), llr: 0.0, state: JointIdentification::default() };
         Self {
             decay: (-1.0 / samples).exp(),
             min_weight: (0.05 * samples).max(2.0),
             compensated,
-            window: [Sums::default(); N],
-            evidence: [0.0; N],
-            state: [JointIdentification::default(); N],
+            evidence_weight: h / p.correlation_time,
+            settle_samples: (p.settle / h).round() as u64,
+            decide: ((1.0 - p.error_probability) / p.error_probability).ln(),
+            fresh,
+            joints: [fresh; N],
+            ids: [JointIdentification::default(); N],
         }
     }
 
-    /// Nothing identified, fits and evidence cleared.
+    /// Nothing identified, fits, nuisance and evidence cleared.
     pub fn reset(&mut self) {
-        self.window = [Sums::default(); N];
-        self.evidence = [0.0; N];
-        self.state = [JointIdentification::default(); N];
+        self.joints = [self.fresh; N];
+        self.ids = [JointIdentification::default(); N];
     }
 
     /// The current identification per joint.
     pub fn joints(&self) -> &[JointIdentification; N] {
-        &self.state
+        &self.ids
     }
 
-    /// One sample: the nominal M, `Omega_hat`, the applied torque, the alarms after this
-    /// sample and where they rose in it.
-    pub fn update(&mut self, m: &SMatrix<f64, N, N>, estimate: &SVector<f64, N>, tau: &SVector<f64, N>, alarm: &[bool; N], raised: &[bool; N]) {
-        let additive: [bool; N] = std::array::from_fn(|j| self.state[j].kind == Some(IdentifiedKind::Additive));
-        let r = m * estimate;
+    /// The nuisance coefficients `[c0, c1, c2]` a joint holds since its alarm.
+    pub fn nuisance(&self, joint: usize) -> Option<[f64; 3]> {
+        self.joints[joint].nuisance.coefficients()
+    }
+
+    /// One sample: the nominal M, `Omega_hat`, the measured velocity, the applied torque, the
+    /// alarms after this sample and where they rose in it.
+    #[allow(clippy::too_many_arguments)]
+    pub fn update(&mut self, m: &SMatrix<f64, N, N>, estimate: &SVector<f64, N>, qd: &SVector<f64, N>, tau: &SVector<f64, N>, alarm: &[bool; N], raised: &[bool; N]) {
+        for i in 0..N {
+            if raised[i] && !self.joints[i].started {
+                let j = &mut self.joints[i];
+                j.started = true;
+                j.window = Sums::default();
+                j.llr = 0.0;
+                j.nuisance.hold();
+            }
+        }
+        let additive: [bool; N] = std::array::from_fn(|j| self.ids[j].kind == Some(IdentifiedKind::Additive));
+        let r = m * estimate - SVector::<f64, N>::from_fn(|i, _| self.joints[i].nuisance.at(qd[i]));
         let mut leak_free = r;
         if additive.iter().any(|&a| a) {
             // M_AA (positive definite, as M) embedded in the identity: one fixed-size solve gives a_A.
@@ -167,29 +250,59 @@ impl<const N: usize> FaultIdentifier<N> {
                 }
             }
         }
+        // An additive fault leaks into the other rows until it is decided: the joint that
+        // leans most towards additive decides first, and its decision restarts the tests of
+        // the undecided joints on data without its leak.
+        let leaning = self.joints.iter().filter(|j| j.started && j.state.kind.is_none()).map(|j| j.llr).fold(f64::INFINITY, f64::min);
+        let mut decided_additive = false;
         for i in 0..N {
-            let r = leak_free[i];
-            // Only the first alarm restarts the fit: a fault that persists while |Omega_hat|
-            // dips under the threshold (a loss on a torque crossing zero) is the same fault.
-            if raised[i] && self.state[i].kind.is_none() {
-                self.window[i] = Sums::default();
-                self.evidence[i] = 0.0;
-            }
-            let z = if self.compensated { tau[i] + r } else { tau[i] };
-            self.window[i].add(self.decay, z, r);
-            if !alarm[i] || self.window[i].w < self.min_weight {
+            let y = leak_free[i];
+            let j = &mut self.joints[i];
+            if !j.started {
+                j.nuisance.add(qd[i], y);
                 continue;
             }
-            let Some((beta, var, loss_rss, add_rss)) = self.window[i].fit() else { continue };
-            let (theta, std) = if self.compensated { (beta / (1.0 + beta), var.sqrt() / ((1.0 + beta) * (1.0 + beta))) } else { (beta, var.sqrt()) };
-            let tiny = f64::MIN_POSITIVE;
-            self.evidence[i] += ((add_rss + tiny) / (loss_rss + tiny)).ln().clamp(-LOG_RATIO_CAP, LOG_RATIO_CAP);
-            let st = &mut self.state[i];
-            if theta.is_finite() && std.is_finite() || st.kind.is_none() {
-                (st.loss, st.loss_std) = if theta.is_finite() && std.is_finite() { (theta, std) } else { (0.0, f64::MAX) };
+            let z = if self.compensated { tau[i] + y } else { tau[i] };
+            j.since += 1;
+            if j.since == self.settle_samples {
+                j.window = Sums::default();
             }
-            let loss = self.evidence[i] > 0.0 && (0.0..1.0).contains(&st.loss);
-            st.kind = Some(if loss { IdentifiedKind::Loss } else { IdentifiedKind::Additive });
+            let testing = j.state.kind.is_none() && j.since > self.settle_samples && alarm[i] && j.window.w >= self.min_weight;
+            let before = j.window.fit().filter(|_| testing);
+            j.window.add(self.decay, z, y);
+            if let Some(f) = before {
+                let floor = RELATIVE_VARIANCE_FLOOR * (j.window.yy / j.window.w) + f64::MIN_POSITIVE;
+                let (s_l, s_a) = (f.ms_loss.max(floor), f.ms_add.max(floor));
+                let (e_l, e_a) = (y + f.beta * z, y - f.b);
+                let lambda = 0.5 * (s_a / s_l).ln() + e_a * e_a / (2.0 * s_a) - e_l * e_l / (2.0 * s_l);
+                if lambda.is_finite() {
+                    j.llr += self.evidence_weight * lambda;
+                }
+            }
+            if !alarm[i] || j.window.w < self.min_weight {
+                continue;
+            }
+            let Some(f) = j.window.fit() else { continue };
+            let (theta, std) = if self.compensated { (f.beta / (1.0 + f.beta), f.var.sqrt() / ((1.0 + f.beta) * (1.0 + f.beta))) } else { (f.beta, f.var.sqrt()) };
+            let st = &mut j.state;
+            if theta.is_finite() && std.is_finite() {
+                (st.loss, st.loss_std) = (theta, std);
+            } else if st.kind.is_none() {
+                (st.loss, st.loss_std) = (0.0, f64::MAX);
+            }
+            if st.kind.is_none() && j.llr >= self.decide {
+                st.kind = Some(if (0.0..1.0).contains(&st.loss) { IdentifiedKind::Loss } else { IdentifiedKind::Additive });
+            } else if st.kind.is_none() && j.llr <= -self.decide && j.llr <= leaning {
+                st.kind = Some(IdentifiedKind::Additive);
+                decided_additive = true;
+            }
+            self.ids[i] = *st;
+        }
+        if decided_additive {
+            for j in self.joints.iter_mut().filter(|j| j.started && j.state.kind.is_none()) {
+                j.window = Sums::default();
+                j.llr = 0.0;
+            }
         }
     }
 }
@@ -199,35 +312,67 @@ mod tests {
     use super::*;
     use nalgebra::{Matrix2, Vector2};
 
-    /// Data of the model `r = -theta o tau + M a` (plus noise), the applied torque tau being
-    /// tau_n, or with a converged compensation tau_n - M Omega.
-    fn run(theta: Vector2<f64>, a: impl Fn(f64) -> Vector2<f64>, compensated: bool) -> [JointIdentification; 2] {
-        let h = 1e-3;
-        let mut id = FaultIdentifier::<2>::new(1.0, h, compensated);
-        for k in 0..3000 {
-            let t = k as f64 * h;
-            let m = Matrix2::new(3.0 + 0.5 * t.cos(), 0.6 * (0.7 * t).sin(), 0.6 * (0.7 * t).sin(), 1.5);
-            let tau_n = Vector2::new(20.0 + 10.0 * (2.0 * t).sin(), 5.0 + 3.0 * (1.3 * t).cos());
-            // Omega = -M^-1 theta o tau + a and, compensated, tau = tau_n - M Omega.
-            let (tau, omega) = if compensated {
-                // (I - Theta) M Omega = -Theta tau_n + M a.
-                let lhs = Matrix2::from_diagonal(&theta.map(|v| 1.0 - v)) * m;
-                let omega = lhs.try_inverse().unwrap() * (-theta.component_mul(&tau_n) + m * a(t));
-                (tau_n - m * omega, omega)
-            } else {
-                (tau_n, m.try_inverse().unwrap() * (-theta.component_mul(&tau_n)) + a(t))
-            };
-            // Measurement-like noise, so that the fit has a residual to weigh the causes by.
-            let r = m * omega + Vector2::new(0.05 * (91.0 * t).sin(), 0.05 * (73.0 * t + 1.0).cos());
-            id.update(&m, &(m.try_inverse().unwrap() * r), &tau, &[true, true], &[k == 0, k == 0]);
+    const H: f64 = 1e-3;
+
+    fn params() -> IdentificationParams {
+        IdentificationParams { window: 1.0, nuisance_window: 5.0, error_probability: 1e-3, correlation_time: 0.02, settle: 0.5 }
+    }
+
+    /// The identification's data from the model `r = -theta o tau - F(q') + M a` (plus noise),
+    /// F a friction with an offset, the applied torque tau being tau_n, or with a converged
+    /// compensation tau_n - r. The fault acts and the alarm is raised from `onset`; returns
+    /// the identification at `end` and the identifier.
+    struct Case {
+        theta: Vector2<f64>,
+        a: Vector2<f64>,
+        /// Viscous, dry and offset terms of F per joint.
+        friction: [[f64; 3]; 2],
+        compensated: bool,
+        onset: f64,
+        end: f64,
+    }
+
+    impl Case {
+        fn clean(theta: Vector2<f64>, a: Vector2<f64>, compensated: bool) -> Self {
+            Self { theta, a, friction: [[0.0; 3]; 2], compensated, onset: 0.0, end: 3.5 }
         }
-        *id.joints()
+
+        fn run(&self) -> FaultIdentifier<2> {
+            let mut id = FaultIdentifier::<2>::new(&params(), H, self.compensated);
+            let steps = (self.end / H).round() as usize;
+            let first = (self.onset / H).round() as usize;
+            for k in 0..steps {
+                let t = k as f64 * H;
+                let m = Matrix2::new(3.0 + 0.5 * t.cos(), 0.6 * (0.7 * t).sin(), 0.6 * (0.7 * t).sin(), 1.5);
+                let tau_n = Vector2::new(20.0 + 10.0 * (2.0 * t).sin(), 5.0 + 3.0 * (1.3 * t).cos());
+                let qd = Vector2::new(1.2 * (1.1 * t).sin(), 0.9 * (0.8 * t + 0.3).cos());
+                let f = Vector2::from_fn(|i, _| {
+                    let [d, c, o] = self.friction[i];
+                    d * qd[i] + c * (qd[i] / 0.01).tanh() + o
+                });
+                let faulty = k >= first;
+                let (theta, a) = if faulty { (self.theta, self.a) } else { (Vector2::zeros(), Vector2::zeros()) };
+                let exo = -f + m * a;
+                // With tau = tau_n - r, row i gives r_i (1 - theta_i) = -theta_i tau_n,i + exo_i.
+                let (tau, r) = if self.compensated {
+                    let r = Vector2::from_fn(|i, _| (-theta[i] * tau_n[i] + exo[i]) / (1.0 - theta[i]));
+                    (tau_n - r, r)
+                } else {
+                    (tau_n, -theta.component_mul(&tau_n) + exo)
+                };
+                // Measurement-like noise, so that the fits have residuals to weigh the causes by.
+                let r = r + Vector2::new(0.05 * (91.0 * t).sin(), 0.05 * (73.0 * t + 1.0).cos());
+                let up = [k == first; 2];
+                id.update(&m, &(m.try_inverse().unwrap() * r), &qd, &tau, &[faulty; 2], &up);
+            }
+            id
+        }
     }
 
     #[test]
     fn separates_a_loss_from_an_additive_fault() {
         for compensated in [false, true] {
-            let j = run(Vector2::new(0.4, 0.0), |_| Vector2::new(0.0, 7.0), compensated);
+            let j = *Case::clean(Vector2::new(0.4, 0.0), Vector2::new(0.0, 7.0), compensated).run().joints();
             assert_eq!(j[0].kind, Some(IdentifiedKind::Loss), "compensated {compensated}: {j:?}");
             assert!((j[0].loss - 0.4).abs() < 2e-3, "{j:?}");
             assert!(j[0].loss_std > 0.0 && j[0].loss_std < 2e-3, "{j:?}");
@@ -237,9 +382,44 @@ mod tests {
 
     #[test]
     fn an_additive_fault_does_not_leak_into_the_other_joints_loss() {
-        let j = run(Vector2::new(0.0, 0.35), |_| Vector2::new(12.0, 0.0), true);
+        let j = *Case::clean(Vector2::new(0.0, 0.35), Vector2::new(12.0, 0.0), true).run().joints();
         assert_eq!(j[0].kind, Some(IdentifiedKind::Additive), "{j:?}");
         assert_eq!(j[1].kind, Some(IdentifiedKind::Loss), "{j:?}");
         assert!((j[1].loss - 0.35).abs() < 2e-3, "{j:?}");
+    }
+
+    #[test]
+    fn the_test_waits_for_the_settling_time_then_decides() {
+        let mut case = Case::clean(Vector2::new(0.4, 0.0), Vector2::new(0.0, 7.0), true);
+        case.end = 0.5;
+        let j = *case.run().joints();
+        assert_eq!(j.map(|j| j.kind), [None, None], "undecided before the settling time: {j:?}");
+        // After it, joint 2 decides first (additive), which restarts joint 1's test on data
+        // without joint 2's leak; each decision takes the window's minimum weight (50 ms) plus
+        // Wald's threshold's worth of evidence.
+        case.end = 0.5 + 0.5;
+        let j = *case.run().joints();
+        assert_eq!(j.map(|j| j.kind), [Some(IdentifiedKind::Loss), Some(IdentifiedKind::Additive)], "{j:?}");
+    }
+
+    #[test]
+    fn friction_and_an_offset_of_the_healthy_window_are_not_read_as_the_fault() {
+        // Friction (2 N m s/rad, 5 N m) and a 1.5 N m offset on a joint carrying 10-30 N m:
+        // read as part of the fault, they move the loss by tens of percent.
+        for compensated in [false, true] {
+            let mut case = Case::clean(Vector2::new(0.3, 0.0), Vector2::new(0.0, 4.0), compensated);
+            case.friction = [[2.0, 5.0, 1.5], [1.0, 3.0, -0.5]];
+            case.onset = 8.0;
+            case.end = 11.5;
+            let id = case.run();
+            let j = *id.joints();
+            let n = id.nuisance(0).expect("an 8 s healthy window holds a fit");
+            for (got, want) in n.iter().zip([-1.5, -2.0, -5.0]) {
+                assert!((got - want).abs() < 0.05, "compensated {compensated}: {n:?}");
+            }
+            assert_eq!(j[0].kind, Some(IdentifiedKind::Loss), "compensated {compensated}: {j:?}");
+            assert!((j[0].loss - 0.3).abs() < 0.01, "compensated {compensated}: {j:?}");
+            assert_eq!(j[1].kind, Some(IdentifiedKind::Additive), "compensated {compensated}: {j:?}");
+        }
     }
 }

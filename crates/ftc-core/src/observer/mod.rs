@@ -8,6 +8,7 @@ pub mod fxtsosmo;
 pub mod healthy_bound;
 pub mod identification;
 pub mod momentum;
+pub mod nuisance;
 
 use nalgebra::SVector;
 
@@ -19,7 +20,8 @@ pub use detector::{DetectionScore, DetectionSummary, FaultDetector};
 pub use fxtsmo::{FixedTimeSlidingModeObserver, FxtsmoParams};
 pub use fxtsosmo::{Compensation, FixedTimeSuperTwistingObserver, FxtsosmoParams};
 pub use healthy_bound::{HealthyResidualBound, UncertaintySpec};
-pub use identification::{FaultIdentifier, IdentifiedKind, JointIdentification};
+pub use identification::{FaultIdentifier, IdentificationParams, IdentifiedKind, JointIdentification};
+pub use nuisance::NuisanceFit;
 pub use momentum::{GeneralizedMomentumObserver, MomentumParams};
 
 /// What an observer is given at a sample t_k, held over [t_k, t_k + h] (SPEC section 3).

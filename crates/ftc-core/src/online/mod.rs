@@ -388,7 +388,7 @@ impl<M: RobotModel<N>, const N: usize> FaultTolerantController<M, N> {
             };
             let alarm = if self.adaptive_threshold { s.detector.update_with_margin(t, &estimate, &margin) } else { s.detector.update(t, &estimate) };
             let raised = *s.detector.raised();
-            s.identifier.update(&d.m, &estimate, &tau_fed, &alarm, &raised);
+            s.identifier.update(&d.m, &estimate, &x.qd, &tau_fed, &alarm, &raised);
             for (first, up) in s.first_alarm.iter_mut().zip(raised) {
                 if up && first.is_none() {
                     *first = Some(t);

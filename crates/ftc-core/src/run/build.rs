@@ -67,7 +67,7 @@ pub fn online_block<R: RobotModel<M> + MismatchedModel, const M: usize>(scenario
             return Err(ScenarioError::Combination(format!("observer '{name}' is attached twice; each observer may appear once")));
         }
         let detector = FaultDetector::new(vector(&scenario.detection.threshold), scenario.detection.dwell);
-        let identifier = FaultIdentifier::new(scenario.detection.identification_window, h, run.observer.is_some());
+        let identifier = FaultIdentifier::new(&scenario.detection.identification(), h, run.observer.is_some());
         observers.push(ObserverSlot::new(observer(scenario, name)?, detector, identifier, *role));
     }
     let healthy_bound = scenario.uncertainty.as_ref().map(|u| HealthyResidualBound::new(&nominal, u, h)).transpose().map_err(|e| ScenarioError::Combination(e.to_string()))?;

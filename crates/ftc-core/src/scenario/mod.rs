@@ -173,6 +173,20 @@ pub struct DetectionConfig {
     /// Time constant of the fault identification's exponential window, s (beyond the paper).
     #[serde(default = "default_identification_window")]
     pub identification_window: f64,
+    /// Time constant of the healthy window's nuisance fit (constant, viscous and dry friction)
+    /// the identification removes from the residual, s.
+    #[serde(default = "default_identification_nuisance_window")]
+    pub identification_nuisance_window: f64,
+    /// Probability of each wrong decision of the identification's sequential test.
+    #[serde(default = "default_identification_error_probability")]
+    pub identification_error_probability: f64,
+    /// Time over which the residual's errors count as one independent sample in that test, s.
+    #[serde(default = "default_identification_correlation_time")]
+    pub identification_correlation_time: f64,
+    /// Time after a joint's first alarm that the identification leaves to the fault's onset
+    /// and the observer's convergence before it fits and tests, s.
+    #[serde(default = "default_identification_settle")]
+    pub identification_settle: f64,
     /// W of the sensor-consistency residual (observer::consistency), s.
     #[serde(default = "default_sensor_window")]
     pub sensor_window: f64,
@@ -215,6 +229,42 @@ impl ThresholdMode {
 
 fn default_identification_window() -> f64 {
     1.0
+}
+
+/// 5 s: several periods of the paper's 10 s motion's faster harmonics, so that the velocity
+/// crosses zero in the window and viscous and dry friction separate from the constant.
+pub fn default_identification_nuisance_window() -> f64 {
+    5.0
+}
+
+/// 1e-3 for each wrong decision: Wald's thresholds at +-6.9.
+pub fn default_identification_error_probability() -> f64 {
+    1e-3
+}
+
+/// 20 ms: the detector's dwell in the paper, the time the observers' residual takes to
+/// follow a change.
+pub fn default_identification_correlation_time() -> f64 {
+    0.02
+}
+
+/// 0.5 s: a fault of the paper reaches 99 % of its size 0.46 s after its onset (rate 10) and
+/// the observers converge within the detection delays (0.1-0.4 s).
+pub fn default_identification_settle() -> f64 {
+    0.5
+}
+
+impl DetectionConfig {
+    /// The identification's parameters.
+    pub fn identification(&self) -> crate::observer::IdentificationParams {
+        crate::observer::IdentificationParams {
+            window: self.identification_window,
+            nuisance_window: self.identification_nuisance_window,
+            error_probability: self.identification_error_probability,
+            correlation_time: self.identification_correlation_time,
+            settle: self.identification_settle,
+        }
+    }
 }
 
 /// 100 samples at 1 kHz: long enough that a drift of 1 mrad/s moves q by the threshold, short

@@ -171,6 +171,11 @@ impl Scenario {
         }
         c.non_negative("detection.dwell", self.detection.dwell);
         c.positive("detection.identification_window", self.detection.identification_window);
+        c.positive("detection.identification_nuisance_window", self.detection.identification_nuisance_window);
+        c.positive("detection.identification_correlation_time", self.detection.identification_correlation_time);
+        c.non_negative("detection.identification_settle", self.detection.identification_settle);
+        let p = self.detection.identification_error_probability;
+        c.check(p > 0.0 && p < 0.5, "detection.identification_error_probability", p.to_string(), "must lie in (0, 0.5)");
         self.validate_sensor(&mut c);
         c.check(!self.windows.is_empty(), "windows", "[]", "must list at least one [start, end] window");
         for (i, w) in self.windows.iter().enumerate() {
