@@ -5,11 +5,13 @@ the speed line, `ftc sweep sweeps/fault-1000.toml` run on the same machine just 
     python3 scripts/book/detection_tables.py EVALUATE_DIR SWEEP_DIR [--book docs/src] [--print]
     python3 scripts/book/detection_tables.py --mujoco FTC_DIR MUJOCO_DIR [--book docs/src] [--print]
     python3 scripts/book/detection_tables.py --adaptive ADAPTIVE_DIR [--book docs/src] [--print]
+    python3 scripts/book/detection_tables.py --identification ID_DIR [--book docs/src] [--print]
 
 EVALUATE_DIR holds report.json and timing.json of the campaign, SWEEP_DIR timing.json of the
 sweep. With --mujoco: the reports of campaigns/paper-robust-mujoco.toml on ftc's plant and
 on MuJoCo's, side by side. With --adaptive: the report of campaigns/paper-robust-adaptive.toml,
-each observer at fixed and at adaptive thresholds. Standard library only.
+each observer at fixed and at adaptive thresholds. With --identification: the report of
+campaigns/paper-identification.toml, for results/identification.md. Standard library only.
 """
 from __future__ import annotations
 
@@ -53,9 +55,8 @@ def classes(r: dict) -> str:
             for c in p["classes"]:
                 unit = "" if c["unit"] == "1" else " " + c["unit"]
                 smallest = ", ".join(f"j{j}: {'-' if s is None else g(s) + unit}" for j, s in c["smallest_detected_95"])
-                ident = "-" if c["identification"] is None else f"{ci(c['identification']['identified'])} / {ci(c['identification']['kind_right'])}"
-                rows.append([d["observer"], p["condition"], c["class"], str(c["runs"]), ci(c["detection"]), spread(c["delay"]), smallest, f(c["roc"]["auc"]), ident])
-    return table(["detector", "population", "class", "runs", "P(detect)", "delay median / p90 / max, s", "smallest size detected in 95 %", "AUC", "identified / kind right"], rows)
+                rows.append([d["observer"], p["condition"], c["class"], str(c["runs"]), ci(c["detection"]), spread(c["delay"]), smallest, f(c["roc"]["auc"])])
+    return table(["detector", "population", "class", "runs", "P(detect)", "delay median / p90 / max, s", "smallest size detected in 95 %", "AUC"], rows)
 
 
 def speed(ev: Path, sweep: Path, r: dict) -> str:
@@ -128,15 +129,44 @@ def fixed_and_adaptive(r: dict) -> str:
     return out + "\n\nThe smallest fault detected in 95 % of its runs, per joint, at the calibrated threshold (- : no size bin reached 95 %):\n\n" + table(["observer", "population", "class", "fixed", "adaptive"], small)
 
 
+def identification(r: dict) -> str:
+    """Per actuator class and population, each observer's identification on the faulty joint:
+    the share of runs with a kind decided, the share of those decided right, and for losses
+    the error of the final loss and when the estimate settled within 10 %."""
+    rows = []
+    observers = [d["observer"] for d in r["detectors"]]
+    by = {(d["observer"], p["condition"], c["class"]): c for d in r["detectors"] for p in d["populations"] for c in p["classes"] if c.get("identification")}
+    keys = sorted({(cond, cls) for (_, cond, cls) in by}, key=lambda k: ([p["condition"] for p in r["detectors"][0]["populations"]].index(k[0]), k[1]))
+    for cond, cls in keys:
+        row = [cond, cls, str(by[(observers[0], cond, cls)]["runs"])]
+        for o in observers:
+            i = by[(o, cond, cls)]["identification"]
+            cell = f"{g(i['identified']['estimate'], digits=2)} · {ci(i['kind_right'], digits=2)}"
+            if i["loss_error"] is not None:
+                cell += f" · {f(i['loss_error']['median'])} / {f(i['settle']['median'], 2) if i['settle'] else '-'} s"
+            row.append(cell)
+        rows.append(row)
+    return table(["population", "class", "runs"] + observers, rows) + "\n\nEach cell: share of the runs with a kind decided on the faulty joint · share of those decided right [95 % CI]; for losses also the median \\|final loss - true loss\\| / the median time from the onset to the loss estimate's settling within 10 % of its final value."
+
+
 def main(argv=None) -> None:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("evaluate", type=Path)
     p.add_argument("sweep", type=Path, nargs="?")
     p.add_argument("--mujoco", action="store_true", help="the two arguments are the ftc-plant and MuJoCo outputs of paper-robust-mujoco")
     p.add_argument("--adaptive", action="store_true", help="the argument is the output of paper-robust-adaptive")
+    p.add_argument("--identification", action="store_true", help="the argument is the output of paper-identification")
     p.add_argument("--book")
     p.add_argument("--print", action="store_true")
     a = p.parse_args(argv)
+    if a.identification:
+        blocks = {"identification-campaign": identification(load_json(a.evaluate / "report.json"))}
+        for name, text in blocks.items():
+            if a.print:
+                print(f"[{name}]\n{text}\n")
+            else:
+                write(book_dir(a.book), "results/identification.md", name, text)
+        return
     if a.adaptive:
         blocks = {"detection-adaptive": fixed_and_adaptive(load_json(a.evaluate / "report.json"))}
     elif a.mujoco:

@@ -20,6 +20,7 @@ cosim                python -m ftc.cosim --study --out C                        
 detection            ftc sweep sweeps/fault-1000.toml; ftc evaluate campaigns/paper-robust.toml   detection-configured detection-calibrated detection-classes detection-speed
 detection-mujoco     ftc evaluate campaigns/paper-robust-mujoco.toml; ftc.evaluate(plant="mujoco")  detection-mujoco
 detection-adaptive   ftc evaluate campaigns/paper-robust-adaptive.toml              detection-adaptive
+identification-campaign  ftc evaluate campaigns/paper-identification.toml         identification-campaign
 """
 from __future__ import annotations
 
@@ -46,6 +47,7 @@ GENERATORS: dict[str, list[str]] = {
     "detection": ["detection-configured", "detection-calibrated", "detection-classes", "detection-speed"],
     "detection-mujoco": ["detection-mujoco"],
     "detection-adaptive": ["detection-adaptive"],
+    "identification-campaign": ["identification-campaign"],
 }
 
 
@@ -163,6 +165,11 @@ def run(group: str, o: Outputs, book: Path) -> None:
 
         out = o.get("paper-robust-adaptive", "evaluate", str(ROOT / "campaigns" / "paper-robust-adaptive.toml"))
         detection_tables.main(["--adaptive", str(out)] + b)
+    elif group == "identification-campaign":
+        import detection_tables
+
+        out = o.get("paper-identification", "evaluate", str(ROOT / "campaigns" / "paper-identification.toml"))
+        detection_tables.main(["--identification", str(out)] + b)
 
 
 def main(argv=None) -> None:
