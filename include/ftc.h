@@ -181,6 +181,15 @@ int ftc_controller_residual(const struct FtcController *h, size_t observer, doub
 // `h` is NULL or a live handle; `bound` is NULL or valid for N writes.
 int ftc_controller_residual_bound(const struct FtcController *h, size_t observer, double *bound);
 
+// Observer slot `observer`'s loss statistic at the last step, per joint (N elements): the
+// fraction of the joint's torque lost that its residual shows over the identification's
+// window, alarm or not (a detector's statistic for losses on joints at small torque). Zeros
+// before the window has its minimum weight.
+//
+// # Safety
+// `h` is NULL or a live handle; `loss` is NULL or valid for N writes.
+int ftc_controller_loss_statistic(const struct FtcController *h, size_t observer, double *loss);
+
 // Builds the true plant of a scenario from its TOML text, at time 0 in the initial state
 // x0 (q_d(0) plus the scenario's offset, its initial velocity). Errors as
 // `ftc_controller_new`: NULL, with the full message in `err`.

@@ -53,7 +53,7 @@ impl ArmVisitorMut<Built> for Reset {
 
 /// Per observer: name, role, estimate, gain, alarms, identification kind, loss, loss std,
 /// each alarm's label ("actuator" / "sensor"), and the residual with its unit and bound.
-type Diag = (String, &'static str, Vec<f64>, Vec<f64>, Vec<bool>, Vec<Option<&'static str>>, Vec<f64>, Vec<f64>, Vec<Option<&'static str>>, (Vec<f64>, &'static str, Vec<f64>));
+type Diag = (String, &'static str, Vec<f64>, Vec<f64>, Vec<bool>, Vec<Option<&'static str>>, Vec<f64>, Vec<f64>, Vec<Option<&'static str>>, (Vec<f64>, &'static str, Vec<f64>, Vec<f64>));
 
 struct Diagnose;
 
@@ -68,7 +68,7 @@ impl ArmVisitorMut<Built> for Diagnose {
                 let kind = d.identification.iter().map(|j| j.kind.map(|k| if k == IdentifiedKind::Loss { "loss" } else { "additive" })).collect();
                 let role = if s.role == Role::Driver { "driver" } else { "monitor" };
                 let label = d.kind.iter().map(|k| k.map(AlarmKind::name)).collect();
-                let residual = (d.residual.as_slice().to_vec(), s.observer.residual_unit(), d.residual_bound.as_slice().to_vec());
+                let residual = (d.residual.as_slice().to_vec(), s.observer.residual_unit(), d.residual_bound.as_slice().to_vec(), d.loss_statistic.as_slice().to_vec());
                 (s.name().to_string(), role, d.estimate.as_slice().to_vec(), d.gain.as_slice().to_vec(), d.alarm.to_vec(), kind, d.identification.iter().map(|j| j.loss).collect(), d.identification.iter().map(|j| j.loss_std).collect(), label, residual)
             })
             .collect()
@@ -167,10 +167,11 @@ impl OnlineController {
     /// ("actuator" / "sensor" / None, see `sensor_diagnosis`), and `residual` in
     /// `residual_unit` (Omega_hat in rad/s^2; the momentum observer's r in N m) with
     /// `residual_bound`, the bound of a healthy residual from the scenario's `[uncertainty]`
-    /// (zeros without one; the adaptive threshold adds it), after the last step.
+    /// (zeros without one; the adaptive threshold adds it), and `loss_statistic`, the t
+    /// statistic of the loss fit over the identification's window, after the last step.
     fn diagnosis<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
         let out = PyList::empty(py);
-        for (name, role, est, gain, alarm, kind, loss, std, label, (residual, unit, bound)) in self.run.visit_mut(Diagnose) {
+        for (name, role, est, gain, alarm, kind, loss, std, label, (residual, unit, bound, loss_statistic)) in self.run.visit_mut(Diagnose) {
             let d = PyDict::new(py);
             d.set_item("name", name)?;
             d.set_item("role", role)?;
@@ -184,6 +185,7 @@ impl OnlineController {
             d.set_item("residual", arrays::array(py, vec![self.dof], residual)?)?;
             d.set_item("residual_unit", unit)?;
             d.set_item("residual_bound", arrays::array(py, vec![self.dof], bound)?)?;
+            d.set_item("loss_statistic", arrays::array(py, vec![self.dof], loss_statistic)?)?;
             out.append(d)?;
         }
         Ok(out)

@@ -34,6 +34,9 @@ def test_replaying_the_simulated_states_gives_the_simulated_torques_bit_for_bit(
             assert o["alarm"][i - 1] == bool(r[f"{name}.alarm{i}"][25_000])
             assert o["loss"][i - 1] == r[f"{name}.loss{i}"][25_000]
         assert o["kind"][0] == "additive"
+    # The losses on joints 2 and 3 (from 20 s) stand more than ten standard errors from none
+    # in the driver's loss statistic, as in the Rust block's own test.
+    assert (d["fxtsosmo"]["loss_statistic"][1:] > 10.0).all(), d["fxtsosmo"]["loss_statistic"]
 
 
 def test_a_bad_measurement_gets_a_status_and_a_finite_torque(fault_run):

@@ -6,12 +6,15 @@ the speed line, `ftc sweep sweeps/fault-1000.toml` run on the same machine just 
     python3 scripts/book/detection_tables.py --mujoco FTC_DIR MUJOCO_DIR [--book docs/src] [--print]
     python3 scripts/book/detection_tables.py --adaptive ADAPTIVE_DIR [--book docs/src] [--print]
     python3 scripts/book/detection_tables.py --identification ID_DIR [--book docs/src] [--print]
+    python3 scripts/book/detection_tables.py --loss LOSS_DIR [--book docs/src] [--print]
 
 EVALUATE_DIR holds report.json and timing.json of the campaign, SWEEP_DIR timing.json of the
 sweep. With --mujoco: the reports of campaigns/paper-robust-mujoco.toml on ftc's plant and
 on MuJoCo's, side by side. With --adaptive: the report of campaigns/paper-robust-adaptive.toml,
 each observer at fixed and at adaptive thresholds. With --identification: the report of
-campaigns/paper-identification.toml, for results/identification.md. Standard library only.
+campaigns/paper-identification.toml, for results/identification.md. With --loss: the report of
+campaigns/paper-robust-loss.toml (each observer on its residual and on its loss statistic), for
+the same page. Standard library only.
 """
 from __future__ import annotations
 
@@ -149,6 +152,22 @@ def identification(r: dict) -> str:
     return table(["population", "class", "runs"] + observers, rows) + "\n\nEach cell: share of the runs with a kind decided on the faulty joint · share of those decided right [95 % CI]; for losses also the median \\|final loss - true loss\\| / the median time from the onset to the loss estimate's settling within 10 % of its final value."
 
 
+def loss_statistic(r: dict) -> str:
+    """Per observer and population, the residual's and the loss statistic's detector on the
+    same runs: the threshold calibrated on the healthy runs, its held-out false-alarm
+    probability, and the loss class's detection probability and AUC."""
+    rows = []
+    for det in r["detectors"]:
+        name = det["observer"] + ("_loss" if det.get("statistic") == "loss" else "")
+        for p in det["populations"]:
+            c = p["calibration"]
+            loss = next(k for k in p["classes"] if k["class"] == "loss")
+            unit = "" if det["unit"] == "1" else " " + det["unit"]
+            th = "none in the grid" if c["threshold"] is None else f"{g(c['threshold'])}{unit}"
+            rows.append([name, p["condition"], th, ci(c["held_out_per_run"], 2), ci(loss["detection"], 2), f(loss["roc"]["auc"]), spread(loss["delay"])])
+    return table(["detector", "population", "calibrated threshold", "held-out P(false alarm per run)", "P(detect a loss)", "AUC", "delay median / p90 / max, s"], rows)
+
+
 def main(argv=None) -> None:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("evaluate", type=Path)
@@ -156,11 +175,13 @@ def main(argv=None) -> None:
     p.add_argument("--mujoco", action="store_true", help="the two arguments are the ftc-plant and MuJoCo outputs of paper-robust-mujoco")
     p.add_argument("--adaptive", action="store_true", help="the argument is the output of paper-robust-adaptive")
     p.add_argument("--identification", action="store_true", help="the argument is the output of paper-identification")
+    p.add_argument("--loss", action="store_true", help="the argument is the output of paper-robust-loss")
     p.add_argument("--book")
     p.add_argument("--print", action="store_true")
     a = p.parse_args(argv)
-    if a.identification:
-        blocks = {"identification-campaign": identification(load_json(a.evaluate / "report.json"))}
+    if a.identification or a.loss:
+        r = load_json(a.evaluate / "report.json")
+        blocks = {"identification-campaign": identification(r)} if a.identification else {"detection-loss-statistic": loss_statistic(r)}
         for name, text in blocks.items():
             if a.print:
                 print(f"[{name}]\n{text}\n")

@@ -21,6 +21,7 @@ detection            ftc sweep sweeps/fault-1000.toml; ftc evaluate campaigns/pa
 detection-mujoco     ftc evaluate campaigns/paper-robust-mujoco.toml; ftc.evaluate(plant="mujoco")  detection-mujoco
 detection-adaptive   ftc evaluate campaigns/paper-robust-adaptive.toml              detection-adaptive
 identification-campaign  ftc evaluate campaigns/paper-identification.toml         identification-campaign
+loss-statistic       ftc evaluate campaigns/paper-robust-loss.toml                  detection-loss-statistic
 """
 from __future__ import annotations
 
@@ -48,6 +49,7 @@ GENERATORS: dict[str, list[str]] = {
     "detection-mujoco": ["detection-mujoco"],
     "detection-adaptive": ["detection-adaptive"],
     "identification-campaign": ["identification-campaign"],
+    "loss-statistic": ["detection-loss-statistic"],
 }
 
 
@@ -170,6 +172,11 @@ def run(group: str, o: Outputs, book: Path) -> None:
 
         out = o.get("paper-identification", "evaluate", str(ROOT / "campaigns" / "paper-identification.toml"))
         detection_tables.main(["--identification", str(out)] + b)
+    elif group == "loss-statistic":
+        import detection_tables
+
+        out = o.get("paper-robust-loss", "evaluate", str(ROOT / "campaigns" / "paper-robust-loss.toml"))
+        detection_tables.main(["--loss", str(out)] + b)
 
 
 def main(argv=None) -> None:

@@ -96,6 +96,31 @@ fn identification_names_the_paper_faults_and_sizes_the_losses_within_two_seconds
     }
 }
 
+/// The loss statistic on `paper-fault` (the driving FxTSOSMO): from 2 s after the losses at
+/// 20 s, joints 2 and 3 read a loss (positive beta) more than ten standard errors from none at
+/// every sample. It is a score, not a calibrated test: on the healthy arm before 10 s it reaches
+/// 43-155 on this run (the observer's ripple correlated with the torque, samples far from
+/// independent), so its threshold comes from a campaign's healthy runs, as the residual's does.
+#[test]
+fn the_loss_statistic_reads_the_paper_losses_as_significant() {
+    let s = Scenario::paper_fault();
+    let mut p = BuiltRun::akb(&s, &spec("fault-gfxtsmc")).unwrap();
+    let (h, sub) = (p.timing.sample_period, p.timing.plant_substeps);
+    let mut x = p.x0;
+    p.online.reset();
+    for k in 0..=30_000 {
+        let t = k as f64 * h;
+        let tau = p.online.step(t, &x).expect("paper-fault runs without a stop");
+        let stat = p.online.observers()[0].diagnosis().loss_statistic;
+        if t >= 22.0 {
+            for j in [1, 2] {
+                assert!(stat[j] > 10.0, "joint {} at {t} s: {}", j + 1, stat[j]);
+            }
+        }
+        x = p.plant.integrate_sample(t, &x, &tau, h / sub as f64, sub).0;
+    }
+}
+
 fn block() -> ftc_core::online::FaultTolerantController<ftc_core::robot::Puma560Akb, 3> {
     BuiltRun::akb(&Scenario::paper_fault(), &spec("fault-gfxtsmc")).unwrap().online
 }

@@ -1,7 +1,7 @@
 //! The threshold grid of a campaign raises, at every threshold, exactly the alarms a
 //! `FaultDetector` at that threshold raises, and scores them as a campaign reads them.
 
-use ftc_core::metrics::{GridDetector, ThresholdGridRecorder, ThresholdOutcome};
+use ftc_core::metrics::{GridDetector, GridStatistic, ThresholdGridRecorder, ThresholdOutcome};
 use ftc_core::observer::FaultDetector;
 use nalgebra::SVector;
 use proptest::prelude::*;
@@ -36,7 +36,7 @@ fn by_detectors(thresholds: &[f64], dwell: f64, onsets: [Option<f64>; 2], sample
 }
 
 fn by_grid(thresholds: &[f64], dwell: f64, onsets: [Option<f64>; 2], samples: &[(f64, [f64; 2])]) -> Vec<ThresholdOutcome> {
-    let mut g = ThresholdGridRecorder::<2>::new(vec![GridDetector { slot: 0, thresholds: thresholds.to_vec(), adaptive: false }], dwell, onsets);
+    let mut g = ThresholdGridRecorder::<2>::new(vec![GridDetector { slot: 0, thresholds: thresholds.to_vec(), statistic: GridStatistic::Residual }], dwell, onsets);
     for (t, r) in samples {
         g.update(0, *t, r);
     }
@@ -74,7 +74,7 @@ proptest! {
         let samples: Vec<(f64, [f64; 2], [f64; 2])> = raw.iter().enumerate().map(|(k, &(a, b, ba, bb))| (k as f64 * h, [a, b], [ba, bb])).collect();
         let dwell = dwell_samples as f64 * h;
         // No fault: every raise is a false alarm, counted per threshold.
-        let mut g = ThresholdGridRecorder::<2>::new(vec![GridDetector { slot: 0, thresholds: thresholds.clone(), adaptive: true }], dwell, [None, None]);
+        let mut g = ThresholdGridRecorder::<2>::new(vec![GridDetector { slot: 0, thresholds: thresholds.clone(), statistic: GridStatistic::ResidualOverBound }], dwell, [None, None]);
         for (t, r, b) in &samples {
             g.update_with_bound(0, *t, r, b);
         }

@@ -156,10 +156,22 @@ pub unsafe extern "C" fn ftc_controller_sensor_diagnosis(h: *const FtcController
 
 /// # Safety
 /// `residual` is NULL or valid for N writes.
-unsafe fn observer_residual<R: RobotModel<N>, const N: usize>(o: &FaultTolerantController<R, N>, observer: usize, residual: *mut f64, bound: bool) -> c_int {
+/// Which per-joint vector of an observer's diagnosis a reader copies out.
+#[derive(Clone, Copy)]
+enum Vector {
+    Residual,
+    ResidualBound,
+    LossStatistic,
+}
+
+unsafe fn observer_residual<R: RobotModel<N>, const N: usize>(o: &FaultTolerantController<R, N>, observer: usize, residual: *mut f64, which: Vector) -> c_int {
     let Some(slot) = o.observers().get(observer) else { return FTC_ERR_ARGUMENT };
     let d = slot.diagnosis();
-    let v = if bound { &d.residual_bound } else { &d.residual };
+    let v = match which {
+        Vector::Residual => &d.residual,
+        Vector::ResidualBound => &d.residual_bound,
+        Vector::LossStatistic => &d.loss_statistic,
+    };
     for i in 0..N {
         // SAFETY: per the contract, and i < N.
         unsafe { put(residual, i, v[i]) };
@@ -179,7 +191,7 @@ pub unsafe extern "C" fn ftc_controller_residual(h: *const FtcController, observ
         // SAFETY: forwarded caller contract.
         match unsafe { get(h) } {
             // SAFETY: forwarded caller contract on the output.
-            Ok(c) => with_arm!(&c.online, o => unsafe { observer_residual(o, observer, residual, false) }),
+            Ok(c) => with_arm!(&c.online, o => unsafe { observer_residual(o, observer, residual, Vector::Residual) }),
             Err(e) => e,
         }
     })
@@ -198,7 +210,26 @@ pub unsafe extern "C" fn ftc_controller_residual_bound(h: *const FtcController, 
         // SAFETY: forwarded caller contract.
         match unsafe { get(h) } {
             // SAFETY: forwarded caller contract on the output.
-            Ok(c) => with_arm!(&c.online, o => unsafe { observer_residual(o, observer, bound, true) }),
+            Ok(c) => with_arm!(&c.online, o => unsafe { observer_residual(o, observer, bound, Vector::ResidualBound) }),
+            Err(e) => e,
+        }
+    })
+}
+
+/// Observer slot `observer`'s loss statistic at the last step, per joint (N elements): the
+/// fraction of the joint's torque lost that its residual shows over the identification's
+/// window, alarm or not (a detector's statistic for losses on joints at small torque). Zeros
+/// before the window has its minimum weight.
+///
+/// # Safety
+/// `h` is NULL or a live handle; `loss` is NULL or valid for N writes.
+#[no_mangle]
+pub unsafe extern "C" fn ftc_controller_loss_statistic(h: *const FtcController, observer: usize, loss: *mut f64) -> c_int {
+    guard(FTC_ERR_PANIC, || {
+        // SAFETY: forwarded caller contract.
+        match unsafe { get(h) } {
+            // SAFETY: forwarded caller contract on the output.
+            Ok(c) => with_arm!(&c.online, o => unsafe { observer_residual(o, observer, loss, Vector::LossStatistic) }),
             Err(e) => e,
         }
     })

@@ -297,6 +297,34 @@ fn the_residual_bound_reads_through_the_abi() {
     }
 }
 
+/// The loss statistic through the ABI: NULL and a slot out of range refused; on
+/// `paper-fault` from 22 s on, the driver's statistic of joints 2 and 3 (losses from 20 s)
+/// exceeds 10, as the Rust block's own test holds.
+#[test]
+fn the_loss_statistic_reads_through_the_abi() {
+    let text = paper_fault().replacen("duration = 40.0", "duration = 23.0", 1);
+    let c = new_controller(&text).unwrap();
+    let p = new_plant(&text);
+    let (mut q, mut qd, mut tau, mut l) = ([0.0; 3], [0.0; 3], [0.0; 3], [f64::NAN; 3]);
+    unsafe {
+        assert_eq!(ftc_controller_loss_statistic(null(), 0, l.as_mut_ptr()), FTC_ERR_NULL);
+        assert_eq!(ftc_controller_loss_statistic(c, 2, l.as_mut_ptr()), FTC_ERR_ARGUMENT);
+        let h = ftc_controller_sample_period(c);
+        for k in 0..=ftc_plant_intervals(p) {
+            let t = k as f64 * h;
+            ftc_plant_state(p, q.as_mut_ptr(), qd.as_mut_ptr());
+            assert_eq!(ftc_controller_step(c, t, q.as_ptr(), qd.as_ptr(), tau.as_mut_ptr()), FTC_OK);
+            assert_eq!(ftc_controller_loss_statistic(c, 0, l.as_mut_ptr()), FTC_OK);
+            if t >= 22.0 {
+                assert!(l[1] > 10.0 && l[2] > 10.0, "at {t} s: {l:?}");
+            }
+            ftc_plant_step(p, tau.as_ptr(), null_mut(), null_mut());
+        }
+        ftc_controller_free(c);
+        ftc_plant_free(p);
+    }
+}
+
 /// The momentum observer as a monitor through the ABI: its residual r (N m) is zero on the
 /// healthy arm and carries the joint-1 fault once it acts (paper-fault: from 10 s).
 #[test]

@@ -232,3 +232,33 @@ fn an_adaptive_detector_beside_the_fixed_one_on_the_same_runs() {
     let msg = String::from_utf8_lossy(&e.stderr);
     assert!(e.status.code() == Some(2) && msg.contains(&format!("{}:{}: detectors[1].threshold_mode", f3.display(), line(&none, "threshold_mode"))) && msg.contains("[uncertainty]"), "{msg}");
 }
+
+/// An observer scored on its loss statistic beside its residual on the same runs: the report
+/// names the statistic and its unit, the columns and figures carry the `_loss` label, and the
+/// two detectors' outcomes are not copies of each other. A loss statistic with an adaptive
+/// threshold is refused with its line.
+#[test]
+fn a_loss_statistic_detector_beside_the_residual_one() {
+    let d = tmp("loss-statistic");
+    let text = SMALL.replace("[[detectors]]\nobserver = \"momentum\"", "[[detectors]]\nobserver = \"fxtsosmo\"\nstatistic = \"loss\"\nthresholds = [0.5, 50000.0]\ncount = 8\n\n[[detectors]]\nobserver = \"momentum\"");
+    let file = write(&d, "loss.toml", &text);
+    let out = d.join("out");
+    ok(&ftc(&["evaluate", file.to_str().unwrap(), "--out", out.to_str().unwrap()], None));
+    let report: serde_json::Value = serde_json::from_slice(&read(&out, "report.json")).unwrap();
+    let dets = report["detectors"].as_array().unwrap();
+    assert_eq!((dets[1]["observer"].as_str(), dets[1]["statistic"].as_str(), dets[1]["unit"].as_str()), (Some("fxtsosmo"), Some("loss"), Some("1")));
+    assert!(dets[0].get("statistic").is_none(), "a residual detector's report is as before");
+    let csv = String::from_utf8(read(&out, "runs.csv")).unwrap();
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap_or_else(|| panic!("no column {name}"));
+    let (residual, loss) = (col("grid_false_alarms_fxtsosmo_t1"), col("grid_false_alarms_fxtsosmo_loss_t1"));
+    let rows: Vec<Vec<&str>> = csv.lines().skip(1).map(|l| l.split(',').collect()).collect();
+    assert!(rows.iter().any(|r| r[residual] != r[loss]), "the loss statistic's outcomes copy the residual's");
+    assert!(out.join("figures").join("roc_fxtsosmo_loss.svg").exists());
+    let bad = text.replace("statistic = \"loss\"\n", "statistic = \"loss\"\nthreshold_mode = \"adaptive\"\n") + "\n[uncertainty]\nfrictionloss = [5.0, 5.0, 5.0]\n";
+    let f2 = write(&d, "bad.toml", &bad);
+    let e = ftc(&["evaluate", f2.to_str().unwrap(), "--out", d.join("x").to_str().unwrap()], None);
+    let msg = String::from_utf8_lossy(&e.stderr);
+    let line = bad.lines().position(|l| l.starts_with("statistic = ")).unwrap() + 1;
+    assert!(e.status.code() == Some(2) && msg.contains(&format!("{}:{line}: detectors[1].statistic", f2.display())), "{msg}");
+}

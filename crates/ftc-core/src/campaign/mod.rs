@@ -74,6 +74,38 @@ pub struct DetectorGrid {
     /// `adaptive`: each threshold plus the bound of a healthy residual from `[uncertainty]`.
     #[serde(default, skip_serializing_if = "ThresholdMode::is_fixed")]
     pub threshold_mode: ThresholdMode,
+    /// `residual` (the observer's residual, in its unit) or `loss` (the loss of effectiveness
+    /// the residual shows, a fraction of the joint's torque).
+    #[serde(default, skip_serializing_if = "DetectorStatistic::is_residual")]
+    pub statistic: DetectorStatistic,
+}
+
+/// A detector's name in a campaign's columns, files and reports: the observer's
+/// ([`ThresholdMode::label`]), with `_loss` for the loss statistic.
+pub fn detector_label(observer: &str, mode: ThresholdMode, statistic: DetectorStatistic) -> String {
+    let name = mode.label(observer);
+    match statistic {
+        DetectorStatistic::Residual => name,
+        DetectorStatistic::Loss => format!("{name}_loss"),
+    }
+}
+
+/// What a campaign detector thresholds.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DetectorStatistic {
+    /// The observer's residual (Remark 3's |Omega_hat|, or the momentum residual).
+    #[default]
+    Residual,
+    /// The identification's running loss fraction (`FaultIdentifier::loss_statistic`).
+    Loss,
+}
+
+impl DetectorStatistic {
+    /// The default.
+    pub fn is_residual(&self) -> bool {
+        *self == DetectorStatistic::Residual
+    }
 }
 
 fn default_threshold_count() -> usize {
@@ -83,7 +115,17 @@ fn default_threshold_count() -> usize {
 impl DetectorGrid {
     /// Its name in columns and reports ([`ThresholdMode::label`]).
     pub fn label(&self) -> String {
-        self.threshold_mode.label(&self.observer)
+        detector_label(&self.observer, self.threshold_mode, self.statistic)
+    }
+
+    /// What the run's recorder tests.
+    pub fn grid_statistic(&self) -> crate::metrics::GridStatistic {
+        use crate::metrics::GridStatistic;
+        match (self.statistic, self.threshold_mode.is_fixed()) {
+            (DetectorStatistic::Loss, _) => GridStatistic::Loss,
+            (DetectorStatistic::Residual, true) => GridStatistic::Residual,
+            (DetectorStatistic::Residual, false) => GridStatistic::ResidualOverBound,
+        }
     }
 
     /// The grid, ascending.

@@ -13,7 +13,7 @@ use crate::sim::{SimResult, StopReason};
 mod stream;
 mod threshold_grid;
 pub use stream::MetricsAccumulator;
-pub use threshold_grid::{GridDetector, ThresholdGridRecorder, ThresholdOutcome};
+pub use threshold_grid::{GridDetector, GridStatistic, ThresholdGridRecorder, ThresholdOutcome};
 use stream::SumSq;
 
 /// One observer's fault detection (Remark 3) per joint.

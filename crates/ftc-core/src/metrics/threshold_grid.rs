@@ -20,9 +20,21 @@ pub struct GridDetector {
     pub slot: usize,
     /// Ascending, positive thresholds, in the residual's unit.
     pub thresholds: Vec<f64>,
-    /// Each threshold plus the slot's `residual_bound` at the sample (the adaptive threshold):
-    /// what is tested is then `|r| - bound`.
-    pub adaptive: bool,
+    /// What is tested against the thresholds.
+    pub statistic: GridStatistic,
+}
+
+/// What a grid detector tests.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum GridStatistic {
+    /// The slot's `residual` (|r|).
+    #[default]
+    Residual,
+    /// Each threshold plus the slot's `residual_bound` at the sample (the adaptive
+    /// threshold): what is tested is then `|r| - bound`.
+    ResidualOverBound,
+    /// The slot's `loss_statistic` (|theta_hat|), a fraction of the joint's torque.
+    Loss,
 }
 
 /// What one detector did at one threshold in one run.
@@ -125,10 +137,10 @@ impl<const N: usize> Recorder<N> for ThresholdGridRecorder<N> {
         for d in 0..self.detectors.len() {
             let Some(slot) = s.observers.get(self.detectors[d].slot) else { continue };
             let diagnosis = slot.diagnosis();
-            if self.detectors[d].adaptive {
-                self.update_with_bound(d, s.t, &diagnosis.residual.into(), &diagnosis.residual_bound.into());
-            } else {
-                self.update(d, s.t, &diagnosis.residual.into());
+            match self.detectors[d].statistic {
+                GridStatistic::Residual => self.update(d, s.t, &diagnosis.residual.into()),
+                GridStatistic::ResidualOverBound => self.update_with_bound(d, s.t, &diagnosis.residual.into(), &diagnosis.residual_bound.into()),
+                GridStatistic::Loss => self.update(d, s.t, &diagnosis.loss_statistic.into()),
             }
         }
     }

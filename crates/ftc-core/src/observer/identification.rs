@@ -140,6 +140,20 @@ impl Sums {
         self.yy = l * self.yy + y * y;
     }
 
+    /// The t statistic of the loss fit's beta, `beta / se(beta)`: how many standard errors
+    /// the window's loss stands from none (bounded to +-1e9; beta = 0 is theta = 0 with or
+    /// without compensation).
+    #[inline]
+    fn loss_significance(&self) -> Option<f64> {
+        if !(self.zz > 0.0 && self.w > 1.0) {
+            return None;
+        }
+        let beta = -self.zy / self.zz;
+        let rss = (self.yy - self.zy * self.zy / self.zz).max(0.0);
+        let t = beta / ((rss / (self.w - 1.0) / self.zz).sqrt() + f64::MIN_POSITIVE);
+        t.is_finite().then(|| t.clamp(-1e9, 1e9))
+    }
+
     fn fit(&self) -> Option<Fit> {
         if !(self.zz > 0.0 && self.w > 1.0) {
             return None;
@@ -160,6 +174,8 @@ const RELATIVE_VARIANCE_FLOOR: f64 = 1e-12;
 #[derive(Clone, Copy, Debug)]
 struct Joint {
     started: bool,
+    /// The loss statistic's fit, never restarted.
+    running: Sums,
     /// Samples since the first alarm.
     since: u64,
     window: Sums,
@@ -185,6 +201,7 @@ pub struct FaultIdentifier<const N: usize> {
     fresh: Joint,
     joints: [Joint; N],
     ids: [JointIdentification; N],
+    statistic: [f64; N],
 }
 
 impl<const N: usize> FaultIdentifier<N> {
@@ -192,7 +209,7 @@ impl<const N: usize> FaultIdentifier<N> {
     /// observer's estimate.
     pub fn new(p: &IdentificationParams, h: f64, compensated: bool) -> Self {
         let samples = (p.window / h).max(1.0);
-        let fresh = Joint { started: false, since: 0, window: Sums::default(), nuisance: NuisanceFit::new(p.nuisance_window, h), llr: 0.0, state: JointIdentification::default() };
+        let fresh = Joint { started: false, running: Sums::default(), since: 0, window: Sums::default(), nuisance: NuisanceFit::new(p.nuisance_window, h), llr: 0.0, state: JointIdentification::default() };
         Self {
             decay: (-1.0 / samples).exp(),
             min_weight: (0.05 * samples).max(2.0),
@@ -203,6 +220,7 @@ impl<const N: usize> FaultIdentifier<N> {
             fresh,
             joints: [fresh; N],
             ids: [JointIdentification::default(); N],
+            statistic: [0.0; N],
         }
     }
 
@@ -210,6 +228,18 @@ impl<const N: usize> FaultIdentifier<N> {
     pub fn reset(&mut self) {
         self.joints = [self.fresh; N];
         self.ids = [JointIdentification::default(); N];
+        self.statistic = [0.0; N];
+    }
+
+    /// Per joint, the loss statistic: the t statistic of the loss fit `r = -beta z` over the
+    /// last `window`, on every sample whatever the alarm (before the alarm on the residual
+    /// less a nuisance fit that ended a guard or two earlier). A loss shows in the residual in
+    /// proportion to the torque the joint carries; the t statistic weighs it against what the
+    /// fit leaves unexplained, not against a fixed size, so neither a small torque nor a
+    /// residual the nuisance explains hides or fakes it. 0 until the window has its minimum
+    /// weight. Samples are correlated: read it as a score, thresholded like the residual.
+    pub fn loss_statistic(&self) -> &[f64; N] {
+        &self.statistic
     }
 
     /// The current identification per joint.
@@ -258,6 +288,11 @@ impl<const N: usize> FaultIdentifier<N> {
         for i in 0..N {
             let y = leak_free[i];
             let j = &mut self.joints[i];
+            // The loss statistic runs on every sample, healthy or not: before the alarm on
+            // the residual less the nuisance of a fit that ended a guard or two ago.
+            let y_stat = if j.started { y } else { y - j.nuisance.lagged_at(qd[i]) };
+            j.running.add(self.decay, if self.compensated { tau[i] + y_stat } else { tau[i] }, y_stat);
+            self.statistic[i] = if j.running.w >= self.min_weight { j.running.loss_significance().unwrap_or(0.0) } else { 0.0 };
             if !j.started {
                 j.nuisance.add(qd[i], y);
                 continue;

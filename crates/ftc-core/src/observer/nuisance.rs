@@ -66,6 +66,9 @@ pub struct NuisanceFit {
     current: NormalEquations,
     recent: NormalEquations,
     old: NormalEquations,
+    /// The solve of `old`, renewed at each snapshot: the nuisance a healthy joint's loss
+    /// statistic removes (a fit that ends one to two guards before the sample).
+    lagged: Option<Vector3<f64>>,
     held: Option<Vector3<f64>>,
 }
 
@@ -81,6 +84,7 @@ impl NuisanceFit {
             current: NormalEquations::default(),
             recent: NormalEquations::default(),
             old: NormalEquations::default(),
+            lagged: None,
             held: None,
         }
     }
@@ -92,12 +96,18 @@ impl NuisanceFit {
         if self.samples % self.guard_samples == 0 {
             self.old = self.recent;
             self.recent = self.current;
+            self.lagged = (self.old.w >= self.min_weight).then(|| self.old.solve());
         }
+    }
+
+    /// The fit that ended one to two guards ago at velocity `qd` (0 without one).
+    pub fn lagged_at(&self, qd: f64) -> f64 {
+        self.lagged.map_or(0.0, |c| c.dot(&features(qd)))
     }
 
     /// The joint's first alarm: hold the fit that ended one to two guards ago.
     pub fn hold(&mut self) {
-        self.held = (self.old.w >= self.min_weight).then(|| self.old.solve());
+        self.held = self.lagged;
     }
 
     /// The held nuisance at velocity `qd` (0 before the alarm or without a held fit).

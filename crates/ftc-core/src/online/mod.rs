@@ -57,13 +57,16 @@ pub struct ObserverDiagnosis<const N: usize> {
     pub raised: [bool; N],
     /// The fault identification per joint.
     pub identification: [JointIdentification; N],
+    /// The loss statistic per joint, alarm or not (`FaultIdentifier::loss_statistic`: the t
+    /// statistic of the window's loss fit): a detector's statistic beside the residual.
+    pub loss_statistic: SVector<f64, N>,
     /// Each joint's alarm attributed to an actuator or a sensor fault (`observer::classify`).
     pub kind: [Option<AlarmKind>; N],
 }
 
 impl<const N: usize> Default for ObserverDiagnosis<N> {
     fn default() -> Self {
-        Self { estimate: SVector::zeros(), residual: SVector::zeros(), residual_bound: SVector::zeros(), gain: SVector::zeros(), alarm: [false; N], raised: [false; N], identification: [JointIdentification::default(); N], kind: [None; N] }
+        Self { estimate: SVector::zeros(), residual: SVector::zeros(), residual_bound: SVector::zeros(), gain: SVector::zeros(), alarm: [false; N], raised: [false; N], identification: [JointIdentification::default(); N], loss_statistic: SVector::zeros(), kind: [None; N] }
     }
 }
 
@@ -395,7 +398,7 @@ impl<M: RobotModel<N>, const N: usize> FaultTolerantController<M, N> {
                 }
             }
             let kind = std::array::from_fn(|i| classify(i, s.first_alarm[i], self.sensor.alarm_time(), self.sensor.window()));
-            s.diagnosis = ObserverDiagnosis { estimate, residual: s.observer.residual(), residual_bound, gain: s.observer.gain(), alarm, raised, identification: *s.identifier.joints(), kind };
+            s.diagnosis = ObserverDiagnosis { estimate, residual: s.observer.residual(), residual_bound, gain: s.observer.gain(), alarm, raised, identification: *s.identifier.joints(), loss_statistic: SVector::from(*s.identifier.loss_statistic()), kind };
         }
         self.output = StepOutput { tau, commanded, saturated, reference: *r, nominal_acceleration: a_nom };
         self.last_tau = tau;

@@ -2,7 +2,7 @@
 //! metrics.json (a sweep's rows), a detection campaign's row. Sweeps and campaigns run on the
 //! same machinery (shared prefixes, lockstep groups); only the summary differs.
 
-use crate::metrics::{GridDetector, MetricsAccumulator, RunMetrics, ThresholdGridRecorder, ThresholdOutcome};
+use crate::metrics::{GridDetector, GridStatistic, MetricsAccumulator, RunMetrics, ThresholdGridRecorder, ThresholdOutcome};
 use crate::online::FaultTolerantController;
 use crate::robot::RobotModel;
 use crate::scenario::{RunSpec, Scenario};
@@ -51,10 +51,11 @@ pub struct GridSpec {
     /// The observer's name (driver or monitor of the run); a name the run does not have gets
     /// no outcomes.
     pub observer: String,
-    /// Ascending thresholds in the residual's unit.
+    /// Ascending thresholds in the statistic's unit.
     pub thresholds: Vec<f64>,
-    /// Each threshold plus the run's bound of a healthy residual (`[uncertainty]`).
-    pub adaptive: bool,
+    /// What is tested: the residual, the residual over the run's bound of a healthy one
+    /// (`[uncertainty]`), or the loss statistic.
+    pub statistic: GridStatistic,
 }
 
 /// What [`MetricsWithThresholdGrid`] gives of a run.
@@ -76,8 +77,8 @@ impl Summary for MetricsWithThresholdGrid {
             .detectors
             .iter()
             .map(|g| match slots.iter().position(|s| s.name() == g.observer) {
-                Some(slot) => GridDetector { slot, thresholds: g.thresholds.clone(), adaptive: g.adaptive },
-                None => GridDetector { slot: usize::MAX, thresholds: Vec::new(), adaptive: false },
+                Some(slot) => GridDetector { slot, thresholds: g.thresholds.clone(), statistic: g.statistic },
+                None => GridDetector { slot: usize::MAX, thresholds: Vec::new(), statistic: GridStatistic::Residual },
             })
             .collect();
         // Actuator and sensor faults alike: an alarm after either is not a false one.

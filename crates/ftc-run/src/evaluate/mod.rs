@@ -13,7 +13,7 @@ use std::collections::HashMap;
 use std::fs;
 use std::path::{Path, PathBuf};
 
-use ftc_core::campaign::{CampaignSpec, LABELS};
+use ftc_core::campaign::{CampaignSpec, DetectorStatistic, LABELS};
 use ftc_core::metrics::ThresholdOutcome;
 use ftc_core::observer::IdentifiedKind;
 use ftc_core::run::{AnyRun, GridRun, GridSpec, MetricsWithThresholdGrid, SharedPrefix};
@@ -89,8 +89,15 @@ pub fn load_text(text: &str, label: &str, dir: &Path) -> Result<CampaignPlan, Er
     let built = job.build().map_err(|e| Error::Input(format!("{label}: the base scenario with the detectors as monitors: {e}")))?;
     let qlim = built.joint_limits();
     let slots = built.residual_units();
-    let units = spec.detectors.iter().map(|d| slots.iter().find(|(name, _)| *name == d.observer).map_or("", |(_, unit)| *unit)).collect();
-    let summary = MetricsWithThresholdGrid { detectors: spec.detectors.iter().map(|d| GridSpec { observer: d.observer.clone(), thresholds: d.values(), adaptive: !d.threshold_mode.is_fixed() }).collect() };
+    let units = spec
+        .detectors
+        .iter()
+        .map(|d| match d.statistic {
+            DetectorStatistic::Loss => "1",
+            DetectorStatistic::Residual => slots.iter().find(|(name, _)| *name == d.observer).map_or("", |(_, unit)| *unit),
+        })
+        .collect();
+    let summary = MetricsWithThresholdGrid { detectors: spec.detectors.iter().map(|d| GridSpec { observer: d.observer.clone(), thresholds: d.values(), statistic: d.grid_statistic() }).collect() };
     let observers: Vec<String> = run.observer.iter().chain(&run.monitors).cloned().collect();
     let standard = Layout::new(LABELS.iter().map(|s| s.to_string()).collect(), base.dof(), 1, observers.clone());
     let mut layout = standard.clone();

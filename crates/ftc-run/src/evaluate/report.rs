@@ -3,6 +3,7 @@
 //! size, delays, isolation and identification; and a verdict on the base scenario's own
 //! detector at its own threshold.
 
+use ftc_core::campaign::{detector_label, DetectorStatistic};
 use ftc_core::scenario::ThresholdMode;
 use serde::Serialize;
 
@@ -50,7 +51,10 @@ pub struct DetectorReport {
     /// `adaptive`: every threshold plus the bound of a healthy residual (absent: fixed).
     #[serde(skip_serializing_if = "ThresholdMode::is_fixed")]
     pub threshold_mode: ThresholdMode,
-    /// The residual's unit.
+    /// `loss`: the loss statistic, not the residual (absent: the residual).
+    #[serde(skip_serializing_if = "DetectorStatistic::is_residual")]
+    pub statistic: DetectorStatistic,
+    /// The tested statistic's unit.
     pub unit: String,
     /// The threshold grid.
     pub thresholds: Vec<f64>,
@@ -61,7 +65,7 @@ pub struct DetectorReport {
 impl DetectorReport {
     /// Its name in files ([`ThresholdMode::label`]).
     pub fn label(&self) -> String {
-        self.threshold_mode.label(&self.observer)
+        detector_label(&self.observer, self.threshold_mode, self.statistic)
     }
 }
 
@@ -243,7 +247,7 @@ impl Report {
             })
             .collect();
         let failed = rows.iter().filter(|r| r.completed != Some(true)).count();
-        let detectors = spec.detectors.iter().enumerate().map(|(d, g)| DetectorReport { observer: g.observer.clone(), threshold_mode: g.threshold_mode, unit: plan.unit(d).into(), thresholds: plan.thresholds(d).to_vec(), populations: (0..spec.conditions.len()).map(|c| population(plan, d, c, &scored)).collect() }).collect();
+        let detectors = spec.detectors.iter().enumerate().map(|(d, g)| DetectorReport { observer: g.observer.clone(), threshold_mode: g.threshold_mode, statistic: g.statistic, unit: plan.unit(d).into(), thresholds: plan.thresholds(d).to_vec(), populations: (0..spec.conditions.len()).map(|c| population(plan, d, c, &scored)).collect() }).collect();
         let mut configured = Vec::new();
         for o in plan.observers() {
             for c in 0..spec.conditions.len() {
@@ -440,7 +444,8 @@ impl Report {
         }
         for d in &self.detectors {
             let mode = if d.threshold_mode.is_fixed() { "" } else { ", adaptive: each threshold plus the bound of a healthy residual" };
-            m += &format!("\n## Detector `{}` (residual in {}{mode}), threshold calibrated to P(false alarm per run) <= {}\n\n", d.observer, d.unit, self.calibration_target);
+            let tested = if d.statistic.is_residual() { "residual" } else { "loss statistic" };
+            m += &format!("\n## Detector `{}` ({tested} in {}{mode}), threshold calibrated to P(false alarm per run) <= {}\n\n", d.label(), d.unit, self.calibration_target);
             m += "| population | healthy h | threshold | held-out P(FA per run) | held-out FA / h | AUC (all faults) | isolation accuracy |\n|---|---|---|---|---|---|---|\n";
             for p in &d.populations {
                 let c = &p.calibration;
