@@ -51,10 +51,10 @@
 //! Uncertainty of the loss: the standard error of beta, `sqrt(s^2 / sum z^2)`, carried to
 //! theta by the delta method; it understates the real one for the same reason.
 
-use nalgebra::{SMatrix, SVector};
+use nalgebra::{SMatrix, SVector, Vector3};
 use serde::{Deserialize, Serialize};
 
-use super::nuisance::NuisanceFit;
+use super::nuisance::{features, NuisanceFit};
 
 /// What the identification says of one joint.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -266,7 +266,8 @@ impl<const N: usize> FaultIdentifier<N> {
             }
         }
         let additive: [bool; N] = std::array::from_fn(|j| self.ids[j].kind == Some(IdentifiedKind::Additive));
-        let r = m * estimate - SVector::<f64, N>::from_fn(|i, _| self.joints[i].nuisance.at(qd[i]));
+        let x: [Vector3<f64>; N] = std::array::from_fn(|i| features(qd[i]));
+        let r = m * estimate - SVector::<f64, N>::from_fn(|i, _| self.joints[i].nuisance.at(&x[i]));
         let mut leak_free = r;
         if additive.iter().any(|&a| a) {
             // M_AA (positive definite, as M) embedded in the identity: one fixed-size solve gives a_A.
@@ -290,11 +291,11 @@ impl<const N: usize> FaultIdentifier<N> {
             let j = &mut self.joints[i];
             // The loss statistic runs on every sample, healthy or not: before the alarm on
             // the residual less the nuisance of a fit that ended a guard or two ago.
-            let y_stat = if j.started { y } else { y - j.nuisance.lagged_at(qd[i]) };
+            let y_stat = if j.started { y } else { y - j.nuisance.lagged_at(&x[i]) };
             j.running.add(self.decay, if self.compensated { tau[i] + y_stat } else { tau[i] }, y_stat);
             self.statistic[i] = if j.running.w >= self.min_weight { j.running.loss_significance().unwrap_or(0.0) } else { 0.0 };
             if !j.started {
-                j.nuisance.add(qd[i], y);
+                j.nuisance.add(&x[i], y);
                 continue;
             }
             let z = if self.compensated { tau[i] + y } else { tau[i] };

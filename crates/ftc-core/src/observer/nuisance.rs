@@ -89,9 +89,9 @@ impl NuisanceFit {
         }
     }
 
-    /// A healthy sample: torque residual `y` at velocity `qd`.
-    pub fn add(&mut self, qd: f64, y: f64) {
-        self.current.add(self.decay, &features(qd), y);
+    /// A healthy sample: torque residual `y` at the [`features`] `x` of its velocity.
+    pub fn add(&mut self, x: &Vector3<f64>, y: f64) {
+        self.current.add(self.decay, x, y);
         self.samples += 1;
         if self.samples % self.guard_samples == 0 {
             self.old = self.recent;
@@ -100,9 +100,9 @@ impl NuisanceFit {
         }
     }
 
-    /// The fit that ended one to two guards ago at velocity `qd` (0 without one).
-    pub fn lagged_at(&self, qd: f64) -> f64 {
-        self.lagged.map_or(0.0, |c| c.dot(&features(qd)))
+    /// The fit that ended one to two guards ago at the features `x` (0 without one).
+    pub fn lagged_at(&self, x: &Vector3<f64>) -> f64 {
+        self.lagged.map_or(0.0, |c| c.dot(x))
     }
 
     /// The joint's first alarm: hold the fit that ended one to two guards ago.
@@ -110,9 +110,9 @@ impl NuisanceFit {
         self.held = self.lagged;
     }
 
-    /// The held nuisance at velocity `qd` (0 before the alarm or without a held fit).
-    pub fn at(&self, qd: f64) -> f64 {
-        self.held.map_or(0.0, |c| c.dot(&features(qd)))
+    /// The held nuisance at the features `x` (0 before the alarm or without a held fit).
+    pub fn at(&self, x: &Vector3<f64>) -> f64 {
+        self.held.map_or(0.0, |c| c.dot(x))
     }
 
     /// The held coefficients `[c0, c1, c2]`, if any.
@@ -136,24 +136,24 @@ mod tests {
             let qd = 1.3 * (2.0 * t).sin() + 0.2 * (0.7 * t).cos();
             // A fault in the last 0.4 s (less than one guard) must not reach the held fit.
             let fault = if k >= n - 400 { 30.0 } else { 0.0 };
-            fit.add(qd, truth(qd) + fault);
+            fit.add(&features(qd), truth(qd) + fault);
         }
         fit.hold();
         let c = fit.coefficients().expect("a 10 s window holds a fit");
         for (got, want) in c.iter().zip([0.7, -2.0, -5.0]) {
             assert!((got - want).abs() < 1e-6, "{c:?}");
         }
-        assert!((fit.at(0.5) - truth(0.5)).abs() < 1e-6);
+        assert!((fit.at(&features(0.5)) - truth(0.5)).abs() < 1e-6);
     }
 
     #[test]
     fn holds_nothing_without_a_healthy_window() {
         let mut fit = NuisanceFit::new(5.0, 1e-3);
         for _ in 0..100 {
-            fit.add(1.0, 3.0);
+            fit.add(&features(1.0), 3.0);
         }
         fit.hold();
         assert_eq!(fit.coefficients(), None);
-        assert_eq!(fit.at(1.0), 0.0);
+        assert_eq!(fit.at(&features(1.0)), 0.0);
     }
 }
