@@ -7,6 +7,7 @@ the speed line, `ftc sweep sweeps/fault-1000.toml` run on the same machine just 
     python3 scripts/book/detection_tables.py --adaptive ADAPTIVE_DIR [--book docs/src] [--print]
     python3 scripts/book/detection_tables.py --identification ID_DIR [--book docs/src] [--print]
     python3 scripts/book/detection_tables.py --loss LOSS_DIR [--book docs/src] [--print]
+    python3 scripts/book/detection_tables.py --mujoco-adaptive FTC_DIR MUJOCO_DIR [--book docs/src] [--print]
 
 EVALUATE_DIR holds report.json and timing.json of the campaign, SWEEP_DIR timing.json of the
 sweep. With --mujoco: the reports of campaigns/paper-robust-mujoco.toml on ftc's plant and
@@ -14,7 +15,8 @@ on MuJoCo's, side by side. With --adaptive: the report of campaigns/paper-robust
 each observer at fixed and at adaptive thresholds. With --identification: the report of
 campaigns/paper-identification.toml, for results/identification.md. With --loss: the report of
 campaigns/paper-robust-loss.toml (each observer on its residual and on its loss statistic), for
-the same page. Standard library only.
+the same page. With --mujoco-adaptive: campaigns/paper-robust-mujoco-adaptive.toml on ftc's
+plant and on MuJoCo's, fixed against adaptive. Standard library only.
 """
 from __future__ import annotations
 
@@ -132,6 +134,23 @@ def fixed_and_adaptive(r: dict) -> str:
     return out + "\n\nThe smallest fault detected in 95 % of its runs, per joint, at the calibrated threshold (- : no size bin reached 95 %):\n\n" + table(["observer", "population", "class", "fixed", "adaptive"], small)
 
 
+def adaptive_on_plants(ftc_dir: Path, mujoco_dir: Path) -> str:
+    """Per observer, threshold mode and population, on both plants: false alarms per healthy
+    hour at the grid threshold nearest the paper's 2, the detection probability there, and the
+    calibrated threshold's held-out false alarms per hour and AUC."""
+    reports = [("ftc", load_json(ftc_dir / "report.json")), ("MuJoCo", load_json(mujoco_dir / "report.json"))]
+    rows = []
+    for d in range(len(reports[0][1]["detectors"])):
+        for p in range(len(reports[0][1]["detectors"][d]["populations"])):
+            for plant, r in reports:
+                det = r["detectors"][d]
+                pop = det["populations"][p]
+                k = min(range(len(det["thresholds"])), key=lambda i: abs(det["thresholds"][i] - 2.0))
+                c = pop["calibration"]
+                rows.append([det["observer"], det.get("threshold_mode", "fixed"), pop["condition"], plant, ci(pop["false_alarms"][k]["per_hour"], 3), f(pop["roc_all"]["points"][k]["detection"]), ci(c["held_out_per_hour"], 3), f(pop["roc_all"]["auc"])])
+    return table(["observer", "threshold", "population", "plant", f"false alarms / h at {g(2.0)} (nearest grid value)", "P(detect), all faults, there", "held-out false alarms / h at the calibrated threshold", "AUC"], rows)
+
+
 def identification(r: dict) -> str:
     """Per actuator class and population, each observer's identification on the faulty joint:
     the share of runs with a kind decided, the share of those decided right, and for losses
@@ -176,6 +195,7 @@ def main(argv=None) -> None:
     p.add_argument("--adaptive", action="store_true", help="the argument is the output of paper-robust-adaptive")
     p.add_argument("--identification", action="store_true", help="the argument is the output of paper-identification")
     p.add_argument("--loss", action="store_true", help="the argument is the output of paper-robust-loss")
+    p.add_argument("--mujoco-adaptive", action="store_true", help="the two arguments are the ftc-plant and MuJoCo outputs of paper-robust-mujoco-adaptive")
     p.add_argument("--book")
     p.add_argument("--print", action="store_true")
     a = p.parse_args(argv)
@@ -188,7 +208,9 @@ def main(argv=None) -> None:
             else:
                 write(book_dir(a.book), "results/identification.md", name, text)
         return
-    if a.adaptive:
+    if a.mujoco_adaptive:
+        blocks = {"detection-mujoco-adaptive": adaptive_on_plants(a.evaluate, a.sweep)}
+    elif a.adaptive:
         blocks = {"detection-adaptive": fixed_and_adaptive(load_json(a.evaluate / "report.json"))}
     elif a.mujoco:
         blocks = {"detection-mujoco": plants(a.evaluate, a.sweep)}

@@ -20,6 +20,7 @@ cosim                python -m ftc.cosim --study --out C                        
 detection            ftc sweep sweeps/fault-1000.toml; ftc evaluate campaigns/paper-robust.toml   detection-configured detection-calibrated detection-classes detection-speed
 detection-mujoco     ftc evaluate campaigns/paper-robust-mujoco.toml; ftc.evaluate(plant="mujoco")  detection-mujoco
 detection-adaptive   ftc evaluate campaigns/paper-robust-adaptive.toml              detection-adaptive
+detection-mujoco-adaptive  ftc evaluate campaigns/paper-robust-mujoco-adaptive.toml; ftc.evaluate(plant="mujoco")  detection-mujoco-adaptive
 identification-campaign  ftc evaluate campaigns/paper-identification.toml         identification-campaign
 loss-statistic       ftc evaluate campaigns/paper-robust-loss.toml                  detection-loss-statistic
 """
@@ -47,6 +48,7 @@ GENERATORS: dict[str, list[str]] = {
     "cosim": ["cosim-study"],
     "detection": ["detection-configured", "detection-calibrated", "detection-classes", "detection-speed"],
     "detection-mujoco": ["detection-mujoco"],
+    "detection-mujoco-adaptive": ["detection-mujoco-adaptive"],
     "detection-adaptive": ["detection-adaptive"],
     "identification-campaign": ["identification-campaign"],
     "loss-statistic": ["detection-loss-statistic"],
@@ -144,15 +146,16 @@ def run(group: str, o: Outputs, book: Path) -> None:
         sweep = o.get("fault-1000", "sweep", str(ROOT / "sweeps" / "fault-1000.toml"))
         campaign = o.get("paper-robust", "evaluate", str(ROOT / "campaigns" / "paper-robust.toml"))
         detection_tables.main([str(campaign), str(sweep)] + b)
-    elif group == "detection-mujoco":
+    elif group in ("detection-mujoco", "detection-mujoco-adaptive"):
         if not o.python:
-            print("skipped: detection-mujoco (give --python PY, a Python with the ftc package, mujoco and dask)")
+            print(f"skipped: {group} (give --python PY, a Python with the ftc package, mujoco and dask)")
             return
         import detection_tables
 
-        spec = ROOT / "campaigns" / "paper-robust-mujoco.toml"
-        on_ftc = o.get("pr-mujoco-ftc", "evaluate", str(spec))
-        on_mujoco = o.tmp / "pr-mujoco-mujoco"
+        name = "paper-robust-mujoco" if group == "detection-mujoco" else "paper-robust-mujoco-adaptive"
+        spec = ROOT / "campaigns" / f"{name}.toml"
+        on_ftc = o.get(f"{name}-ftc", "evaluate", str(spec))
+        on_mujoco = o.tmp / f"{name}-mujoco"
         # Two worker processes: MuJoCo's runs go through Python, one per process at a time.
         script = (
             "import sys, distributed, ftc\n"
@@ -161,7 +164,8 @@ def run(group: str, o: Outputs, book: Path) -> None:
         )
         print(f"running: {o.python} ftc.evaluate({spec.name}, plant='mujoco') into {on_mujoco}", flush=True)
         subprocess.run([o.python, "-c", script, str(spec), str(on_mujoco)], check=True)
-        detection_tables.main(["--mujoco", str(on_ftc), str(on_mujoco)] + b)
+        flag = "--mujoco" if group == "detection-mujoco" else "--mujoco-adaptive"
+        detection_tables.main([flag, str(on_ftc), str(on_mujoco)] + b)
     elif group == "detection-adaptive":
         import detection_tables
 
