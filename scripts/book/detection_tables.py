@@ -75,18 +75,24 @@ def speed(ev: Path, sweep: Path, r: dict) -> str:
     return table(["command", "runs", "seconds", "rate", "per 40 s of simulated time, /s"], rows) + f"\n\nThe campaign runs {ratio:.2f} times as many 40 s-equivalents per second as the sweep, on {te['threads']} threads, the two run one after the other on the same machine."
 
 
-def plants(ftc_dir: Path, mujoco_dir: Path) -> str:
+def side_by_side(ftc_dir: Path, mujoco_dir: Path):
+    """(detector, population, plant) of two reports of one campaign, each detector and
+    population on ftc's plant, then on MuJoCo's."""
     reports = [("ftc", load_json(ftc_dir / "report.json")), ("MuJoCo", load_json(mujoco_dir / "report.json"))]
-    rows = []
     for d in range(len(reports[0][1]["detectors"])):
         for p in range(len(reports[0][1]["detectors"][d]["populations"])):
             for plant, r in reports:
                 det = r["detectors"][d]
-                pop = det["populations"][p]
-                c = pop["calibration"]
-                th = "none in the grid" if c["threshold"] is None else f"{g(c['threshold'])} {det['unit']}"
-                pd = {k["class"]: ci(k["detection"], 2) for k in pop["classes"]}
-                rows.append([det["observer"], pop["condition"], plant, th, ci(c["held_out_per_run"], 2), f(pop["roc_all"]["auc"]), pd.get("additive step", "-"), pd.get("loss", "-"), pd.get("bias", "-")])
+                yield det, det["populations"][p], plant
+
+
+def plants(ftc_dir: Path, mujoco_dir: Path) -> str:
+    rows = []
+    for det, pop, plant in side_by_side(ftc_dir, mujoco_dir):
+        c = pop["calibration"]
+        th = "none in the grid" if c["threshold"] is None else f"{g(c['threshold'])} {det['unit']}"
+        pd = {k["class"]: ci(k["detection"], 2) for k in pop["classes"]}
+        rows.append([det["observer"], pop["condition"], plant, th, ci(c["held_out_per_run"], 2), f(pop["roc_all"]["auc"]), pd.get("additive step", "-"), pd.get("loss", "-"), pd.get("bias", "-")])
     t = table(["detector", "population", "plant", "calibrated threshold", "held-out P(false alarm per run)", "AUC (all faults)", "P(detect) additive step", "P(detect) loss", "P(detect) bias"], rows)
     te = [load_json(x / "timing.json") for x in (ftc_dir, mujoco_dir)]
     return t + f"\n\n{te[0]['cases_run']} runs in {f(te[0]['seconds'], 1)} s on ftc's plant ({te[0]['threads']} threads), {te[1]['cases_run']} in {f(te[1]['seconds'], 1)} s on MuJoCo ({te[1]['threads']} worker threads)."
@@ -138,16 +144,11 @@ def adaptive_on_plants(ftc_dir: Path, mujoco_dir: Path) -> str:
     """Per observer, threshold mode and population, on both plants: false alarms per healthy
     hour at the grid threshold nearest the paper's 2, the detection probability there, and the
     calibrated threshold's held-out false alarms per hour and AUC."""
-    reports = [("ftc", load_json(ftc_dir / "report.json")), ("MuJoCo", load_json(mujoco_dir / "report.json"))]
     rows = []
-    for d in range(len(reports[0][1]["detectors"])):
-        for p in range(len(reports[0][1]["detectors"][d]["populations"])):
-            for plant, r in reports:
-                det = r["detectors"][d]
-                pop = det["populations"][p]
-                k = min(range(len(det["thresholds"])), key=lambda i: abs(det["thresholds"][i] - 2.0))
-                c = pop["calibration"]
-                rows.append([det["observer"], det.get("threshold_mode", "fixed"), pop["condition"], plant, ci(pop["false_alarms"][k]["per_hour"], 3), f(pop["roc_all"]["points"][k]["detection"]), ci(c["held_out_per_hour"], 3), f(pop["roc_all"]["auc"])])
+    for det, pop, plant in side_by_side(ftc_dir, mujoco_dir):
+        k = min(range(len(det["thresholds"])), key=lambda i: abs(det["thresholds"][i] - 2.0))
+        c = pop["calibration"]
+        rows.append([det["observer"], det.get("threshold_mode", "fixed"), pop["condition"], plant, ci(pop["false_alarms"][k]["per_hour"], 3), f(pop["roc_all"]["points"][k]["detection"]), ci(c["held_out_per_hour"], 3), f(pop["roc_all"]["auc"])])
     return table(["observer", "threshold", "population", "plant", f"false alarms / h at {g(2.0)} (nearest grid value)", "P(detect), all faults, there", "held-out false alarms / h at the calibrated threshold", "AUC"], rows)
 
 
