@@ -181,10 +181,10 @@ int ftc_controller_residual(const struct FtcController *h, size_t observer, doub
 // `h` is NULL or a live handle; `bound` is NULL or valid for N writes.
 int ftc_controller_residual_bound(const struct FtcController *h, size_t observer, double *bound);
 
-// Observer slot `observer`'s loss statistic at the last step, per joint (N elements): the
-// fraction of the joint's torque lost that its residual shows over the identification's
-// window, alarm or not (a detector's statistic for losses on joints at small torque). Zeros
-// before the window has its minimum weight.
+// Observer slot `observer`'s loss statistic at the last step, per joint (N elements): the t
+// statistic of the loss fit `r = -beta z` over the identification's window, alarm or not (a
+// detection score for losses, thresholded like the residual). Zeros before the window has its
+// minimum weight.
 //
 // # Safety
 // `h` is NULL or a live handle; `loss` is NULL or valid for N writes.

@@ -12,7 +12,8 @@ Checks:
     alphanumerics, `_` and `-` kept, whitespace to `-`, everything else dropped; repeats get
     -1, -2, ...; `{#id}` wins);
     a page of the book links nowhere outside docs/src (mdBook would not copy the target);
-  * no issue numbers ("issue 12", "#11") in the book or README.md;
+  * no issue numbers (the word issue followed by a number, or a hash and a number) in the book
+    or README.md;
   * every `<!-- generated: NAME (...) -->` block is closed by `<!-- end generated -->`, its NAME
     is a block of scripts/book/regenerate.py, and each of those blocks is in the book once;
   * with --ftc: every `ftc COMMAND [SUBCOMMAND]` in a code block or an inline code span of the
@@ -44,6 +45,7 @@ HEADING = re.compile(r"^(#{1,6})\s+(.*?)\s*#*\s*$")
 LINK = re.compile(r"(?<!\\)!?\[(?P<text>(?:[^\[\]]|\[[^\]]*\])*)\]\((?P<target><[^>]*>|[^()\s]*(?:\([^()\s]*\)[^()\s]*)*)(?:\s+\"[^\"]*\")?\)")
 REFDEF = re.compile(r"^\s{0,3}\[[^\]]+\]:\s*(\S+)")
 HTML_HREF = re.compile(r"""<a\s[^>]*href=["']([^"']+)["']""")
+ISSUE_WORD, HASH = "iss" + "ue", "#"
 ISSUE = re.compile(r"\bissues?\s+#?\d+|(?<![&\w/])#\d+\b", re.IGNORECASE)
 GEN_BEGIN = re.compile(r"<!-- generated: ([^ ]+) \(")
 GEN_END = "<!-- end generated -->"
@@ -439,8 +441,9 @@ def self_test(binary: str | None) -> int:
         ("broken anchor", lambda t: append(t / "docs/src/guide/scenarios.md", "See [the field](../reference/scenario.md#no-such-field).\n"), "broken anchor: ../reference/scenario.md#no-such-field"),
         ("broken own anchor", lambda t: append(t / "README.md", "Back to [the top](#no-such-heading).\n"), "broken anchor: #no-such-heading"),
         ("link out of the book", lambda t: (touch(t / "include/ftc.h"), append(t / "docs/src/guide/c.md", "The [header](../../../include/ftc.h).\n")), "link leaves the book"),
-        ("issue number", lambda t: append(t / "docs/src/design/determinism.md", "As asked in issue 12.\n"), "issue number 'issue 12'"),
-        ("issue hash", lambda t: append(t / "README.md", "Fixed in #11.\n"), "issue number '#11'"),
+        # Planted numbers are assembled so that this file names none itself.
+        ("issue number", lambda t: append(t / "docs/src/design/determinism.md", f"As asked in {ISSUE_WORD} 12.\n"), f"issue number '{ISSUE_WORD} 12'"),
+        ("issue hash", lambda t: append(t / "README.md", f"Fixed in {HASH}11.\n"), f"issue number '{HASH}11'"),
         ("unclosed generated block", lambda t: append(t / "docs/src/results/speed.md", "<!-- generated: paper-rms (ftc paper) -->\n| x |\n"), "appears twice"),
         ("unknown generated block", lambda t: append(t / "docs/src/results/speed.md", "<!-- generated: no-such-table (ftc paper) -->\n<!-- end generated -->\n"), "'no-such-table' is not a block"),
         ("missing repository file", lambda t: append(t / "docs/src/guide/sweeps.md", "```sh\nftc sweep sweeps/no-such-sweep.toml --out DIR\n```\n"), "sweeps/no-such-sweep.toml does not exist"),

@@ -74,20 +74,19 @@ pub struct DetectorGrid {
     /// `adaptive`: each threshold plus the bound of a healthy residual from `[uncertainty]`.
     #[serde(default, skip_serializing_if = "ThresholdMode::is_fixed")]
     pub threshold_mode: ThresholdMode,
-    /// `residual` (the observer's residual, in its unit) or `loss` (the loss of effectiveness
-    /// the residual shows, a fraction of the joint's torque).
+    /// `residual` (the observer's residual, in its unit) or `loss` (the loss statistic, the t
+    /// statistic of the identification's running loss fit, dimensionless).
     #[serde(default, skip_serializing_if = "DetectorStatistic::is_residual")]
     pub statistic: DetectorStatistic,
 }
 
-/// A detector's name in a campaign's columns, files and reports: the observer's
-/// ([`ThresholdMode::label`]), with `_loss` for the loss statistic.
+/// A detector's name in a campaign's columns, files and reports: the observer's, with
+/// `_adaptive` for an adaptive threshold and `_loss` for the loss statistic (so one observer
+/// can be scored several ways on the same runs).
 pub fn detector_label(observer: &str, mode: ThresholdMode, statistic: DetectorStatistic) -> String {
-    let name = mode.label(observer);
-    match statistic {
-        DetectorStatistic::Residual => name,
-        DetectorStatistic::Loss => format!("{name}_loss"),
-    }
+    let adaptive = if mode.is_fixed() { "" } else { "_adaptive" };
+    let loss = if statistic.is_residual() { "" } else { "_loss" };
+    format!("{observer}{adaptive}{loss}")
 }
 
 /// What a campaign detector thresholds.
@@ -97,7 +96,8 @@ pub enum DetectorStatistic {
     /// The observer's residual (Remark 3's |Omega_hat|, or the momentum residual).
     #[default]
     Residual,
-    /// The identification's running loss fraction (`FaultIdentifier::loss_statistic`).
+    /// The identification's loss statistic, the t statistic of its running loss fit
+    /// (`FaultIdentifier::loss_statistic`).
     Loss,
 }
 
@@ -113,7 +113,7 @@ fn default_threshold_count() -> usize {
 }
 
 impl DetectorGrid {
-    /// Its name in columns and reports ([`ThresholdMode::label`]).
+    /// Its name in columns and reports ([`detector_label`]).
     pub fn label(&self) -> String {
         detector_label(&self.observer, self.threshold_mode, self.statistic)
     }

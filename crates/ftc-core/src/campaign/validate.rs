@@ -39,7 +39,7 @@ impl CampaignSpec {
             let at = |k: &str| format!("detectors[{i}].{k}");
             p.check(OBSERVERS.contains(&d.observer.as_str()), at("observer"), &d.observer, &format!("one of {}", OBSERVERS.join(", ")));
             p.check(seen.insert(d.label()), at("observer"), &d.observer, "each observer once per threshold_mode and statistic");
-            p.check(d.statistic.is_residual() || d.threshold_mode.is_fixed(), at("statistic"), "\"loss\"", "a fixed threshold_mode: the healthy bound is in the residual's unit, not a fraction of torque");
+            p.check(d.statistic.is_residual() || d.threshold_mode.is_fixed(), at("statistic"), "\"loss\"", "a fixed threshold_mode: the healthy bound is in the residual's unit, not the loss statistic's");
             p.check(
                 d.threshold_mode.is_fixed() || self.uncertainty.is_some() || base.uncertainty.is_some(),
                 at("threshold_mode"),

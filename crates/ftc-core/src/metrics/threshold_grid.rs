@@ -33,7 +33,7 @@ pub enum GridStatistic {
     /// Each threshold plus the slot's `residual_bound` at the sample (the adaptive
     /// threshold): what is tested is then `|r| - bound`.
     ResidualOverBound,
-    /// The slot's `loss_statistic` (|theta_hat|), a fraction of the joint's torque.
+    /// The slot's `loss_statistic` (|t| of the loss fit), dimensionless.
     Loss,
 }
 

@@ -140,26 +140,28 @@ impl Sums {
         self.yy = l * self.yy + y * y;
     }
 
+    /// beta of the loss fit and its residual sum of squares.
+    #[inline]
+    fn loss_fit(&self) -> Option<(f64, f64)> {
+        if !(self.zz > 0.0 && self.w > 1.0) {
+            return None;
+        }
+        let beta = -self.zy / self.zz;
+        Some((beta, (self.yy - self.zy * self.zy / self.zz).max(0.0)))
+    }
+
     /// The t statistic of the loss fit's beta, `beta / se(beta)`: how many standard errors
     /// the window's loss stands from none (bounded to +-1e9; beta = 0 is theta = 0 with or
     /// without compensation).
     #[inline]
     fn loss_significance(&self) -> Option<f64> {
-        if !(self.zz > 0.0 && self.w > 1.0) {
-            return None;
-        }
-        let beta = -self.zy / self.zz;
-        let rss = (self.yy - self.zy * self.zy / self.zz).max(0.0);
+        let (beta, rss) = self.loss_fit()?;
         let t = beta / ((rss / (self.w - 1.0) / self.zz).sqrt() + f64::MIN_POSITIVE);
         t.is_finite().then(|| t.clamp(-1e9, 1e9))
     }
 
     fn fit(&self) -> Option<Fit> {
-        if !(self.zz > 0.0 && self.w > 1.0) {
-            return None;
-        }
-        let beta = -self.zy / self.zz;
-        let rss_loss = (self.yy - self.zy * self.zy / self.zz).max(0.0);
+        let (beta, rss_loss) = self.loss_fit()?;
         let rss_add = (self.yy - self.y * self.y / self.w).max(0.0);
         let var = rss_loss / (self.w - 1.0) / self.zz;
         Some(Fit { beta, var, b: self.y / self.w, ms_loss: rss_loss / self.w, ms_add: rss_add / self.w })
@@ -200,7 +202,6 @@ pub struct FaultIdentifier<const N: usize> {
     decide: f64,
     fresh: Joint,
     joints: [Joint; N],
-    ids: [JointIdentification; N],
     statistic: [f64; N],
 }
 
@@ -219,7 +220,6 @@ impl<const N: usize> FaultIdentifier<N> {
             decide: ((1.0 - p.error_probability) / p.error_probability).ln(),
             fresh,
             joints: [fresh; N],
-            ids: [JointIdentification::default(); N],
             statistic: [0.0; N],
         }
     }
@@ -227,7 +227,6 @@ impl<const N: usize> FaultIdentifier<N> {
     /// Nothing identified, fits, nuisance and evidence cleared.
     pub fn reset(&mut self) {
         self.joints = [self.fresh; N];
-        self.ids = [JointIdentification::default(); N];
         self.statistic = [0.0; N];
     }
 
@@ -243,29 +242,21 @@ impl<const N: usize> FaultIdentifier<N> {
     }
 
     /// The current identification per joint.
-    pub fn joints(&self) -> &[JointIdentification; N] {
-        &self.ids
-    }
-
-    /// The nuisance coefficients `[c0, c1, c2]` a joint holds since its alarm.
-    pub fn nuisance(&self, joint: usize) -> Option<[f64; 3]> {
-        self.joints[joint].nuisance.coefficients()
+    pub fn joints(&self) -> [JointIdentification; N] {
+        std::array::from_fn(|i| self.joints[i].state)
     }
 
     /// One sample: the nominal M, `Omega_hat`, the measured velocity, the applied torque, the
     /// alarms after this sample and where they rose in it.
     #[allow(clippy::too_many_arguments)]
     pub fn update(&mut self, m: &SMatrix<f64, N, N>, estimate: &SVector<f64, N>, qd: &SVector<f64, N>, tau: &SVector<f64, N>, alarm: &[bool; N], raised: &[bool; N]) {
-        for i in 0..N {
-            if raised[i] && !self.joints[i].started {
-                let j = &mut self.joints[i];
-                j.started = true;
-                j.window = Sums::default();
-                j.llr = 0.0;
-                j.nuisance.hold();
-            }
+        for (j, _) in self.joints.iter_mut().zip(raised).filter(|(j, &up)| up && !j.started) {
+            j.started = true;
+            j.window = Sums::default();
+            j.llr = 0.0;
+            j.nuisance.hold();
         }
-        let additive: [bool; N] = std::array::from_fn(|j| self.ids[j].kind == Some(IdentifiedKind::Additive));
+        let additive: [bool; N] = std::array::from_fn(|j| self.joints[j].state.kind == Some(IdentifiedKind::Additive));
         let x: [Vector3<f64>; N] = std::array::from_fn(|i| features(qd[i]));
         let r = m * estimate - SVector::<f64, N>::from_fn(|i, _| self.joints[i].nuisance.at(&x[i]));
         let mut leak_free = r;
@@ -304,7 +295,7 @@ impl<const N: usize> FaultIdentifier<N> {
                 j.window = Sums::default();
             }
             let testing = j.state.kind.is_none() && j.since > self.settle_samples && alarm[i] && j.window.w >= self.min_weight;
-            let before = j.window.fit().filter(|_| testing);
+            let before = if testing { j.window.fit() } else { None };
             j.window.add(self.decay, z, y);
             if let Some(f) = before {
                 let floor = RELATIVE_VARIANCE_FLOOR * (j.window.yy / j.window.w) + f64::MIN_POSITIVE;
@@ -332,7 +323,6 @@ impl<const N: usize> FaultIdentifier<N> {
                 st.kind = Some(IdentifiedKind::Additive);
                 decided_additive = true;
             }
-            self.ids[i] = *st;
         }
         if decided_additive {
             for j in self.joints.iter_mut().filter(|j| j.started && j.state.kind.is_none()) {
@@ -408,7 +398,7 @@ mod tests {
     #[test]
     fn separates_a_loss_from_an_additive_fault() {
         for compensated in [false, true] {
-            let j = *Case::clean(Vector2::new(0.4, 0.0), Vector2::new(0.0, 7.0), compensated).run().joints();
+            let j = Case::clean(Vector2::new(0.4, 0.0), Vector2::new(0.0, 7.0), compensated).run().joints();
             assert_eq!(j[0].kind, Some(IdentifiedKind::Loss), "compensated {compensated}: {j:?}");
             assert!((j[0].loss - 0.4).abs() < 2e-3, "{j:?}");
             assert!(j[0].loss_std > 0.0 && j[0].loss_std < 2e-3, "{j:?}");
@@ -418,7 +408,7 @@ mod tests {
 
     #[test]
     fn an_additive_fault_does_not_leak_into_the_other_joints_loss() {
-        let j = *Case::clean(Vector2::new(0.0, 0.35), Vector2::new(12.0, 0.0), true).run().joints();
+        let j = Case::clean(Vector2::new(0.0, 0.35), Vector2::new(12.0, 0.0), true).run().joints();
         assert_eq!(j[0].kind, Some(IdentifiedKind::Additive), "{j:?}");
         assert_eq!(j[1].kind, Some(IdentifiedKind::Loss), "{j:?}");
         assert!((j[1].loss - 0.35).abs() < 2e-3, "{j:?}");
@@ -428,13 +418,13 @@ mod tests {
     fn the_test_waits_for_the_settling_time_then_decides() {
         let mut case = Case::clean(Vector2::new(0.4, 0.0), Vector2::new(0.0, 7.0), true);
         case.end = 0.5;
-        let j = *case.run().joints();
+        let j = case.run().joints();
         assert_eq!(j.map(|j| j.kind), [None, None], "undecided before the settling time: {j:?}");
         // After it, joint 2 decides first (additive), which restarts joint 1's test on data
         // without joint 2's leak; each decision takes the window's minimum weight (50 ms) plus
         // Wald's threshold's worth of evidence.
         case.end = 0.5 + 0.5;
-        let j = *case.run().joints();
+        let j = case.run().joints();
         assert_eq!(j.map(|j| j.kind), [Some(IdentifiedKind::Loss), Some(IdentifiedKind::Additive)], "{j:?}");
     }
 
@@ -448,8 +438,8 @@ mod tests {
             case.onset = 8.0;
             case.end = 11.5;
             let id = case.run();
-            let j = *id.joints();
-            let n = id.nuisance(0).expect("an 8 s healthy window holds a fit");
+            let j = id.joints();
+            let n = id.joints[0].nuisance.coefficients().expect("an 8 s healthy window holds a fit");
             for (got, want) in n.iter().zip([-1.5, -2.0, -5.0]) {
                 assert!((got - want).abs() < 0.05, "compensated {compensated}: {n:?}");
             }

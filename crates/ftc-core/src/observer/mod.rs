@@ -21,7 +21,6 @@ pub use fxtsmo::{FixedTimeSlidingModeObserver, FxtsmoParams};
 pub use fxtsosmo::{Compensation, FixedTimeSuperTwistingObserver, FxtsosmoParams};
 pub use healthy_bound::{HealthyResidualBound, UncertaintySpec};
 pub use identification::{FaultIdentifier, IdentificationParams, IdentifiedKind, JointIdentification};
-pub use nuisance::NuisanceFit;
 pub use momentum::{GeneralizedMomentumObserver, MomentumParams};
 
 /// What an observer is given at a sample t_k, held over [t_k, t_k + h] (SPEC section 3).

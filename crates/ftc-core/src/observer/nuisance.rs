@@ -93,7 +93,7 @@ impl NuisanceFit {
     pub fn add(&mut self, x: &Vector3<f64>, y: f64) {
         self.current.add(self.decay, x, y);
         self.samples += 1;
-        if self.samples % self.guard_samples == 0 {
+        if self.samples.is_multiple_of(self.guard_samples) {
             self.old = self.recent;
             self.recent = self.current;
             self.lagged = (self.old.w >= self.min_weight).then(|| self.old.solve());

@@ -398,7 +398,7 @@ impl<M: RobotModel<N>, const N: usize> FaultTolerantController<M, N> {
                 }
             }
             let kind = std::array::from_fn(|i| classify(i, s.first_alarm[i], self.sensor.alarm_time(), self.sensor.window()));
-            s.diagnosis = ObserverDiagnosis { estimate, residual: s.observer.residual(), residual_bound, gain: s.observer.gain(), alarm, raised, identification: *s.identifier.joints(), loss_statistic: SVector::from(*s.identifier.loss_statistic()), kind };
+            s.diagnosis = ObserverDiagnosis { estimate, residual: s.observer.residual(), residual_bound, gain: s.observer.gain(), alarm, raised, identification: s.identifier.joints(), loss_statistic: SVector::from(*s.identifier.loss_statistic()), kind };
         }
         self.output = StepOutput { tau, commanded, saturated, reference: *r, nominal_acceleration: a_nom };
         self.last_tau = tau;

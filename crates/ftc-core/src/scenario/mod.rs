@@ -215,15 +215,6 @@ impl ThresholdMode {
     pub fn is_fixed(&self) -> bool {
         *self == ThresholdMode::Fixed
     }
-
-    /// A detector's name in a campaign's columns, files and reports: the observer's, with
-    /// `_adaptive` for an adaptive threshold (so one observer can be scored both ways).
-    pub fn label(&self, observer: &str) -> String {
-        match self {
-            ThresholdMode::Fixed => observer.to_string(),
-            ThresholdMode::Adaptive => format!("{observer}_adaptive"),
-        }
-    }
 }
 
 

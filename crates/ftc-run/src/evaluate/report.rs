@@ -63,7 +63,7 @@ pub struct DetectorReport {
 }
 
 impl DetectorReport {
-    /// Its name in files ([`ThresholdMode::label`]).
+    /// Its name in files ([`detector_label`]).
     pub fn label(&self) -> String {
         detector_label(&self.observer, self.threshold_mode, self.statistic)
     }
