@@ -164,6 +164,20 @@ int ftc_controller_sensor_diagnosis(const struct FtcController *h,
                                     int *alarm,
                                     int *label);
 
+// The sensor-fault accommodation at the last step (`[online] sensor_accommodation =
+// "reconstruct"`), per joint (N elements each; any pointer may be NULL): the channels the
+// step used reconstructed instead of measured (0 none, 1 position, 2 velocity, 3 both), when
+// the joint's reconstruction began (s; NaN: never), and whether a reconstruction from the
+// model alone outlived `reconstruction_model_horizon`, so the block asks for a safe stop
+// (0/1). All zeros (and NaN) with the accommodation off or before the first step.
+//
+// # Safety
+// `h` is NULL or a live handle; every non-NULL output is valid for N writes.
+int ftc_controller_reconstruction(const struct FtcController *h,
+                                  int *channel,
+                                  double *since,
+                                  int *safe_stop);
+
 // Observer slot `observer`'s residual at the last step, per joint (N elements): Omega_hat
 // (rad/s^2) for the sliding-mode observers, the generalized-momentum residual r (N m, the
 // external joint torque it estimates) for `momentum`. Zeros before the first step.

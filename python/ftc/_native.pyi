@@ -95,6 +95,8 @@ class OnlineController:
         """Per observer (driver first): name, role, omega_hat, gain, alarm, kind ("additive"/"loss"/None), loss, loss_std, alarm_kind ("actuator"/"sensor"/None per joint)."""
     def sensor_diagnosis(self) -> Dict[str, Any]:
         """The sensor-consistency residual (dof,) rad, its latched alarm and alarm_time (s or None) per joint."""
+    def reconstruction(self) -> Dict[str, Any]:
+        """The sensor-fault accommodation per joint: channel ("position" / "velocity" / "both" / None), since (s or None), safe_stop."""
 
 class Reference:
     """Desired trajectory at the sample."""

@@ -88,6 +88,19 @@ impl ArmVisitorMut<Built> for DiagnoseSensors {
     }
 }
 
+/// Per joint: the channels reconstructed, since when, and whether a safe stop is asked for.
+type Reconstruction = (Vec<Option<&'static str>>, Vec<Option<f64>>, Vec<bool>);
+
+struct Reconstructions;
+
+impl ArmVisitorMut<Built> for Reconstructions {
+    type Output = Reconstruction;
+    fn visit<R: Arm<N>, const N: usize>(self, run: &mut BuiltRun<R, N>) -> Reconstruction {
+        let joints = run.online.accommodation().map(|a| *a.joints()).unwrap_or([Default::default(); N]);
+        (joints.iter().map(|j| j.channel.map(|c| c.name())).collect(), joints.iter().map(|j| j.since).collect(), joints.iter().map(|j| j.safe_stop).collect())
+    }
+}
+
 /// The online fault-tolerant controller of a scenario: call `step(t, q, qd)` once per control
 /// period (`sample_period`), at t = 0, h, 2h, ...; it returns the torque to apply. A step that
 /// cannot be trusted (non-finite or out-of-range measurement, non-finite law output, singular
@@ -200,6 +213,19 @@ impl OnlineController {
         d.set_item("residual", arrays::array(py, vec![self.dof], residual)?)?;
         d.set_item("alarm", alarm)?;
         d.set_item("alarm_time", time)?;
+        Ok(d)
+    }
+
+    /// The sensor-fault accommodation after the last step (`[online] sensor_accommodation =
+    /// "reconstruct"`), per joint: `channel` ("position", "velocity", "both" or None: the
+    /// measurement was used), `since` (s or None) and `safe_stop` (a reconstruction from the
+    /// model alone outlived `reconstruction_model_horizon`). All None / False with it off.
+    fn reconstruction<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let (channel, since, safe_stop) = self.run.visit_mut(Reconstructions);
+        let d = PyDict::new(py);
+        d.set_item("channel", channel)?;
+        d.set_item("since", since)?;
+        d.set_item("safe_stop", safe_stop)?;
         Ok(d)
     }
 }

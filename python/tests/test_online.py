@@ -140,3 +140,28 @@ def test_the_diagnosis_carries_the_bound_of_a_healthy_residual():
             assert np.all(m >= 5.0) and np.all(f > 0.0), (m, f)
         else:
             assert np.all(m == 0.0) and np.all(f == 0.0), (m, f)
+
+
+def test_a_biased_encoder_fed_by_the_caller_is_reconstructed_as_in_the_simulator():
+    """With `[online] sensor_accommodation = "reconstruct"`, the caller's loop with joint 2's
+    measured q biased by 10 mrad from 5 s gets the simulator's torques bit for bit (the
+    simulator applies the same `[[sensor_faults]]`), and the block reports joint 2's position
+    as reconstructed from the bias's first sample."""
+    text = ftc.Scenario.builtin("paper-fault").to_toml().replace('sensor_accommodation = "off"', 'sensor_accommodation = "reconstruct"')
+    text = text.replace("duration = 40.0", "duration = 6.0", 1) + '\n[[sensor_faults]]\nkind = "bias"\njoint = 2\nonset = 5.0\nvalue = 0.01\n'
+    s = ftc.Scenario.from_toml(text)
+    r = ftc.run(s)
+    tau = np.array([r[f"tau{i}"] for i in (1, 2, 3)]).T
+    c = ftc.OnlineController(s)
+    assert c.reconstruction() == {"channel": [None] * 3, "since": [None] * 3, "safe_stop": [False] * 3}
+    for k in range(0, 6_001):
+        q, qd = states(r, k)
+        if k >= 5_000:
+            q[1] += 0.01
+        out = c.step(r.t[k], q, qd)
+        assert out.tobytes() == tau[k].tobytes(), f"sample {k}: {out} != {tau[k]}"
+        if k == 4_999:
+            assert c.reconstruction()["channel"] == [None] * 3
+    rec = c.reconstruction()
+    assert rec["channel"] == [None, "position", None] and rec["since"][1] == 5.0 and rec["safe_stop"] == [False] * 3
+    assert list(r["sensor.reconstructed2"][4_999:5_001]) == [0.0, 1.0]

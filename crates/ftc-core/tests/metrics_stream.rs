@@ -149,6 +149,14 @@ fn sensor_faults_match_the_recording_path() {
     let prefix = BuiltRun::akb(&s, &run).unwrap().into_prefix(&s, 4_600).unwrap();
     let continued = BuiltRun::akb(&s, &run).unwrap().metrics_from(prefix.fork().unwrap(), &run, &s);
     assert_eq!(format!("{continued:?}"), format!("{m:?}"));
+    // The same with the accommodation on: the reconstructed channels and their times too,
+    // and a copy taken while joint 3 is reconstructed from the model goes on alike.
+    s.online.sensor_accommodation = ftc_core::online::SensorAccommodationMode::Reconstruct;
+    let m = assert_same(&run, &s);
+    assert_eq!(m.sensor_detection.reconstructed.iter().filter(|c| c.is_some()).count(), 2, "{:?}", m.sensor_detection);
+    let prefix = BuiltRun::akb(&s, &run).unwrap().into_prefix(&s, 4_600).unwrap();
+    let continued = BuiltRun::akb(&s, &run).unwrap().metrics_from(prefix.fork().unwrap(), &run, &s);
+    assert_eq!(format!("{continued:?}"), format!("{m:?}"));
 }
 
 /// Cases in lockstep (`BuiltRun::metrics_lockstep`, plants in SIMD lanes) get, case by case,

@@ -22,6 +22,8 @@ fn allocations_for(id: &str, duration: f64, limited: bool, sensor: bool) -> usiz
         use ftc_core::fault::{SensorFault, SensorFaultKind as K};
         let kinds = [K::Bias { value: 1e-3 }, K::Stuck, K::Drift { rate: 1e-3 }, K::Scale { factor: 0.01 }, K::Dropout { duration: 0.2 }, K::VelocityNoise { std: 0.01, duration: 0.3, seed: 1 }];
         s.sensor_faults = kinds.iter().enumerate().map(|(i, &kind)| SensorFault { joint: 1 + i % 3, onset: 0.1, kind }).collect();
+        // And each bad channel reconstructed.
+        s.online.sensor_accommodation = ftc_core::online::SensorAccommodationMode::Reconstruct;
     }
     let mut p = BuiltRun::akb(&s, &spec).unwrap();
     let before = allocs();

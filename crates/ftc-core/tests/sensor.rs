@@ -32,14 +32,7 @@ fn sensor_scenario(kind: Option<SensorFaultKind>, duration: f64) -> Scenario {
 }
 
 fn run(s: &Scenario, controller: &str) -> (SimResult<3>, RunMetrics) {
-    let mut spec = RunSpec::of(s);
-    spec.controller = controller.into();
-    if controller != "gfxtsmc" {
-        spec.observer = None;
-    }
-    let r = BuiltRun::akb(&s, &spec).unwrap().simulate();
-    let m = metrics::compute(&spec, s, &r);
-    (r, m)
+    crate::common::run_law(s, controller, false)
 }
 
 /// Measured sensor alarm time and label per joint for every kind, as in the README table.

@@ -2,6 +2,7 @@
 //! the allocation-counting tests stay apart because they install their own global allocator.
 
 mod common;
+mod accommodation;
 mod bounds;
 mod campaign;
 mod closed_loop;

@@ -5,7 +5,7 @@
 use std::ffi::{c_char, c_int};
 
 use ftc_core::observer::{AlarmKind, IdentifiedKind};
-use ftc_core::online::FaultTolerantController;
+use ftc_core::online::{FaultTolerantController, ReconstructedChannel};
 use ftc_core::robot::RobotModel;
 
 use ftc_core::with_arm;
@@ -149,6 +149,43 @@ pub unsafe extern "C" fn ftc_controller_sensor_diagnosis(h: *const FtcController
         match unsafe { get(h) } {
             // SAFETY: forwarded caller contract on the outputs.
             Ok(c) => with_arm!(&c.online, o => unsafe { sensor_diagnosis(o, observer, residual, alarm, label) }),
+            Err(e) => e,
+        }
+    })
+}
+
+/// # Safety
+/// Every non-NULL output is valid for N writes.
+unsafe fn reconstruction<R: RobotModel<N>, const N: usize>(o: &FaultTolerantController<R, N>, channel: *mut c_int, since: *mut f64, safe_stop: *mut c_int) -> c_int {
+    let joints = o.accommodation().map(|a| *a.joints());
+    for i in 0..N {
+        let j = joints.map(|j| j[i]).unwrap_or_default();
+        // SAFETY: per the contract, and i < N.
+        unsafe {
+            put(channel, i, ReconstructedChannel::code(j.channel) as c_int);
+            put(since, i, j.since.unwrap_or(f64::NAN));
+            put(safe_stop, i, c_int::from(j.safe_stop));
+        }
+    }
+    FTC_OK
+}
+
+/// The sensor-fault accommodation at the last step (`[online] sensor_accommodation =
+/// "reconstruct"`), per joint (N elements each; any pointer may be NULL): the channels the
+/// step used reconstructed instead of measured (0 none, 1 position, 2 velocity, 3 both), when
+/// the joint's reconstruction began (s; NaN: never), and whether a reconstruction from the
+/// model alone outlived `reconstruction_model_horizon`, so the block asks for a safe stop
+/// (0/1). All zeros (and NaN) with the accommodation off or before the first step.
+///
+/// # Safety
+/// `h` is NULL or a live handle; every non-NULL output is valid for N writes.
+#[no_mangle]
+pub unsafe extern "C" fn ftc_controller_reconstruction(h: *const FtcController, channel: *mut c_int, since: *mut f64, safe_stop: *mut c_int) -> c_int {
+    guard(FTC_ERR_PANIC, || {
+        // SAFETY: forwarded caller contract.
+        match unsafe { get(h) } {
+            // SAFETY: forwarded caller contract on the outputs.
+            Ok(c) => with_arm!(&c.online, o => unsafe { reconstruction(o, channel, since, safe_stop) }),
             Err(e) => e,
         }
     })

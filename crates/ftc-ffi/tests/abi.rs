@@ -197,42 +197,77 @@ fn the_diagnosis_is_the_simulators() {
     }
 }
 
-/// A stuck joint-2 encoder applied by the caller before each step: the residual, its alarm and
-/// the labels read through the ABI equal the simulator's run of the same `[[sensor_faults]]`.
-#[test]
-fn the_sensor_diagnosis_is_the_simulators() {
+/// The caller's own loop over the ABI, joint 2's encoder stuck from 1 s (applied by the caller
+/// before each step, as `[[sensor_faults]]` makes the simulator do): `each` sees the sample,
+/// the controller after its step, the torque and the simulator's recording of `text` plus the
+/// same fault.
+fn loop_with_a_stuck_joint_2(text: &str, mut each: impl FnMut(usize, *mut FtcController, &[f64; 3], &ftc_core::sim::Recording)) -> *mut FtcController {
     use ftc_core::fault::{SensorFault, SensorFaultKind, SensorFaults};
     use ftc_core::state::JointState;
     use nalgebra::Vector3;
-    let text = paper_fault().replacen("duration = 40.0", "duration = 3.0", 1) + "\n[[sensor_faults]]\nkind = \"stuck\"\njoint = 2\nonset = 1.0\n";
+    let text = text.to_string() + "\n[[sensor_faults]]\nkind = \"stuck\"\njoint = 2\nonset = 1.0\n";
     let scenario = Scenario::from_toml(&text, "x").unwrap();
     let rec = ftc_core::run::BuiltRun::akb(&scenario, &RunSpec::of(&scenario)).unwrap().simulate().recording;
     let mut sensors = SensorFaults::<3>::new(&[SensorFault { joint: 1, onset: 1.0, kind: SensorFaultKind::Stuck }]);
     let c = new_controller(&text).unwrap();
     let p = new_plant(&text);
     let (mut q, mut qd, mut tau) = ([0.0; 3], [0.0; 3], [0.0; 3]);
-    let (mut r, mut alarm, mut label) = ([0.0; 3], [0 as c_int; 3], [0 as c_int; 3]);
     unsafe {
-        assert_eq!(ftc_controller_sensor_diagnosis(null(), 0, null_mut(), null_mut(), null_mut()), FTC_ERR_NULL);
-        assert_eq!(ftc_controller_sensor_diagnosis(c, 2, null_mut(), null_mut(), null_mut()), FTC_ERR_ARGUMENT);
         let h = ftc_controller_sample_period(c);
         for k in 0..=ftc_plant_intervals(p) {
             let t = k as f64 * h;
             ftc_plant_state(p, q.as_mut_ptr(), qd.as_mut_ptr());
             let m = sensors.corrupt(t, &JointState { q: Vector3::from(q), qd: Vector3::from(qd) });
             assert_eq!(ftc_controller_step(c, t, m.q.as_ptr(), m.qd.as_ptr(), tau.as_mut_ptr()), FTC_OK);
-            assert_eq!(ftc_controller_sensor_diagnosis(c, 0, r.as_mut_ptr(), alarm.as_mut_ptr(), label.as_mut_ptr()), FTC_OK);
-            for i in 0..3 {
-                let col = |g: &str| rec.row(k)[rec.column_index(&format!("sensor.{g}{}", i + 1)).unwrap()];
-                assert_eq!((r[i], alarm[i] as f64), (col("residual"), col("alarm")), "joint {} at sample {k}", i + 1);
-            }
+            each(k, c, &tau, &rec);
             ftc_plant_step(p, tau.as_ptr(), null_mut(), null_mut());
         }
-        assert_eq!(alarm, [0, 1, 0], "the stuck joint alarms");
-        assert_eq!(label[1], 2, "and is labelled sensor");
-        ftc_controller_free(c);
         ftc_plant_free(p);
     }
+    c
+}
+
+/// The residual, its alarm and the labels read through the ABI equal the simulator's.
+#[test]
+fn the_sensor_diagnosis_is_the_simulators() {
+    let (mut r, mut alarm, mut label) = ([0.0; 3], [0 as c_int; 3], [0 as c_int; 3]);
+    let c = loop_with_a_stuck_joint_2(&paper_fault().replacen("duration = 40.0", "duration = 3.0", 1), |k, c, _, rec| unsafe {
+        if k == 0 {
+            assert_eq!(ftc_controller_sensor_diagnosis(null(), 0, null_mut(), null_mut(), null_mut()), FTC_ERR_NULL);
+            assert_eq!(ftc_controller_sensor_diagnosis(c, 2, null_mut(), null_mut(), null_mut()), FTC_ERR_ARGUMENT);
+        }
+        assert_eq!(ftc_controller_sensor_diagnosis(c, 0, r.as_mut_ptr(), alarm.as_mut_ptr(), label.as_mut_ptr()), FTC_OK);
+        for i in 0..3 {
+            let col = |g: &str| rec.row(k)[rec.column_index(&format!("sensor.{g}{}", i + 1)).unwrap()];
+            assert_eq!((r[i], alarm[i] as f64), (col("residual"), col("alarm")), "joint {} at sample {k}", i + 1);
+        }
+    });
+    assert_eq!(alarm, [0, 1, 0], "the stuck joint alarms");
+    assert_eq!(label[1], 2, "and is labelled sensor");
+    unsafe { ftc_controller_free(c) };
+}
+
+/// The same with the accommodation on: the torque and the reconstructed channels read through
+/// the ABI are the simulator's, sample by sample, and joint 2's position is reconstructed from
+/// the stuck sample on.
+#[test]
+fn the_accommodation_is_the_simulators() {
+    let (mut channel, mut since, mut stop) = ([0 as c_int; 3], [0.0; 3], [0 as c_int; 3]);
+    let text = paper_fault().replacen("duration = 40.0", "duration = 2.0", 1).replacen("sensor_accommodation = \"off\"", "sensor_accommodation = \"reconstruct\"", 1);
+    let c = loop_with_a_stuck_joint_2(&text, |k, c, tau, rec| unsafe {
+        if k == 0 {
+            assert_eq!(ftc_controller_reconstruction(null(), null_mut(), null_mut(), null_mut()), FTC_ERR_NULL);
+        }
+        assert_eq!(ftc_controller_reconstruction(c, channel.as_mut_ptr(), since.as_mut_ptr(), stop.as_mut_ptr()), FTC_OK);
+        for i in 0..3 {
+            let col = |g: &str| rec.row(k)[rec.column_index(&format!("{g}{}", i + 1)).unwrap()];
+            assert_eq!((tau[i], channel[i] as f64), (col("tau"), col("sensor.reconstructed")), "joint {} at sample {k}", i + 1);
+        }
+    });
+    assert_eq!(channel, [0, 1, 0], "joint 2's position is reconstructed");
+    assert!(since[1] >= 1.0 && since[1] < 1.01 && since[0].is_nan(), "{since:?}");
+    assert_eq!(stop, [0; 3], "a position reconstruction asks for no stop");
+    unsafe { ftc_controller_free(c) };
 }
 
 /// A rigid-body-engine robot (the 6-joint `puma560`) goes through the same handles: the loop

@@ -6,6 +6,7 @@ use std::collections::BTreeMap;
 use serde::{Deserialize, Serialize};
 
 use crate::observer::{classify, AlarmKind, ConsistencyParams, DetectionSummary, IdentifiedKind};
+use crate::online::ReconstructedChannel;
 use crate::robot::range_excess;
 use crate::scenario::{RunSpec, Scenario};
 use crate::sim::{SimResult, StopReason};
@@ -35,6 +36,14 @@ pub struct SensorDetectionMetrics {
     pub time: Vec<Option<f64>>,
     /// Largest |r| over the run, rad.
     pub residual_max: Vec<f64>,
+    /// With `online.sensor_accommodation` on: per joint, the first sample at which a channel
+    /// was reconstructed, s; null: never. Absent with it off or when no joint was.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub reconstructed_at: Vec<Option<f64>>,
+    /// The channels last reconstructed on the joint (`position`, `velocity`, `both`); null:
+    /// none. Absent with the accommodation off.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub reconstructed: Vec<Option<ReconstructedChannel>>,
 }
 
 /// Fault identification per joint, from the recorded `NAME.kind` / `NAME.loss` columns.
@@ -193,6 +202,12 @@ struct Computed {
 }
 
 /// How long after an observer alarm a sensor alarm still labels it `sensor`: the window W.
+/// The first time a joint's recorded channel code is not 0, and the last code that was not.
+fn reconstruction(t: &[f64], code: &[f64]) -> (Option<f64>, Option<ReconstructedChannel>) {
+    let first = t.iter().zip(code).find(|(_, &c)| c != 0.0).map(|(&t, _)| t);
+    (first, code.iter().rev().find(|&&c| c != 0.0).and_then(|&c| ReconstructedChannel::from_code(c)))
+}
+
 fn sensor_grace(scenario: &Scenario) -> f64 {
     let h = scenario.timing.sample_period;
     ConsistencyParams::<1>::intervals(scenario.detection.sensor_window, h) as f64 * h
@@ -253,7 +268,14 @@ pub fn compute<const N: usize>(run: &RunSpec, scenario: &Scenario, result: &SimR
     let cartesian_rms = per_window(&dist, &|s| rms(s.iter().copied()));
 
     let sensor_alarm: Vec<Option<f64>> = joints("sensor.alarm").iter().map(|a| first_alarm(&t, a)).collect();
-    let sensor_detection = SensorDetectionMetrics { time: sensor_alarm.clone(), residual_max: joints("sensor.residual").iter().map(|r| max_abs(r.iter().copied())).collect() };
+    let (reconstructed_at, reconstructed): (Vec<_>, Vec<_>) = match result.recording.column_index("sensor.reconstructed1") {
+        Some(_) => joints("sensor.reconstructed").iter().map(|c| reconstruction(&t, c)).unzip(),
+        None => (Vec::new(), Vec::new()),
+    };
+    // Nothing to say unless some joint was reconstructed: metrics of runs without a sensor
+    // alarm read the same with the accommodation on or off.
+    let (reconstructed_at, reconstructed) = if reconstructed_at.iter().any(Option::is_some) { (reconstructed_at, reconstructed) } else { (Vec::new(), Vec::new()) };
+    let sensor_detection = SensorDetectionMetrics { time: sensor_alarm.clone(), residual_max: joints("sensor.residual").iter().map(|r| max_abs(r.iter().copied())).collect(), reconstructed_at, reconstructed };
     let grace = sensor_grace(scenario);
     let omega = joints("omega");
     let mut alarm_kind = Vec::new();
@@ -271,7 +293,7 @@ pub fn compute<const N: usize>(run: &RunSpec, scenario: &Scenario, result: &SimR
             })
             .collect();
         estimation_rms.push(err);
-        alarm_kind.push(joints(&format!("{name}.alarm")).iter().enumerate().map(|(i, a)| classify(i, first_alarm(&t, a), &sensor_alarm, grace)).collect());
+        alarm_kind.push(joints(&format!("{name}.alarm")).iter().enumerate().map(|(i, a)| classify(i, first_alarm(&t, a), &sensor_alarm, grace, !scenario.online.sensor_accommodation.is_off())).collect());
     }
 
     let limit_violations = joints("q").iter().zip(result.joint_limits).map(|(q, lim)| limit_violations(q, lim)).collect();

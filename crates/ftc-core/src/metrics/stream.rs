@@ -128,6 +128,9 @@ pub struct MetricsAccumulator<const N: usize> {
     first_alarm: Vec<[Option<f64>; N]>,
     sensor_alarm: [Option<f64>; N],
     residual_max: [f64; N],
+    /// With the accommodation on: per joint, the first reconstructed sample and the last
+    /// channels reconstructed.
+    reconstruction: Option<[(Option<f64>, Option<ReconstructedChannel>); N]>,
 }
 
 impl<const N: usize> MetricsAccumulator<N> {
@@ -164,7 +167,13 @@ impl<const N: usize> MetricsAccumulator<N> {
             first_alarm: vec![[None; N]; observers],
             sensor_alarm: [None; N],
             residual_max: [0.0; N],
+            reconstruction: None,
         }
+    }
+
+    /// Each joint's reconstruction, none at all unless some joint was reconstructed.
+    fn reconstructed(&self) -> impl Iterator<Item = &(Option<f64>, Option<ReconstructedChannel>)> {
+        self.reconstruction.iter().filter(|r| r.iter().any(|j| j.0.is_some())).flatten()
     }
 
     /// The run's metrics, equal to [`compute`] of its full recording.
@@ -184,8 +193,13 @@ impl<const N: usize> MetricsAccumulator<N> {
             torque_chatter: self.chatter.iter().map(SumSq::rms).collect(),
             torque_chatter_windows: joints(&|w, i| w.chatter[i].rms()),
             identification,
-            alarm_kind: self.first_alarm.iter().map(|first| (0..N).map(|i| classify(i, first[i], &self.sensor_alarm, sensor_grace(scenario))).collect()).collect(),
-            sensor_detection: SensorDetectionMetrics { time: self.sensor_alarm.to_vec(), residual_max: self.residual_max.to_vec() },
+            alarm_kind: self.first_alarm.iter().map(|first| (0..N).map(|i| classify(i, first[i], &self.sensor_alarm, sensor_grace(scenario), !scenario.online.sensor_accommodation.is_off())).collect()).collect(),
+            sensor_detection: SensorDetectionMetrics {
+                time: self.sensor_alarm.to_vec(),
+                residual_max: self.residual_max.to_vec(),
+                reconstructed_at: self.reconstructed().map(|r| r.0).collect(),
+                reconstructed: self.reconstructed().map(|r| r.1).collect(),
+            },
             limit_violations: self.joint_limits.iter().zip(&self.violations).map(|(&qlim, &(samples, worst_excess))| LimitViolations { qlim, samples, worst_excess }).collect(),
         };
         assemble(run, scenario, &outcome.stop, &outcome.detection, c)
@@ -233,6 +247,14 @@ impl<const N: usize> Recorder<N> for MetricsAccumulator<N> {
             self.residual_max[i] = grow_max(self.residual_max[i], s.sensor.residual()[i]);
             if s.sensor.alarm()[i] && self.sensor_alarm[i].is_none() {
                 self.sensor_alarm[i] = Some(s.t);
+            }
+        }
+        if let Some(joints) = s.reconstruction {
+            let seen = self.reconstruction.get_or_insert([(None, None); N]);
+            for (r, j) in seen.iter_mut().zip(joints) {
+                if let Some(c) = j.channel {
+                    *r = (r.0.or(Some(s.t)), Some(c));
+                }
             }
         }
         for (first, slot) in self.first_alarm.iter_mut().zip(s.observers) {

@@ -49,9 +49,14 @@ impl AlarmKind {
 /// lumped fault), otherwise `actuator`. A joint with a sensor alarm and no observer alarm is
 /// `sensor`. So once a sensor has failed, later observer alarms are not trusted to be
 /// actuator faults, and an actuator alarm stays `actuator` when a sensor fails later.
-pub fn classify(i: usize, actuator_alarm: Option<f64>, sensor_alarms: &[Option<f64>], grace: f64) -> Option<AlarmKind> {
+///
+/// With the sensor accommodation on (`accommodated`), the observers run on the reconstructed
+/// measurement once a sensor alarm has declared a channel bad, so an observer alarm is `sensor`
+/// only within `grace` of a sensor alarm (either side): one raised later is `actuator`.
+pub fn classify(i: usize, actuator_alarm: Option<f64>, sensor_alarms: &[Option<f64>], grace: f64, accommodated: bool) -> Option<AlarmKind> {
+    let excused = |ta: f64, ts: f64| ts <= ta + grace && (!accommodated || ta <= ts + grace);
     match actuator_alarm {
-        Some(ta) => Some(if sensor_alarms.iter().flatten().any(|&ts| ts <= ta + grace) { AlarmKind::Sensor } else { AlarmKind::Actuator }),
+        Some(ta) => Some(if sensor_alarms.iter().flatten().any(|&ts| excused(ta, ts)) { AlarmKind::Sensor } else { AlarmKind::Actuator }),
         None => sensor_alarms.get(i).copied().flatten().map(|_| AlarmKind::Sensor),
     }
 }
@@ -189,13 +194,17 @@ mod tests {
     #[test]
     fn classify_follows_the_rule() {
         let g = 0.1;
-        assert_eq!(classify(0, None, &[None, None], g), None);
-        assert_eq!(classify(0, Some(10.0), &[None, None], g), Some(AlarmKind::Actuator));
-        assert_eq!(classify(0, None, &[Some(3.0), None], g), Some(AlarmKind::Sensor));
-        assert_eq!(classify(0, Some(10.0), &[None, Some(10.05)], g), Some(AlarmKind::Sensor));
-        assert_eq!(classify(0, Some(10.0), &[None, Some(10.2)], g), Some(AlarmKind::Actuator));
-        assert_eq!(classify(0, Some(10.0), &[Some(20.0), None], g), Some(AlarmKind::Actuator), "the first cause stays");
-        assert_eq!(classify(1, Some(10.0), &[Some(9.0), None], g), Some(AlarmKind::Sensor));
+        assert_eq!(classify(0, None, &[None, None], g, false), None);
+        assert_eq!(classify(0, Some(10.0), &[None, None], g, false), Some(AlarmKind::Actuator));
+        assert_eq!(classify(0, None, &[Some(3.0), None], g, false), Some(AlarmKind::Sensor));
+        assert_eq!(classify(0, Some(10.0), &[None, Some(10.05)], g, false), Some(AlarmKind::Sensor));
+        assert_eq!(classify(0, Some(10.0), &[None, Some(10.2)], g, false), Some(AlarmKind::Actuator));
+        assert_eq!(classify(0, Some(10.0), &[Some(20.0), None], g, false), Some(AlarmKind::Actuator), "the first cause stays");
+        assert_eq!(classify(1, Some(10.0), &[Some(9.0), None], g, false), Some(AlarmKind::Sensor));
+        assert_eq!(classify(1, Some(10.0), &[Some(9.0), None], g, true), Some(AlarmKind::Actuator), "accommodated: long after the sensor alarm");
+        assert_eq!(classify(1, Some(10.0), &[Some(9.95), None], g, true), Some(AlarmKind::Sensor), "accommodated: within the grace before");
+        assert_eq!(classify(0, Some(10.0), &[None, Some(10.05)], g, true), Some(AlarmKind::Sensor), "accommodated: within the grace after");
+        assert_eq!(classify(0, None, &[Some(3.0), None], g, true), Some(AlarmKind::Sensor));
     }
 
     /// The running ring of trapezoids against the definition summed afresh each sample, bit

@@ -12,12 +12,14 @@
 //! otherwise), ready for the next step at t + h.
 //! Fixed N, no allocation, no lock, no print, no panic; never a non-finite torque.
 
+mod accommodation;
 mod input_limits;
 mod status;
 
 use nalgebra::SVector;
 use serde::{Deserialize, Serialize};
 
+pub use accommodation::{AccommodationParams, JointReconstruction, ReconstructedChannel, SensorAccommodation, SensorAccommodationMode};
 pub use input_limits::{AntiWindup, InputLimits, ObserverTorque};
 pub use status::{SafeOutput, Status, StepError};
 
@@ -132,6 +134,7 @@ pub struct FaultTolerantController<M, const N: usize> {
     /// Some observer needs `C^T q' - G` (the momentum observer): computed per step only then.
     needs_momentum_drift: bool,
     sensor: SensorConsistencyMonitor<N>,
+    accommodation: Option<SensorAccommodation<N>>,
     input_limits: InputLimits<N>,
     observer_torque: ObserverTorque,
     anti_windup: AntiWindup,
@@ -159,6 +162,8 @@ pub struct OnlineParts<M, const N: usize> {
     pub observers: Vec<ObserverSlot<N>>,
     /// The sensor-fault residual of the measurements.
     pub sensor: SensorConsistencyMonitor<N>,
+    /// Replaces a channel the monitor declares bad; None: the measurement is used as it comes.
+    pub accommodation: Option<SensorAccommodation<N>>,
     /// Torque magnitude and rate limits.
     pub input_limits: InputLimits<N>,
     /// Which torque the observers are fed.
@@ -190,6 +195,7 @@ impl<M: RobotModel<N>, const N: usize> FaultTolerantController<M, N> {
             slots: p.observers,
             driver,
             sensor: p.sensor,
+            accommodation: p.accommodation,
             input_limits: p.input_limits,
             observer_torque: p.observer_torque,
             anti_windup: p.anti_windup,
@@ -218,6 +224,7 @@ impl<M: RobotModel<N>, const N: usize> FaultTolerantController<M, N> {
             slots: self.slots.iter().map(ObserverSlot::fork).collect::<Option<_>>()?,
             needs_momentum_drift: self.needs_momentum_drift,
             sensor: self.sensor.clone(),
+            accommodation: self.accommodation.clone(),
             driver: self.driver,
             input_limits: self.input_limits,
             observer_torque: self.observer_torque,
@@ -275,6 +282,12 @@ impl<M: RobotModel<N>, const N: usize> FaultTolerantController<M, N> {
         &self.sensor
     }
 
+    /// The sensor-fault accommodation: per joint, which channels are reconstructed; None when
+    /// the scenario leaves it off.
+    pub fn accommodation(&self) -> Option<&SensorAccommodation<N>> {
+        self.accommodation.as_ref()
+    }
+
     /// What the last step computed besides the torque (after a refused step, `tau` is the safe
     /// torque and the rest is that of the last step that reached the diagnosis).
     pub fn output(&self) -> &StepOutput<N> {
@@ -287,6 +300,9 @@ impl<M: RobotModel<N>, const N: usize> FaultTolerantController<M, N> {
         self.diverged = None;
         self.last_tau = SVector::zeros();
         self.sensor.reset();
+        if let Some(a) = &mut self.accommodation {
+            a.reset();
+        }
         if let Some(b) = &mut self.healthy_bound {
             b.reset();
         }
@@ -355,6 +371,16 @@ impl<M: RobotModel<N>, const N: usize> FaultTolerantController<M, N> {
             self.fresh = false;
         }
         self.sensor.update(t, &x.q, &x.qd);
+        let reconstructed;
+        let x = match &mut self.accommodation {
+            Some(a) => {
+                // The lumped estimate of the last step, from the driver or else the first observer.
+                let omega = self.slots.get(self.driver.unwrap_or(0)).map_or(SVector::zeros(), |s| s.diagnosis.estimate);
+                reconstructed = a.update(t, x, &self.sensor, &self.output.nominal_acceleration, &omega);
+                &reconstructed
+            }
+            None => x,
+        };
         let d = self.nominal.dynamics(&x.q, &x.qd);
         let comp = match self.driver {
             Some(j) => self.slots[j].observer.compensation(&x.qd),
@@ -383,6 +409,7 @@ impl<M: RobotModel<N>, const N: usize> FaultTolerantController<M, N> {
         if let Some(b) = &mut self.healthy_bound {
             b.update(&x.q, &x.qd, &r.qdd, &tau_fed, &d);
         }
+        let accommodated = self.accommodation.is_some();
         for s in &mut self.slots {
             let estimate = s.observer.estimate();
             let (margin, residual_bound) = match &self.healthy_bound {
@@ -397,7 +424,7 @@ impl<M: RobotModel<N>, const N: usize> FaultTolerantController<M, N> {
                     *first = Some(t);
                 }
             }
-            let kind = std::array::from_fn(|i| classify(i, s.first_alarm[i], self.sensor.alarm_time(), self.sensor.window()));
+            let kind = std::array::from_fn(|i| classify(i, s.first_alarm[i], self.sensor.alarm_time(), self.sensor.window(), accommodated));
             s.diagnosis = ObserverDiagnosis { estimate, residual: s.observer.residual(), residual_bound, gain: s.observer.gain(), alarm, raised, identification: s.identifier.joints(), loss_statistic: SVector::from(*s.identifier.loss_statistic()), kind };
         }
         self.output = StepOutput { tau, commanded, saturated, reference: *r, nominal_acceleration: a_nom };

@@ -6,7 +6,7 @@ use super::BuiltRun;
 use crate::control::{ComputedTorque, Controller, NonsingularFastTerminalSmc, NonsingularFixedTimeSmc};
 use crate::fault::{Friction, FrictionTerm, JointFriction, SensorFault, SensorFaults, Uncertainty};
 use crate::observer::{ConsistencyParams, FaultDetector, FaultIdentifier, FixedTimeSlidingModeObserver, FixedTimeSuperTwistingObserver, GeneralizedMomentumObserver, HealthyResidualBound, Observer, SensorConsistencyMonitor};
-use crate::online::{FaultTolerantController, InputLimits, ObserverSlot, OnlineParts, Role};
+use crate::online::{AccommodationParams, FaultTolerantController, InputLimits, ObserverSlot, OnlineParts, Role, SensorAccommodation};
 use crate::plant::FaultyPlant;
 use crate::robot::{MismatchedModel, Puma560Akb, RobotModel};
 use crate::scenario::{RunSpec, Scenario, ScenarioError, CONTROLLERS, OBSERVERS, PAPER_JOINTS};
@@ -37,6 +37,14 @@ fn sensor_consistency<const M: usize>(scenario: &Scenario) -> ConsistencyParams<
     let (w, h) = (scenario.detection.sensor_window, scenario.timing.sample_period);
     let floor = |i: usize| scenario.noise.as_ref().map_or(0.0, |n| ConsistencyParams::<M>::noise_floor(w, h, n.position_std[i], n.velocity_std[i]));
     ConsistencyParams { window: w, threshold: SVector::from_fn(|i, _| scenario.detection.sensor_threshold + 5.0 * floor(i)) }
+}
+
+/// The accommodation's settings: the velocity surprise raised by five standard deviations of
+/// a one-sample velocity difference under `[noise]`.
+fn accommodation<const M: usize>(scenario: &Scenario) -> AccommodationParams<M> {
+    let o = &scenario.online;
+    let floor = |i: usize| scenario.noise.as_ref().map_or(0.0, |n| std::f64::consts::SQRT_2 * n.velocity_std[i]);
+    AccommodationParams { velocity_jump: SVector::from_fn(|i, _| o.sensor_velocity_jump + 5.0 * floor(i)), bandwidth: o.reconstruction_bandwidth, model_horizon: o.reconstruction_model_horizon }
 }
 
 /// The online block of a run: reference, observers, detector, identification, controller and
@@ -77,6 +85,7 @@ pub fn online_block<R: RobotModel<M> + MismatchedModel, const M: usize>(scenario
         controller,
         observers,
         sensor: SensorConsistencyMonitor::new(sensor_consistency::<M>(scenario), h),
+        accommodation: (!scenario.online.sensor_accommodation.is_off()).then(|| SensorAccommodation::new(accommodation::<M>(scenario), h)),
         input_limits: InputLimits { torque: scenario.torque_limit.as_ref().map(|l| vector(l)), rate: scenario.torque_rate_limit.as_ref().map(|l| vector(l)) },
         observer_torque: scenario.online.observer_torque,
         anti_windup: scenario.online.anti_windup,

@@ -13,7 +13,7 @@ use serde::{Deserialize, Serialize};
 use crate::control::{CtcParams, GfxtsmcParams, NftsmcParams};
 use crate::fault::{Fault, FrictionTerm, SensorFault, TrigSeries};
 use crate::observer::{FxtsmoParams, FxtsosmoParams, MomentumParams};
-use crate::online::{AntiWindup, ObserverTorque, SafeOutput};
+use crate::online::{AntiWindup, ObserverTorque, SafeOutput, SensorAccommodationMode};
 use crate::state::{DivergenceGuard, Timing};
 use crate::trajectory::{AnyTrajectory, HarmonicJoint, HarmonicTrajectory, QuinticTrajectory, SineSumJoint, SineSumTrajectory};
 
@@ -272,7 +272,7 @@ pub fn default_sensor_threshold() -> f64 {
 
 
 /// How the online block behaves outside the ideal loop.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct OnlineConfig {
     /// Torque output when a step cannot be trusted (non-finite or out-of-range measurement,
@@ -287,6 +287,53 @@ pub struct OnlineConfig {
     /// frozen) or `none` ((26) unchanged).
     #[serde(default)]
     pub anti_windup: AntiWindup,
+    /// A sensor channel the consistency monitor declares bad: `off` (used as it comes, the
+    /// paper's loop) or `reconstruct` (replaced, `online::accommodation`).
+    #[serde(default)]
+    pub sensor_accommodation: SensorAccommodationMode,
+    /// The one-sample change of the measured velocity beyond the model's that marks the
+    /// velocity channel bad, rad/s (raised under `[noise]`).
+    #[serde(default = "default_sensor_velocity_jump")]
+    pub sensor_velocity_jump: f64,
+    /// w of the velocity reconstruction's tracking loop, rad/s.
+    #[serde(default = "default_reconstruction_bandwidth")]
+    pub reconstruction_bandwidth: f64,
+    /// How long a reconstruction from the model alone (both channels bad) is trusted before
+    /// the block asks for a safe stop, s.
+    #[serde(default = "default_reconstruction_model_horizon")]
+    pub reconstruction_model_horizon: f64,
+}
+
+impl Default for OnlineConfig {
+    fn default() -> Self {
+        Self {
+            bad_measurement: SafeOutput::default(),
+            observer_torque: ObserverTorque::default(),
+            anti_windup: AntiWindup::default(),
+            sensor_accommodation: SensorAccommodationMode::default(),
+            sensor_velocity_jump: default_sensor_velocity_jump(),
+            reconstruction_bandwidth: default_reconstruction_bandwidth(),
+            reconstruction_model_horizon: default_reconstruction_model_horizon(),
+        }
+    }
+}
+
+/// 0.01 rad/s in one sample: 10 rad/s^2 at 1 kHz beyond the model's acceleration, above what an
+/// actuator fault of the paper adds in a sample once the observer follows it, far below the
+/// change a frozen or noisy velocity channel makes.
+pub fn default_sensor_velocity_jump() -> f64 {
+    0.01
+}
+
+/// 100 rad/s (16 Hz): above the paper's motion (0.1-0.5 Hz harmonics), below the sample rate.
+pub fn default_reconstruction_bandwidth() -> f64 {
+    100.0
+}
+
+/// 1 s: an acceleration error of 0.1 rad/s^2 (a twentieth of the detector's threshold) moves
+/// the open-loop position by 50 mrad in that time.
+pub fn default_reconstruction_model_horizon() -> f64 {
+    1.0
 }
 
 /// What happens when the reference leaves the robot model's joint ranges (qlim).

@@ -177,6 +177,10 @@ impl Scenario {
         let p = self.detection.identification_error_probability;
         c.check(p > 0.0 && p < 0.5, "detection.identification_error_probability", p.to_string(), "must lie in (0, 0.5)");
         self.validate_sensor(&mut c);
+        c.positive("online.sensor_velocity_jump", self.online.sensor_velocity_jump);
+        let (w, h) = (self.online.reconstruction_bandwidth, self.timing.sample_period);
+        c.check(w.is_finite() && w > 0.0 && w * h <= 0.5, "online.reconstruction_bandwidth", w, &format!("must be > 0 and at most 0.5 / timing.sample_period = {} rad/s (the tracking loop's sampled stability)", 0.5 / h));
+        c.positive("online.reconstruction_model_horizon", self.online.reconstruction_model_horizon);
         c.check(!self.windows.is_empty(), "windows", "[]", "must list at least one [start, end] window");
         for (i, w) in self.windows.iter().enumerate() {
             c.check(w[0].is_finite() && w[1].is_finite() && w[0] < w[1], format!("windows[{i}]"), format!("[{}, {}]", w[0], w[1]), "must be [start, end] with start < end");

@@ -9,7 +9,7 @@ use nalgebra::{SVector, Vector3};
 
 use super::recording::{ColumnSpec, Recording};
 use crate::observer::{AlarmKind, IdentifiedKind, SensorConsistencyMonitor};
-use crate::online::ObserverSlot;
+use crate::online::{JointReconstruction, ObserverSlot, ReconstructedChannel};
 use crate::state::JointState;
 
 /// The signals of one control sample t_k, true state and true Omega (not the measurement).
@@ -32,6 +32,8 @@ pub struct Sample<'a, const N: usize> {
     pub observers: &'a [ObserverSlot<N>],
     /// The sensor-consistency residual after the step.
     pub sensor: &'a SensorConsistencyMonitor<N>,
+    /// Which channels the step reconstructed; None: accommodation off.
+    pub reconstruction: Option<&'a [JointReconstruction; N]>,
 }
 
 /// Receives every sample of a run, in time order. Called inside the sample loop: an
@@ -61,16 +63,19 @@ const CARTESIAN: [&str; 6] = ["x", "y", "z", "x_d", "y_d", "z_d"];
 pub struct RecordingSink {
     /// The table: `t`, then per joint q, q_d, e, qd, tau, omega; per observer omega_hat, k,
     /// alarm, kind, loss, loss_std; x, y, z, x_d, y_d, z_d; sensor residual and alarm; per
-    /// observer the alarms' kind.
+    /// observer the alarms' kind; with the sensor accommodation on, each joint's reconstructed
+    /// channels (code of `ReconstructedChannel`).
     pub recording: Recording,
     obs_base: usize,
     cart_base: usize,
     sensor_base: usize,
+    reconstruction_base: Option<usize>,
 }
 
 impl RecordingSink {
-    /// Columns for these observers, room for `rows` samples.
-    pub fn new<const N: usize>(observers: &[ObserverSlot<N>], rows: usize) -> Self {
+    /// Columns for these observers (and the reconstruction's when `accommodated`), room for
+    /// `rows` samples.
+    pub fn new<const N: usize>(observers: &[ObserverSlot<N>], accommodated: bool, rows: usize) -> Self {
         let mut cols = vec![ColumnSpec { name: "t".into(), unit: "s" }];
         let joint = |cols: &mut Vec<ColumnSpec>, prefix: &str, unit: &'static str| {
             for i in 1..=N {
@@ -100,7 +105,11 @@ impl RecordingSink {
         for slot in observers {
             joint(&mut cols, &format!("{}.alarm_kind", slot.name()), "code");
         }
-        Self { recording: Recording::with_capacity(cols, rows), obs_base, cart_base, sensor_base }
+        let reconstruction_base = accommodated.then_some(cols.len());
+        if accommodated {
+            joint(&mut cols, "sensor.reconstructed", "code");
+        }
+        Self { recording: Recording::with_capacity(cols, rows), obs_base, cart_base, sensor_base, reconstruction_base }
     }
 }
 
@@ -145,6 +154,11 @@ impl<const N: usize> Recorder<N> for RecordingSink {
             row[b + N + i] = if s.sensor.alarm()[i] { 1.0 } else { 0.0 };
             for (j, slot) in s.observers.iter().enumerate() {
                 row[b + (2 + j) * N + i] = AlarmKind::code(slot.diagnosis().kind[i]);
+            }
+        }
+        if let (Some(base), Some(joints)) = (self.reconstruction_base, s.reconstruction) {
+            for i in 0..N {
+                row[base + i] = ReconstructedChannel::code(joints[i].channel);
             }
         }
     }
