@@ -4,7 +4,8 @@
     ftc robustness --out DIR --no-figures
     python3 scripts/book/robustness_tables.py DIR [--book docs/src]
 
-Rewrites blocks `robustness-limits` and `robustness-sensor` of results/robustness.md.
+Rewrites blocks `robustness-limits`, `robustness-sensor` and `robustness-accommodation` of
+results/robustness.md.
 """
 from __future__ import annotations
 
@@ -87,6 +88,46 @@ def sensor_table(study: dict) -> str:
     return table(head, rows)
 
 
+def rms_all(c: dict) -> float:
+    """Tracking RMS in the last window over all joints, rad."""
+    v = [j[-1] for j in c["tracking_rms"]]
+    return (sum(x * x for x in v) / len(v)) ** 0.5
+
+
+def ratio(a: float, b: float) -> str:
+    return f"{a / b:.2f}" if b > 0 else "-"
+
+
+def accommodation_table(study: dict) -> str:
+    """Per kind and law, the sensor case without and with the accommodation against the run
+    without a sensor fault: tracking RMS over all joints in the last window and the peak
+    torque (the targets: at most 2x and 1.5x), alone and with the actuator faults."""
+    kinds = []
+    for c in study["cases"]:
+        if c["group"] == "accommodation" and c["sensor_fault"] is not None and c["sensor_fault"] not in kinds:
+            kinds.append(c["sensor_fault"])
+    last = f"{study['windows'][-1][0]:g}-{study['windows'][-1][1]:g} s"
+    rows = []
+    for k in kinds:
+        for ctl in controllers(study):
+            row = [k, ctl]
+            for suffix in ["", "+actuator"]:
+                base = find(study["cases"], ctl, f"accommodated-none{suffix}")
+                off, on = find(study["cases"], ctl, f"sensor-{k}{suffix}"), find(study["cases"], ctl, f"accommodated-{k}{suffix}")
+                peak = max(base["torque_max"])
+                row += [ratio(rms_all(off), rms_all(base)), ratio(rms_all(on), rms_all(base)), ratio(max(off["torque_max"]), peak), ratio(max(on["torque_max"]), peak)]
+            on = find(study["cases"], ctl, f"accommodated-{k}+actuator")
+            off = find(study["cases"], ctl, f"sensor-{k}+actuator")
+            row += [labels(off["detection"]), labels(on["detection"]), on["reconstructed"][1] or "-"]
+            rows.append(row)
+    head = ["kind (joint 2, 15 s)", "controller",
+            f"alone: e RMS {last} / fault-free, off", "on", "peak tau / fault-free, off", "on",
+            f"with the actuator faults: e RMS {last} / fault-free, off", "on", "peak tau / fault-free, off", "on",
+            "labels with the actuator faults, off", "on", "joint 2 reconstructed"]
+    base = [f"{ctl} {g(rms_all(find(study['cases'], ctl, 'accommodated-none')), 1e3)} / {g(rms_all(find(study['cases'], ctl, 'accommodated-none+actuator')), 1e3)}" for ctl in controllers(study)]
+    return f"Fault-free e RMS {last} over all joints (mrad), alone / with the actuator faults: {'; '.join(base)}.\n\n" + table(head, rows)
+
+
 def main(argv=None) -> None:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("dir", type=Path, help="output folder of `ftc robustness --out DIR`")
@@ -96,6 +137,7 @@ def main(argv=None) -> None:
     book = book_dir(a.book)
     write(book, PAGE, "robustness-limits", limits_table(study))
     write(book, PAGE, "robustness-sensor", sensor_table(study))
+    write(book, PAGE, "robustness-accommodation", accommodation_table(study))
 
 
 if __name__ == "__main__":

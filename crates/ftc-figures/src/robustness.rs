@@ -139,17 +139,53 @@ fn sensor_series(s: &Study, m: Metric) -> (Vec<String>, Vec<Series>) {
     (labels, series)
 }
 
+/// The sensor cases with the paper's actuator faults or without, each law without the
+/// accommodation (rings) and with it (filled), the run without a sensor fault first (the same
+/// run either way: no sensor alarm, nothing reconstructed).
+fn accommodation_series(s: &Study, m: Metric, actuator: bool) -> (Vec<String>, Vec<Series>) {
+    let mut labels = vec!["no sensor fault".to_string()];
+    labels.extend(SENSOR_FAULTS.iter().map(|(k, _)| k.to_string()));
+    let at = |r: &Record| labels.iter().position(|l| l == r.sensor_fault.as_deref().unwrap_or("no sensor fault")).map(|i| i as f64);
+    let mut series = Vec::new();
+    for (c, color) in CONTROLLERS.into_iter().map(|c| (c, theme::controller_color(c))) {
+        for on in [false, true] {
+            let pts = s
+                .cases
+                .iter()
+                .filter(|r| r.controller == c && r.actuator_faults == actuator)
+                .filter(|r| if on { r.group == "accommodation" } else { r.group == "sensor" || (r.group == "accommodation" && r.sensor_fault.is_none()) })
+                .filter_map(|r| Some((at(r)?, m.of(r, &s.windows)?)))
+                .collect::<Vec<_>>();
+            let mut pts = pts;
+            pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+            series.push((format!("{c}, {}", if on { "reconstructed" } else { "measurement as it comes" }), color, on, pts));
+        }
+    }
+    (labels, series)
+}
+
 /// Writes into `dir`, as SVG and PNG: `robustness_limits` (tracking before any fault, so
-/// saturation alone), `robustness_limits_duration` (how long each run lasted) and
-/// `robustness_sensor` (tracking in the last window); returns the paths, SVG before PNG.
+/// saturation alone), `robustness_limits_duration` (how long each run lasted),
+/// `robustness_sensor` (tracking in the last window) and `robustness_accommodation` and
+/// `robustness_accommodation_actuator` (the same without and with the accommodation, sensor
+/// fault alone and with the actuator faults), those of groups the study ran; returns the
+/// paths, SVG before PNG.
 pub fn render(s: &Study, dir: &Path) -> Result<Vec<PathBuf>, FigureError> {
     theme::ensure_font()?;
     let last = Metric::Tracking(s.windows.len().saturating_sub(1));
-    let figs = [
-        ("robustness_limits", "paper-fault under torque limits: before the faults", Metric::Tracking(0), limits_series(s, Metric::Tracking(0))),
-        ("robustness_limits_duration", "paper-fault under torque limits: runs that diverge", Metric::Duration, limits_series(s, Metric::Duration)),
-        ("robustness_sensor", "sensor faults on joint 2 at 15 s", last, sensor_series(s, last)),
-    ];
+    let has = |g: &str| s.cases.iter().any(|r| r.group == g);
+    let mut figs = Vec::new();
+    if has("limits") {
+        figs.push(("robustness_limits", "paper-fault under torque limits: before the faults", Metric::Tracking(0), limits_series(s, Metric::Tracking(0))));
+        figs.push(("robustness_limits_duration", "paper-fault under torque limits: runs that diverge", Metric::Duration, limits_series(s, Metric::Duration)));
+    }
+    if has("sensor") {
+        figs.push(("robustness_sensor", "sensor faults on joint 2 at 15 s", last, sensor_series(s, last)));
+    }
+    if has("accommodation") && has("sensor") {
+        figs.push(("robustness_accommodation", "sensor faults on joint 2 at 15 s, alone: reconstructed or not", last, accommodation_series(s, last, false)));
+        figs.push(("robustness_accommodation_actuator", "sensor faults on joint 2 at 15 s with the actuator faults: reconstructed or not", last, accommodation_series(s, last, true)));
+    }
     let mut written = Vec::new();
     for (name, title, metric, (labels, series)) in figs {
         written.extend(plot::write(&Chart { title, y_desc: metric.label(&s.windows), labels, series }, dir, name)?);
@@ -173,6 +209,8 @@ mod tests {
             observer_torque: observer_torque.into(),
             sensor_fault: sensor_fault.map(Into::into),
             actuator_faults,
+            accommodation: group == "accommodation",
+            reconstructed: vec![None; 3],
             completed: true,
             t_end: 40.0 * limit_fraction.unwrap_or(1.0),
             tracking_rms: vec![WINDOWS.iter().map(|_| Some(rms)).collect(); 3],
@@ -199,10 +237,14 @@ mod tests {
             for (i, (kind, _)) in SENSOR_FAULTS.iter().enumerate() {
                 for actuator in [false, true] {
                     cases.push(record(c, "sensor", None, "applied", Some(kind), actuator, base * 3f64.powi(i as i32)));
+                    cases.push(record(c, "accommodation", None, "applied", Some(kind), actuator, base));
                 }
             }
+            for actuator in [false, true] {
+                cases.push(record(c, "accommodation", None, "applied", None, actuator, base));
+            }
         }
-        Study { schema: 1, scenario: "paper-fault".into(), peak_torque: vec![1.0; 3], windows: WINDOWS.to_vec(), cases }
+        Study { schema: 2, scenario: "paper-fault".into(), peak_torque: vec![1.0; 3], windows: WINDOWS.to_vec(), cases }
     }
 
     #[test]
@@ -213,6 +255,9 @@ mod tests {
             ("limits", Metric::Tracking(0), limits_series(&s, Metric::Tracking(0)), [4, 4]),
             ("duration", Metric::Duration, limits_series(&s, Metric::Duration), [4, 4]),
             ("sensor", last, sensor_series(&s, last), [6, 6]),
+            // The run without a sensor fault is on both lines.
+            ("accommodation", last, accommodation_series(&s, last, false), [7, 7]),
+            ("accommodation_actuator", last, accommodation_series(&s, last, true), [7, 7]),
         ] {
             assert_eq!(series.len(), 6, "{name}");
             // The unlimited run belongs to both variants' lines in the limits figures.
@@ -236,12 +281,17 @@ mod tests {
     }
 
     #[test]
-    fn render_writes_the_three_figures() {
+    fn render_writes_the_figures_of_the_groups_run() {
         let dir = check::temp_dir("robustness");
         let written = render(&study(), &dir).expect("render");
         let names: Vec<&str> = written.iter().filter_map(|p| p.file_stem()?.to_str()).collect();
-        assert_eq!(names, ["robustness_limits", "robustness_limits", "robustness_limits_duration", "robustness_limits_duration", "robustness_sensor", "robustness_sensor"]);
+        let want = ["robustness_limits", "robustness_limits_duration", "robustness_sensor", "robustness_accommodation", "robustness_accommodation_actuator"];
+        assert_eq!(names, want.iter().flat_map(|n| [*n, *n]).collect::<Vec<_>>());
         assert!(written.iter().all(|p| p.exists()));
+        let mut sensor_only = study();
+        sensor_only.cases.retain(|r| r.group == "sensor");
+        let written = render(&sensor_only, &dir).expect("render");
+        assert_eq!(written.iter().filter_map(|p| p.file_stem()?.to_str()).collect::<Vec<_>>(), ["robustness_sensor", "robustness_sensor"]);
         let _ = std::fs::remove_dir_all(&dir);
     }
 }

@@ -1,6 +1,6 @@
 //! The cases of the study, each a `paper-fault` scenario changed in one respect.
 
-use ftc_core::online::ObserverTorque;
+use ftc_core::online::{ObserverTorque, SensorAccommodationMode};
 use ftc_core::scenario::{RunSpec, Scenario};
 
 use crate::jobs::Job;
@@ -22,7 +22,8 @@ pub const SENSOR_FAULTS: [(&str, &str); 6] = [
 ];
 
 const SENSOR_JOINT: usize = 2;
-const SENSOR_ONSET: f64 = 15.0;
+/// When every sensor fault of the study starts, s.
+pub(super) const SENSOR_ONSET: f64 = 15.0;
 
 /// The laws compared, in the study's order.
 pub const CONTROLLERS: [&str; 3] = ["ctc", "nftsmc", "gfxtsmc"];
@@ -34,7 +35,7 @@ pub struct Case {
     pub controller: &'static str,
     /// The case's name (also its scenario's).
     pub name: String,
-    /// `limits` or `sensor`.
+    /// `limits`, `sensor` or `accommodation`.
     pub group: &'static str,
     /// Torque limit as a fraction of the peak (None: unlimited).
     pub limit_fraction: Option<f64>,
@@ -44,6 +45,8 @@ pub struct Case {
     pub sensor_fault: Option<&'static str>,
     /// Whether the paper's actuator faults are present.
     pub actuator_faults: bool,
+    /// Whether the online block reconstructs a bad sensor channel (`[online] sensor_accommodation`).
+    pub accommodation: bool,
     /// The scenario the case runs.
     pub scenario: Scenario,
 }
@@ -73,7 +76,7 @@ impl Case {
         let mut s = base.clone();
         s.name = format!("unlimited-{torque}");
         s.online.observer_torque = observer_torque(torque);
-        Case { controller, name: s.name.clone(), group: "limits", limit_fraction: None, observer_torque: torque, sensor_fault: None, actuator_faults: true, scenario: s }
+        Case { controller, name: s.name.clone(), group: "limits", limit_fraction: None, observer_torque: torque, sensor_fault: None, actuator_faults: true, accommodation: false, scenario: s }
     }
 
     fn limited(base: &Scenario, controller: &'static str, fraction: f64, torque: &'static str, peak: &[f64]) -> Self {
@@ -94,12 +97,33 @@ impl Case {
         s.name = name.clone();
         let text = format!("{}\n[[sensor_faults]]\njoint = {SENSOR_JOINT}\nonset = {SENSOR_ONSET:?}\n{table}\n", s.to_toml());
         let scenario = Scenario::from_toml(&text, &name).map_err(|e| Error::Input(format!("study case {name}: {e}")))?;
-        Ok(Case { controller, name, group: "sensor", limit_fraction: None, observer_torque: "applied", sensor_fault: Some(kind), actuator_faults, scenario })
+        Ok(Case { controller, name, group: "sensor", limit_fraction: None, observer_torque: "applied", sensor_fault: Some(kind), actuator_faults, accommodation: false, scenario })
+    }
+
+    /// The sensor case of `fault` (None: no sensor fault, the reference run) with the
+    /// accommodation on.
+    fn accommodated(base: &Scenario, controller: &'static str, fault: Option<(&'static str, &str)>, actuator_faults: bool) -> Result<Self, Error> {
+        let mut c = match fault {
+            Some(f) => Self::sensor(base, controller, f, actuator_faults)?,
+            None => {
+                let mut s = base.clone();
+                if !actuator_faults {
+                    s.faults.clear();
+                }
+                Case { controller, name: String::new(), group: "sensor", limit_fraction: None, observer_torque: "applied", sensor_fault: None, actuator_faults, accommodation: false, scenario: s }
+            }
+        };
+        c.name = format!("accommodated-{}{}", fault.map_or("none", |f| f.0), if actuator_faults { "+actuator" } else { "" });
+        c.scenario.name = c.name.clone();
+        c.scenario.online.sensor_accommodation = SensorAccommodationMode::Reconstruct;
+        (c.group, c.accommodation) = ("accommodation", true);
+        Ok(c)
     }
 }
 
 /// The cases of `groups` (all if empty) in the study's order: per controller the unlimited
-/// run, the limits, then the sensor faults alone and with the actuator faults.
+/// run, the limits, the sensor faults alone and with the actuator faults, then the same with
+/// the accommodation on, each set led by its run without a sensor fault.
 pub fn all(base: &Scenario, peak: &[f64], groups: &[String]) -> Result<Vec<Case>, Error> {
     let want = |g: &str| groups.is_empty() || groups.iter().any(|x| x == g);
     let mut cases = Vec::new();
@@ -116,6 +140,11 @@ pub fn all(base: &Scenario, peak: &[f64], groups: &[String]) -> Result<Vec<Case>
         for actuator_faults in [false, true].into_iter().filter(|_| want("sensor")) {
             for fault in SENSOR_FAULTS {
                 cases.push(Case::sensor(base, controller, fault, actuator_faults)?);
+            }
+        }
+        for actuator_faults in [false, true].into_iter().filter(|_| want("accommodation")) {
+            for fault in std::iter::once(None).chain(SENSOR_FAULTS.map(Some)) {
+                cases.push(Case::accommodated(base, controller, fault, actuator_faults)?);
             }
         }
     }

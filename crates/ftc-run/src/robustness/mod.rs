@@ -1,7 +1,8 @@
 //! `ftc robustness`: the paper's own future work (section 6) as one study. CTC, NFTSMC and
 //! GFxTSMC on `paper-fault` under torque limits at fractions of the peak torque GFxTSMC demands
 //! there, with the observers fed the applied or the commanded torque; then each sensor fault
-//! kind on joint 2 at 15 s, alone and with the paper's actuator faults.
+//! kind on joint 2 at 15 s, alone and with the paper's actuator faults, without and with the
+//! online block's sensor-fault accommodation.
 
 mod cases;
 mod table;
@@ -9,6 +10,7 @@ mod table;
 use std::path::Path;
 
 use ftc_core::metrics::RunMetrics;
+use ftc_core::online::ReconstructedChannel;
 use ftc_core::scenario::Scenario;
 use rayon::prelude::*;
 use serde::Serialize;
@@ -19,7 +21,7 @@ pub use cases::{Case, CONTROLLERS, LIMIT_FRACTIONS, SENSOR_FAULTS};
 pub use table::{csv, markdown};
 
 /// Case groups, selectable with `--group`.
-pub const GROUPS: [&str; 2] = ["limits", "sensor"];
+pub const GROUPS: [&str; 3] = ["limits", "sensor", "accommodation"];
 
 /// The observer whose detection the study reports for every controller (GFxTSMC's driver, a
 /// monitor of CTC and NFTSMC), so that detection is compared on the same residual.
@@ -32,7 +34,7 @@ pub struct Record {
     pub controller: String,
     /// The case's name.
     pub case: String,
-    /// `limits` or `sensor`.
+    /// `limits`, `sensor` or `accommodation`.
     pub group: &'static str,
     /// Torque limit as a fraction of GFxTSMC's unlimited peak per joint (None: unlimited).
     pub limit_fraction: Option<f64>,
@@ -42,6 +44,10 @@ pub struct Record {
     pub sensor_fault: Option<String>,
     /// The paper's actuator faults (59) are present.
     pub actuator_faults: bool,
+    /// The online block reconstructs a bad sensor channel.
+    pub accommodation: bool,
+    /// Per joint, the channels last reconstructed (`position`, `velocity`, `both`; None: none).
+    pub reconstructed: Vec<Option<ReconstructedChannel>>,
     /// Whether the run reached its end.
     pub completed: bool,
     /// Time of its last sample, s.
@@ -69,6 +75,8 @@ fn record(case: &Case, m: &RunMetrics) -> Record {
         observer_torque: case.observer_torque.to_string(),
         sensor_fault: case.sensor_fault.map(str::to_string),
         actuator_faults: case.actuator_faults,
+        accommodation: case.accommodation,
+        reconstructed: if m.sensor_detection.reconstructed.is_empty() { vec![None; m.sensor_detection.time.len()] } else { m.sensor_detection.reconstructed.clone() },
         completed: m.completed,
         t_end: m.t_end,
         tracking_rms: m.tracking_rms.clone(),
@@ -91,7 +99,7 @@ fn run_cases(cases: &[Case]) -> Result<Vec<RunMetrics>, Error> {
 /// What the study found, as written to `study.json`.
 #[derive(Serialize)]
 pub struct Study {
-    /// Version of the file's layout (1).
+    /// Version of the file's layout (2: `accommodation` and `reconstructed` per case).
     pub schema: u32,
     /// The base scenario (`paper-fault`).
     pub scenario: String,
@@ -110,16 +118,22 @@ pub fn study(groups: &[String], duration: Option<f64>) -> Result<Study, Error> {
     if let Some(d) = duration {
         base.timing.duration = d;
         base.windows.retain(|w| w[0] < d);
-        if let Some(last) = base.windows.last_mut() {
-            last[1] = last[1].min(d);
+        for w in &mut base.windows {
+            w[1] = w[1].min(d);
         }
+    }
+    // Beside the scenario's windows, one from the sensor faults' onset to the end: the
+    // accommodation's targets are stated over it.
+    let end = base.timing.duration;
+    if cases::SENSOR_ONSET < end {
+        base.windows.push([cases::SENSOR_ONSET, end]);
     }
     let unlimited = Case::unlimited(&base, "gfxtsmc", "applied");
     let peak = run_cases(std::slice::from_ref(&unlimited))?.remove(0).torque_max;
     let cases = cases::all(&base, &peak, groups)?;
     let metrics = run_cases(&cases)?;
     let records = cases.iter().zip(&metrics).map(|(c, m)| record(c, m)).collect();
-    Ok(Study { schema: 1, scenario: base.name.clone(), peak_torque: peak, windows: base.windows.clone(), cases: records })
+    Ok(Study { schema: 2, scenario: base.name.clone(), peak_torque: peak, windows: base.windows.clone(), cases: records })
 }
 
 /// Writes study.json, study.csv and study.md of `s` into `out` (made and checked first by

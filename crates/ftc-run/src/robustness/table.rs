@@ -29,11 +29,11 @@ fn joints(s: &Study) -> usize {
 /// study.csv: one row per case.
 pub fn csv(s: &Study) -> String {
     let (n, w) = (joints(s), s.windows.len());
-    let mut head: Vec<String> = ["controller", "case", "group", "limit_fraction", "observer_torque", "sensor_fault", "actuator_faults", "completed", "t_end"].map(String::from).to_vec();
+    let mut head: Vec<String> = ["controller", "case", "group", "limit_fraction", "observer_torque", "sensor_fault", "actuator_faults", "accommodation", "completed", "t_end"].map(String::from).to_vec();
     for i in 1..=n {
         head.extend((1..=w).map(|k| format!("tracking_rms_j{i}_w{k}")));
     }
-    for f in ["torque_max", "torque_chatter", "detection_time", "detection_kind", "false_alarms", "sensor_alarm"] {
+    for f in ["torque_max", "torque_chatter", "detection_time", "detection_kind", "false_alarms", "sensor_alarm", "reconstructed"] {
         head.extend((1..=n).map(|i| format!("{f}_j{i}")));
     }
     let mut out = head.join(",") + "\n";
@@ -46,6 +46,7 @@ pub fn csv(s: &Study) -> String {
             r.observer_torque.clone(),
             r.sensor_fault.clone().unwrap_or_default(),
             r.actuator_faults.to_string(),
+            r.accommodation.to_string(),
             r.completed.to_string(),
             format!("{:e}", r.t_end),
         ];
@@ -58,6 +59,7 @@ pub fn csv(s: &Study) -> String {
             row.extend(detection_field(r, f, n).iter().map(plain));
         }
         row.extend(r.sensor_alarm.iter().map(|t| opt(*t)));
+        row.extend(r.reconstructed.iter().map(|c| c.map_or("", |c| c.name()).to_string()));
         out += &(row.join(",") + "\n");
     }
     out
@@ -84,9 +86,9 @@ pub fn markdown(s: &Study) -> String {
     let last = s.windows.len().saturating_sub(1);
     let win = s.windows.last().map_or(String::new(), |w| format!("{}-{} s", w[0], w[1]));
     let mut out = String::new();
-    let _ = writeln!(out, "GFxTSMC peak |tau| on unlimited {}: {} N m. Tracking RMS in the last window ({win}) per joint, mrad; detection from the {REPORTED_OBSERVER} per joint (time s of the first alarm after the true onset, and the label of the joint's first alarm: `- sensor` is a joint labelled without an alarm after an onset), its false alarms per joint, and the first alarm of the sensor-consistency residual per joint.\n", s.scenario, s.peak_torque.iter().map(|p| format!("{p:.1}")).collect::<Vec<_>>().join(" / "));
-    let _ = writeln!(out, "| controller | case | completed | e RMS (mrad) | max abs tau (N m) | chatter (N m) | detection | false alarms | sensor alarm (s) |");
-    let _ = writeln!(out, "|---|---|---|---|---|---|---|---|---|");
+    let _ = writeln!(out, "GFxTSMC peak |tau| on unlimited {}: {} N m. Tracking RMS in the last window ({win}) per joint, mrad; detection from the {REPORTED_OBSERVER} per joint (time s of the first alarm after the true onset, and the label of the joint's first alarm: `- sensor` is a joint labelled without an alarm after an onset), its false alarms per joint, the first alarm of the sensor-consistency residual per joint, and the channels the accommodation reconstructed per joint (cases `accommodated-*`).\n", s.scenario, s.peak_torque.iter().map(|p| format!("{p:.1}")).collect::<Vec<_>>().join(" / "));
+    let _ = writeln!(out, "| controller | case | completed | e RMS (mrad) | max abs tau (N m) | chatter (N m) | detection | false alarms | sensor alarm (s) | reconstructed |");
+    let _ = writeln!(out, "|---|---|---|---|---|---|---|---|---|---|");
     for r in &s.cases {
         let e = r.tracking_rms.iter().map(|j| j.get(last).copied().flatten().map_or("-".into(), |v| format!("{:.3}", 1e3 * v))).collect::<Vec<_>>().join(" / ");
         let tau = r.torque_max.iter().map(|v| format!("{v:.0}")).collect::<Vec<_>>().join(" / ");
@@ -94,7 +96,8 @@ pub fn markdown(s: &Study) -> String {
         let fa = detection_field(r, "false_alarms", n).iter().map(plain).collect::<Vec<_>>().join(" / ");
         let done = if r.completed { "yes".to_string() } else { format!("no ({:.2} s)", r.t_end) };
         let sensor = r.sensor_alarm.iter().map(|t| t.map_or("-".into(), |t| format!("{t:.3}"))).collect::<Vec<_>>().join(" / ");
-        let _ = writeln!(out, "| {} | {} | {done} | {e} | {tau} | {chat} | {} | {fa} | {sensor} |", r.controller, r.case, detection_cell(r, n));
+        let rec = r.reconstructed.iter().map(|c| c.map_or("-", |c| c.name())).collect::<Vec<_>>().join(" / ");
+        let _ = writeln!(out, "| {} | {} | {done} | {e} | {tau} | {chat} | {} | {fa} | {sensor} | {rec} |", r.controller, r.case, detection_cell(r, n));
     }
     out
 }

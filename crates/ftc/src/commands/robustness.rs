@@ -1,4 +1,5 @@
-//! `ftc robustness`: the three laws on paper-fault under torque limits and sensor faults.
+//! `ftc robustness`: the three laws on paper-fault under torque limits and sensor faults,
+//! without and with the sensor-fault accommodation.
 
 use std::path::PathBuf;
 
@@ -10,7 +11,7 @@ use crate::failure::Failure;
 pub struct Args {
     #[arg(long, default_value = "out/robustness")]
     out: PathBuf,
-    /// Only these case groups (default both).
+    /// Only these case groups (default all).
     #[arg(long, value_parser = clap::builder::PossibleValuesParser::new(GROUPS))]
     group: Vec<String>,
     /// Shorter runs, s (the windows are cut to it); default the scenario's 40 s.
