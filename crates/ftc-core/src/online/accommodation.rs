@@ -10,6 +10,7 @@
 //! - a velocity surprise, `|q'_m(t_k) - q'_m(t_k-1) - h (a_nom + Omega_hat)| > velocity_jump`,
 //!   a change of the measured velocity in one sample that the model (the nominal acceleration
 //!   under the applied torque, plus the observer's lumped estimate) cannot explain.
+//!
 //! No sign: the position is at fault (bias, drift, scale, a stuck encoder). A sign and a held
 //! position too (both words frozen): both are. A sign and a live position: the velocity is.
 //!
@@ -27,6 +28,7 @@
 //! - both: the model alone, `qd_hat += h (a_nom + Omega_hat held)`, `q_hat += h` (trapezoid of
 //!   qd_hat); open loop, so trusted for `reconstruction_model_horizon` s, after which the block
 //!   asks for a safe stop (`safe_stop`).
+//!
 //! A channel declared bad because it repeated its value returns to the measurement when it
 //! moves again (a dropout ends); every other declaration stands until `reset`.
 //! The switch is bumpless for the arm: the reconstruction starts from where the true state
@@ -330,9 +332,9 @@ mod tests {
         let (used, acc) = drive(400, 2.0, 2.0, 200, &|k, m, held| if k < 300 { held } else { m });
         let j = acc.joints()[0];
         assert_eq!((j.channel, j.since), (None, Some(0.2)));
-        for k in 200..300 {
+        for (k, u) in used.iter().enumerate().take(300).skip(200) {
             let (q, qd) = truth(k, 2.0);
-            assert!((used[k].q[0] - q).abs() < 1e-6 && (used[k].qd[0] - qd).abs() < 1e-9, "sample {k}: {:?} for {q} {qd}", used[k]);
+            assert!((u.q[0] - q).abs() < 1e-6 && (u.qd[0] - qd).abs() < 1e-9, "sample {k}: {u:?} for {q} {qd}");
         }
         let (q, qd) = truth(399, 2.0);
         assert_eq!((used[399].q[0], used[399].qd[0]), (q, qd));
