@@ -137,7 +137,12 @@ fn a_non_finite_measurement_gets_a_status_and_the_held_torque() {
     let far = JointState { qd: Vector3::new(0.0, 5e3, 0.0), ..x };
     let e = c.step(0.002, &far).unwrap_err();
     assert_eq!((e.status, e.index), (Status::MeasurementOutOfRange, 1));
-    assert!(c.step(0.003, &x).is_ok(), "a good measurement after a bad one is served again");
+    // The two refused steps left the observers at 0.001: the next good measurement is served
+    // again, with the observers caught up over the two samples the block did not use.
+    let e = c.step(0.003, &x).unwrap_err();
+    assert_eq!(e.status, Status::SamplesMissed, "a good measurement after bad ones is served again");
+    assert!(e.status.torque_is_valid() && e.tau == c.output().tau);
+    assert!(c.step(0.004, &x).is_ok());
 }
 
 #[test]

@@ -4,6 +4,7 @@
 mod common;
 mod bounds;
 mod campaign;
+mod clock;
 mod closed_loop;
 mod control_laws;
 mod fault_kinds;

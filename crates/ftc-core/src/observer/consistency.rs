@@ -130,9 +130,16 @@ impl<const N: usize> SensorConsistencyMonitor<N> {
     /// Feeds the measurement at sample time t (samples h apart); returns the residual. Until
     /// the window is full the residual covers the samples so far.
     pub fn update(&mut self, t: f64, q: &SVector<f64, N>, qd: &SVector<f64, N>) -> SVector<f64, N> {
+        self.update_over(t, self.h, q, qd)
+    }
+
+    /// As [`Self::update`], the sample `interval` s after the previous one (the online block's
+    /// measured clock): its trapezoid spans that interval. The window keeps its number of
+    /// samples, so missed samples stretch the time it covers.
+    pub fn update_over(&mut self, t: f64, interval: f64, q: &SVector<f64, N>, qd: &SVector<f64, N>) -> SVector<f64, N> {
         let len = self.q.len();
         if self.filled > 0 {
-            self.segment[self.head] = (self.qd[(self.head + len - 1) % len] + qd) * (0.5 * self.h);
+            self.segment[self.head] = (self.qd[(self.head + len - 1) % len] + qd) * (0.5 * interval);
         }
         self.q[self.head] = *q;
         self.qd[self.head] = *qd;

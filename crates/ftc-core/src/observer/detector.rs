@@ -140,4 +140,15 @@ mod tests {
         let td = s.detection_time[0].unwrap();
         assert!((td - 10.02).abs() < 1.5e-3, "detected at {td}");
     }
+
+    /// The dwell is time, not a sample count: under an irregular clock (jitter, a missed
+    /// sample) the alarm rises at the first sample at least `dwell` after the crossing.
+    #[test]
+    fn the_dwell_is_measured_on_irregular_sample_times() {
+        let mut d = FaultDetector::<1>::new(Vector1::new(2.0), 0.02);
+        let times = [1.0, 1.0011, 1.0019, 1.0095, 1.0150, 1.0198, 1.02005, 1.0212];
+        let raised: Vec<bool> = times.iter().map(|&t| d.update(t, &Vector1::new(3.0))[0] && d.raised()[0]).collect();
+        assert_eq!(raised, [false, false, false, false, false, false, true, false]);
+        assert!(d.alarm()[0]);
+    }
 }

@@ -9,21 +9,26 @@
 //! t (estimates, gains, alarms, identification, the sensor-consistency residual and each alarm's
 //! actuator / sensor label); then every observer advances over [t, t + h]
 //! with the measured q' and this torque held (the applied one unless `observer_torque` says
-//! otherwise), ready for the next step at t + h.
+//! otherwise), ready for the next step at t + h. The block measures its own clock (`clock`):
+//! a step that comes late first catches the observers up, one that comes early advances them
+//! less at its end, and repeated, backward or jumping sample times are refused with their own
+//! [`Status`].
 //! Fixed N, no allocation, no lock, no print, no panic; never a non-finite torque.
 
+mod clock;
 mod input_limits;
 mod status;
 
 use nalgebra::SVector;
 use serde::{Deserialize, Serialize};
 
+pub use clock::{DEFAULT_MAX_CLOCK_GAP, JITTER, MAX_CLOCK_GAP_LIMIT, REGULAR};
 pub use input_limits::{AntiWindup, InputLimits, ObserverTorque};
 pub use status::{SafeOutput, Status, StepError};
 
 use crate::control::{Controller, Reference};
 use crate::observer::{classify, AlarmKind, FaultDetector, FaultIdentifier, HealthyResidualBound, JointIdentification, Observer, ObserverInput, SensorConsistencyMonitor};
-use crate::robot::RobotModel;
+use crate::robot::{DynamicsTerms, RobotModel};
 use crate::state::{DivergenceGuard, JointState};
 use crate::trajectory::{AnyTrajectory, Trajectory};
 
@@ -122,6 +127,25 @@ pub struct StepOutput<const N: usize> {
     pub nominal_acceleration: SVector<f64, N>,
 }
 
+/// The observers' inputs of the last accepted step, owned: what a late step holds while it
+/// catches the observers up over the gap.
+#[derive(Clone, Copy, Debug)]
+struct HeldInput<const N: usize> {
+    q: SVector<f64, N>,
+    qd: SVector<f64, N>,
+    tau: SVector<f64, N>,
+    dynamics: DynamicsTerms<N>,
+    nominal_acceleration: SVector<f64, N>,
+    momentum_drift: Option<SVector<f64, N>>,
+    hold: [bool; N],
+}
+
+impl<const N: usize> HeldInput<N> {
+    fn input(&self) -> ObserverInput<'_, N> {
+        ObserverInput { q: &self.q, qd: &self.qd, tau: &self.tau, dynamics: &self.dynamics, nominal_acceleration: &self.nominal_acceleration, momentum_drift: self.momentum_drift.as_ref() }
+    }
+}
+
 /// The fault-tolerant controller of Fig. 1 as one online block.
 pub struct FaultTolerantController<M, const N: usize> {
     nominal: M,
@@ -145,6 +169,12 @@ pub struct FaultTolerantController<M, const N: usize> {
     diverged: Option<usize>,
     last_tau: SVector<f64, N>,
     output: StepOutput<N>,
+    /// The longest interval between steps the observers are caught up over, in periods h.
+    max_clock_gap: f64,
+    /// The last accepted step's time and the observers' inputs it held (None since a reset).
+    previous: Option<(f64, HeldInput<N>)>,
+    /// What the observers last advanced over in all, s (h on a regular clock).
+    last_interval: f64,
 }
 
 /// How the block is put together (built from a scenario by `Scenario::online_controller`).
@@ -175,6 +205,9 @@ pub struct OnlineParts<M, const N: usize> {
     pub healthy_bound: Option<HealthyResidualBound<M, N>>,
     /// The detectors' thresholds grow by that bound (`threshold_mode = "adaptive"`).
     pub adaptive_threshold: bool,
+    /// The longest interval between two steps, in periods h, that still counts as missed
+    /// samples; longer is a clock jump (`online.max_clock_gap`, [`DEFAULT_MAX_CLOCK_GAP`]).
+    pub max_clock_gap: f64,
 }
 
 impl<M: RobotModel<N>, const N: usize> FaultTolerantController<M, N> {
@@ -202,6 +235,9 @@ impl<M: RobotModel<N>, const N: usize> FaultTolerantController<M, N> {
             diverged: None,
             last_tau: SVector::zeros(),
             output: StepOutput { tau: SVector::zeros(), commanded: SVector::zeros(), saturated: [false; N], reference, nominal_acceleration: SVector::zeros() },
+            max_clock_gap: p.max_clock_gap,
+            previous: None,
+            last_interval: p.sample_period,
         }
     }
 
@@ -231,6 +267,9 @@ impl<M: RobotModel<N>, const N: usize> FaultTolerantController<M, N> {
             diverged: self.diverged,
             last_tau: self.last_tau,
             output: self.output,
+            max_clock_gap: self.max_clock_gap,
+            previous: self.previous,
+            last_interval: self.last_interval,
         })
     }
 
@@ -281,10 +320,30 @@ impl<M: RobotModel<N>, const N: usize> FaultTolerantController<M, N> {
         &self.output
     }
 
-    /// Back to the initial state; observers restart from the next measured q'.
+    /// The sample time of the last accepted step (None since a reset): the next step's
+    /// interval is measured from it.
+    pub fn last_step_time(&self) -> Option<f64> {
+        self.previous.as_ref().map(|(t, _)| *t)
+    }
+
+    /// The time the observers advanced over at the last accepted step in all, catch-up
+    /// included, s: exactly h on a regular clock, the measured interval otherwise.
+    pub fn last_interval(&self) -> f64 {
+        self.last_interval
+    }
+
+    /// `online.max_clock_gap`, in periods h.
+    pub fn max_clock_gap(&self) -> f64 {
+        self.max_clock_gap
+    }
+
+    /// Back to the initial state; observers restart from the next measured q', and the next
+    /// step accepts any finite t.
     pub fn reset(&mut self) {
         self.fresh = true;
         self.diverged = None;
+        self.previous = None;
+        self.last_interval = self.sample_period;
         self.last_tau = SVector::zeros();
         self.sensor.reset();
         if let Some(b) = &mut self.healthy_bound {
@@ -345,6 +404,20 @@ impl<M: RobotModel<N>, const N: usize> FaultTolerantController<M, N> {
         if let Some(j) = self.diverged {
             return Err(self.fail(Status::ObserverDiverged, j, f64::NAN));
         }
+        let h = self.sample_period;
+        let (lead, interval, clock_status) = match clock::tick(t, self.last_step_time(), h, self.max_clock_gap) {
+            clock::Tick::Run { lead, interval, status } => (lead, interval, status),
+            clock::Tick::Refuse { status: Status::RepeatedTimestamp, value } => return Err(StepError { status: Status::RepeatedTimestamp, index: 0, value, tau: self.output.tau }),
+            clock::Tick::Refuse { status: Status::ClockJump, value } => {
+                // The drive holds what this step outputs: the rate limit starts from it.
+                let tau = self.safe_torque();
+                self.reset();
+                self.last_tau = tau;
+                self.output.tau = tau;
+                return Err(StepError { status: Status::ClockJump, index: 0, value, tau });
+            }
+            clock::Tick::Refuse { status, value } => return Err(self.fail(status, 0, value)),
+        };
         if let Some((status, i, v)) = self.check(x) {
             return Err(self.fail(status, i, v));
         }
@@ -354,7 +427,13 @@ impl<M: RobotModel<N>, const N: usize> FaultTolerantController<M, N> {
             }
             self.fresh = false;
         }
-        self.sensor.update(t, &x.q, &x.qd);
+        if lead < 0.0 {
+            if let Some(j) = self.catch_up(-lead) {
+                self.diverged = Some(j);
+                return Err(self.fail(Status::ObserverDiverged, j, f64::NAN));
+            }
+        }
+        self.sensor.update_over(t, interval, &x.q, &x.qd);
         let d = self.nominal.dynamics(&x.q, &x.qd);
         let comp = match self.driver {
             Some(j) => self.slots[j].observer.compensation(&x.qd),
@@ -364,7 +443,8 @@ impl<M: RobotModel<N>, const N: usize> FaultTolerantController<M, N> {
         if let Some(i) = commanded.iter().position(|v| !v.is_finite()) {
             return Err(self.fail(Status::NonFiniteTorque, i, commanded[i]));
         }
-        let h = self.sample_period;
+        // The rate limit stays one period's: after a missed sample the drive held the previous
+        // torque all along.
         let (tau, saturated) = self.input_limits.apply(&commanded, &self.last_tau, h);
         let Some(a_nom) = d.nominal_acceleration(&tau) else {
             return Err(self.fail(Status::SingularMassMatrix, 0, f64::NAN));
@@ -403,15 +483,44 @@ impl<M: RobotModel<N>, const N: usize> FaultTolerantController<M, N> {
         self.output = StepOutput { tau, commanded, saturated, reference: *r, nominal_acceleration: a_nom };
         self.last_tau = tau;
         let drift = self.needs_momentum_drift.then(|| self.nominal.momentum_drift(&x.q, &x.qd));
-        let input = ObserverInput { q: &x.q, qd: &x.qd, tau: &tau_fed, dynamics: &d, nominal_acceleration: &a_fed, momentum_drift: drift.as_ref() };
+        let held = HeldInput { q: x.q, qd: x.qd, tau: tau_fed, dynamics: d, nominal_acceleration: a_fed, momentum_drift: drift, hold };
+        // Early (lead > 0): the observers already stand lead past t; h - lead lands them at t + h.
+        let (pieces, length) = if lead > 0.0 { clock::pieces(h - lead, h) } else { (1, h) };
+        self.previous = Some((t, held));
+        self.last_interval = if lead == 0.0 { h } else { interval };
+        let input = held.input();
         for (j, s) in self.slots.iter_mut().enumerate() {
             s.observer.hold_gain_growth(&hold);
-            s.observer.advance(h, &input);
+            for _ in 0..pieces {
+                s.observer.advance(length, &input);
+            }
             if !s.observer.is_finite() {
                 self.diverged = Some(j);
                 return Err(StepError { status: Status::ObserverDiverged, index: j, value: f64::NAN, tau });
             }
         }
-        Ok(tau)
+        if clock_status == Status::Ok {
+            Ok(tau)
+        } else {
+            Err(StepError { status: clock_status, index: 0, value: interval, tau })
+        }
+    }
+
+    /// Advances every observer over `span` s with the last accepted step's inputs held (in
+    /// pieces of at most h); the slot of an observer that turned non-finite, if one did.
+    fn catch_up(&mut self, span: f64) -> Option<usize> {
+        let (_, held) = self.previous.as_ref()?;
+        let (pieces, length) = clock::pieces(span, self.sample_period);
+        let input = held.input();
+        for (j, s) in self.slots.iter_mut().enumerate() {
+            s.observer.hold_gain_growth(&held.hold);
+            for _ in 0..pieces {
+                s.observer.advance(length, &input);
+            }
+            if !s.observer.is_finite() {
+                return Some(j);
+            }
+        }
+        None
     }
 }

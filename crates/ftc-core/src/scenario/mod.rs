@@ -272,7 +272,7 @@ pub fn default_sensor_threshold() -> f64 {
 
 
 /// How the online block behaves outside the ideal loop.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct OnlineConfig {
     /// Torque output when a step cannot be trusted (non-finite or out-of-range measurement,
@@ -287,6 +287,25 @@ pub struct OnlineConfig {
     /// frozen) or `none` ((26) unchanged).
     #[serde(default)]
     pub anti_windup: AntiWindup,
+    /// The longest interval between two steps of the online block, in sample periods h, that
+    /// still counts as missed samples (the observers caught up over it, status 6); a longer
+    /// one is a clock jump (status 10: the safe torque, the block reset). In (1.1, 1000].
+    #[serde(default = "default_max_clock_gap", skip_serializing_if = "is_default_max_clock_gap")]
+    pub max_clock_gap: f64,
+}
+
+impl Default for OnlineConfig {
+    fn default() -> Self {
+        Self { bad_measurement: SafeOutput::default(), observer_torque: ObserverTorque::default(), anti_windup: AntiWindup::default(), max_clock_gap: default_max_clock_gap() }
+    }
+}
+
+fn default_max_clock_gap() -> f64 {
+    crate::online::DEFAULT_MAX_CLOCK_GAP
+}
+
+fn is_default_max_clock_gap(v: &f64) -> bool {
+    *v == crate::online::DEFAULT_MAX_CLOCK_GAP
 }
 
 /// What happens when the reference leaves the robot model's joint ranges (qlim).

@@ -123,6 +123,13 @@ impl Scenario {
             c.finite_all("initial.velocity", &self.initial.velocity);
         }
         self.validate_uncertainty(&mut c);
+        let gap = self.online.max_clock_gap;
+        c.check(
+            gap.is_finite() && gap > 1.0 + crate::online::JITTER && gap <= crate::online::MAX_CLOCK_GAP_LIMIT,
+            "online.max_clock_gap",
+            gap,
+            &format!("must lie in ({}, {}] sample periods: above the jitter band, and a catch-up advances the observers once per period of the gap", 1.0 + crate::online::JITTER, crate::online::MAX_CLOCK_GAP_LIMIT),
+        );
         let t = &self.timing;
         c.positive("timing.sample_period", t.sample_period);
         c.positive("timing.duration", t.duration);

@@ -107,6 +107,7 @@ fn stop_reason<M: RobotModel<N>, const N: usize>(t: f64, h: f64, online: &FaultT
             let name = online.observers()[e.index].name();
             (name.into(), format!("observer {name} state turned non-finite over [{t:.4}, {:.4}] s", t + h))
         }
+        Status::SamplesMissed | Status::EarlySample | Status::RepeatedTimestamp | Status::BackwardTimestamp | Status::ClockJump => ("t".into(), format!("the controller's clock refused sample time t = {t:.4} s: {e}")),
         Status::NonFiniteMeasurement | Status::MeasurementOutOfRange | Status::Ok => {
             let signal = format!("measured joint {}", e.index + 1);
             (signal, format!("the controller refused the measurement at t = {t:.4} s: {e}"))
