@@ -30,6 +30,27 @@
 // valid; every later step returns this code and the safe torque until a reset.
 #define FTC_OBSERVER_DIVERGED 5
 
+// The interval since the previous step exceeded 1.1 sample periods but not the scenario's
+// `online.max_clock_gap` (a missed sample): the observers were caught up over it. The torque
+// is valid, to be applied as on FTC_OK.
+#define FTC_SAMPLES_MISSED 6
+
+// The step came less than 0.9 sample periods after the previous one. The torque is valid, to
+// be applied as on FTC_OK.
+#define FTC_EARLY_SAMPLE 7
+
+// t equals the previous step's time: nothing changed, the previous call's torque was output.
+#define FTC_REPEATED_TIMESTAMP 8
+
+// t is earlier than the previous step's time (or not finite): nothing changed, the safe
+// torque was output.
+#define FTC_BACKWARD_TIMESTAMP 9
+
+// The interval since the previous step exceeded `online.max_clock_gap` sample periods: the
+// safe torque was output and the controller reset (the observers restart from the next
+// measurement, at any later t).
+#define FTC_CLOCK_JUMP 10
+
 // A required pointer argument was NULL.
 #define FTC_ERR_NULL -1
 
@@ -108,8 +129,13 @@ int ftc_controller_reset_with(struct FtcController *h, const double *qd0);
 
 // One control period at sample time `t` (s) with measured positions `q` and velocities `qd`
 // (N doubles each); writes the torque to apply into `tau_out` (N doubles) whenever it is
-// non-NULL, never NaN: on statuses 1..=4 and later 5s the safe output of the scenario's
-// `online.bad_measurement`, on the step where an observer diverges that step's valid torque. Returns 0, a step status 1..=5, or a negative ABI
+// non-NULL, never NaN: on statuses 1..=4, 9, 10 and later 5s the safe output of the
+// scenario's `online.bad_measurement`, on the step where an observer diverges that step's
+// valid torque. The controller measures the interval since its previous step: within 10 % of
+// the sample period it returns 0; FTC_SAMPLES_MISSED (6) and FTC_EARLY_SAMPLE (7) come with
+// the control law's valid torque; FTC_REPEATED_TIMESTAMP (8) returns the previous call's
+// torque and changes nothing; FTC_BACKWARD_TIMESTAMP (9) and FTC_CLOCK_JUMP (10, which also
+// resets the controller) the safe output. Returns 0, a step status 1..=10, or a negative ABI
 // error (`q` or `qd` NULL: FTC_ERR_NULL with the safe output). Does not allocate.
 //
 // # Safety

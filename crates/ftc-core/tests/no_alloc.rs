@@ -1,6 +1,7 @@
 //! The sample loop does not allocate: a counting global allocator sees the same number of
 //! allocations for a 0.5 s run as for a 5 s run (10x the samples).
 
+use ftc_core::online::Status;
 use ftc_core::run::BuiltRun;
 use ftc_core::scenario::{RunSpec, Scenario};
 use ftc_test_support::alloc::{allocations as allocs, start_counting, CountingAllocator};
@@ -64,6 +65,29 @@ fn an_online_step_does_not_allocate() {
     }
     assert_eq!(allocs() - before, 0, "allocations in 5000 online steps");
     assert!(p.online.observers()[0].diagnosis().alarm[0], "joint 1's alarm is raised by 14 s");
+    // The clock's cases neither: jitter, missed samples (the catch-up), repeated and backward
+    // times, early samples, and a jump (the reset).
+    let before = allocs();
+    let mut statuses = [0usize; Status::ALL.len()];
+    for k in 9_000..14_000 {
+        let x = ftc_core::state::JointState { q: nalgebra::Vector3::new(q[0][k], q[1][k], q[2][k]), qd: nalgebra::Vector3::new(qd[0][k], qd[1][k], qd[2][k]) };
+        let t = 14.0 + (k - 9_000) as f64 * 1e-3 + if k % 2 == 0 { 3e-5 } else { -4e-5 };
+        let times = match k % 97 {
+            0 => [f64::NAN; 3],
+            1 => [t, t, t - 1e-3],
+            2 => [t - 6e-4, t, f64::NAN],
+            _ => [t, f64::NAN, f64::NAN],
+        };
+        for t in times.into_iter().filter(|t| !t.is_nan()) {
+            let r = std::hint::black_box(p.online.step(t, &x));
+            statuses[r.err().map_or(0, |e| e.status.code() as usize)] += 1;
+        }
+    }
+    statuses[p.online.step(1e6, &ftc_core::state::JointState { q: nalgebra::Vector3::zeros(), qd: nalgebra::Vector3::zeros() }).unwrap_err().status.code() as usize] += 1;
+    assert_eq!(allocs() - before, 0, "allocations in the clock's cases");
+    for st in [Status::Ok, Status::SamplesMissed, Status::EarlySample, Status::RepeatedTimestamp, Status::BackwardTimestamp, Status::ClockJump] {
+        assert!(statuses[st.code() as usize] > 0, "{st:?} never seen: {statuses:?}");
+    }
 }
 
 /// A sweep's loops: metrics only, from t = 0 and continued from a shared start (the copy of

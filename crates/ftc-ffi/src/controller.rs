@@ -163,8 +163,13 @@ unsafe fn step<R: RobotModel<N>, const N: usize>(o: &mut FaultTolerantController
 
 /// One control period at sample time `t` (s) with measured positions `q` and velocities `qd`
 /// (N doubles each); writes the torque to apply into `tau_out` (N doubles) whenever it is
-/// non-NULL, never NaN: on statuses 1..=4 and later 5s the safe output of the scenario's
-/// `online.bad_measurement`, on the step where an observer diverges that step's valid torque. Returns 0, a step status 1..=5, or a negative ABI
+/// non-NULL, never NaN: on statuses 1..=4, 9, 10 and later 5s the safe output of the
+/// scenario's `online.bad_measurement`, on the step where an observer diverges that step's
+/// valid torque. The controller measures the interval since its previous step: within 10 % of
+/// the sample period it returns 0; FTC_SAMPLES_MISSED (6) and FTC_EARLY_SAMPLE (7) come with
+/// the control law's valid torque; FTC_REPEATED_TIMESTAMP (8) returns the previous call's
+/// torque and changes nothing; FTC_BACKWARD_TIMESTAMP (9) and FTC_CLOCK_JUMP (10, which also
+/// resets the controller) the safe output. Returns 0, a step status 1..=10, or a negative ABI
 /// error (`q` or `qd` NULL: FTC_ERR_NULL with the safe output). Does not allocate.
 ///
 /// # Safety

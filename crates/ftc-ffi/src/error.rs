@@ -19,6 +19,22 @@ pub const FTC_SINGULAR_MASS_MATRIX: c_int = 4;
 /// An observer state turned non-finite. The torque of the step on which it happened is
 /// valid; every later step returns this code and the safe torque until a reset.
 pub const FTC_OBSERVER_DIVERGED: c_int = 5;
+/// The interval since the previous step exceeded 1.1 sample periods but not the scenario's
+/// `online.max_clock_gap` (a missed sample): the observers were caught up over it. The torque
+/// is valid, to be applied as on FTC_OK.
+pub const FTC_SAMPLES_MISSED: c_int = 6;
+/// The step came less than 0.9 sample periods after the previous one. The torque is valid, to
+/// be applied as on FTC_OK.
+pub const FTC_EARLY_SAMPLE: c_int = 7;
+/// t equals the previous step's time: nothing changed, the previous call's torque was output.
+pub const FTC_REPEATED_TIMESTAMP: c_int = 8;
+/// t is earlier than the previous step's time (or not finite): nothing changed, the safe
+/// torque was output.
+pub const FTC_BACKWARD_TIMESTAMP: c_int = 9;
+/// The interval since the previous step exceeded `online.max_clock_gap` sample periods: the
+/// safe torque was output and the controller reset (the observers restart from the next
+/// measurement, at any later t).
+pub const FTC_CLOCK_JUMP: c_int = 10;
 /// A required pointer argument was NULL.
 pub const FTC_ERR_NULL: c_int = -1;
 /// The handle is not one this library created, or was freed (best-effort check).
@@ -39,8 +55,7 @@ const ABI_MESSAGES: [(c_int, &CStr); 5] = [
     (FTC_ERR_TRUNCATED, c"the output buffer is too small; the text was truncated"),
 ];
 
-const STATUSES: [Status; 6] =
-    [Status::Ok, Status::NonFiniteMeasurement, Status::MeasurementOutOfRange, Status::NonFiniteTorque, Status::SingularMassMatrix, Status::ObserverDiverged];
+const STATUSES: [Status; 11] = Status::ALL;
 
 /// Step status messages as C strings, made once from `Status::describe` so the two never
 /// disagree.
@@ -92,7 +107,20 @@ mod tests {
 
     #[test]
     fn step_codes_match_the_online_block() {
-        let ours = [FTC_OK, FTC_NON_FINITE_MEASUREMENT, FTC_MEASUREMENT_OUT_OF_RANGE, FTC_NON_FINITE_TORQUE, FTC_SINGULAR_MASS_MATRIX, FTC_OBSERVER_DIVERGED];
+        let ours = [
+            FTC_OK,
+            FTC_NON_FINITE_MEASUREMENT,
+            FTC_MEASUREMENT_OUT_OF_RANGE,
+            FTC_NON_FINITE_TORQUE,
+            FTC_SINGULAR_MASS_MATRIX,
+            FTC_OBSERVER_DIVERGED,
+            FTC_SAMPLES_MISSED,
+            FTC_EARLY_SAMPLE,
+            FTC_REPEATED_TIMESTAMP,
+            FTC_BACKWARD_TIMESTAMP,
+            FTC_CLOCK_JUMP,
+        ];
+        assert_eq!(ours.len(), STATUSES.len());
         for (c, s) in ours.iter().zip(STATUSES) {
             assert_eq!(*c, s.code(), "{s:?}");
             assert_eq!(message(*c).to_str().unwrap(), s.describe());

@@ -141,9 +141,10 @@ fn a_non_finite_measurement_outputs_the_safe_torque() {
 
 #[test]
 fn every_status_code_has_a_message() {
-    for code in [FTC_OK, FTC_NON_FINITE_MEASUREMENT, FTC_MEASUREMENT_OUT_OF_RANGE, FTC_NON_FINITE_TORQUE, FTC_SINGULAR_MASS_MATRIX, FTC_OBSERVER_DIVERGED, FTC_ERR_NULL, FTC_ERR_INVALID_HANDLE, FTC_ERR_PANIC, FTC_ERR_ARGUMENT, FTC_ERR_TRUNCATED, 99 as c_int] {
+    for code in [FTC_OK, FTC_NON_FINITE_MEASUREMENT, FTC_MEASUREMENT_OUT_OF_RANGE, FTC_NON_FINITE_TORQUE, FTC_SINGULAR_MASS_MATRIX, FTC_OBSERVER_DIVERGED, FTC_SAMPLES_MISSED, FTC_EARLY_SAMPLE, FTC_REPEATED_TIMESTAMP, FTC_BACKWARD_TIMESTAMP, FTC_CLOCK_JUMP, FTC_ERR_NULL, FTC_ERR_INVALID_HANDLE, FTC_ERR_PANIC, FTC_ERR_ARGUMENT, FTC_ERR_TRUNCATED, 99 as c_int] {
         let m = unsafe { CStr::from_ptr(ftc_status_message(code)) }.to_str().unwrap();
         assert!(!m.is_empty(), "{code}");
+        assert_eq!(m == "unknown status code", code == 99, "{code}: {m}");
     }
     assert_eq!(unsafe { CStr::from_ptr(ftc_version()) }.to_str().unwrap(), env!("CARGO_PKG_VERSION"));
 }

@@ -29,7 +29,8 @@ fn static_lib() -> PathBuf {
     found.pop().unwrap_or_else(|| panic!("no {name} near {}: build the ftc-ffi staticlib first (cargo build -p ftc-ffi)", deps.display()))
 }
 
-fn compile(out: &Path) {
+/// Compiles `examples/c/<source>` against the header and the static library into `out`.
+fn compile(source: &str, out: &Path) {
     let cc = std::env::var("CC").unwrap_or_else(|_| "cc".into());
     let root = repo();
     let status = Command::new(&cc)
@@ -39,14 +40,14 @@ fn compile(out: &Path) {
         .arg("-Werror")
         .arg("-I")
         .arg(root.join("include"))
-        .arg(root.join("examples/c/paper_fault_loop.c"))
+        .arg(root.join("examples/c").join(source))
         .arg(static_lib())
         .args(["-lpthread", "-ldl", "-lm"])
         .arg("-o")
         .arg(out)
         .status()
         .unwrap_or_else(|e| panic!("cannot run the C compiler '{cc}' (set CC): {e}"));
-    assert!(status.success(), "compiling examples/c/paper_fault_loop.c failed");
+    assert!(status.success(), "compiling examples/c/{source} failed");
 }
 
 #[test]
@@ -54,7 +55,7 @@ fn the_c_loop_reproduces_the_simulator() {
     let dir = std::env::temp_dir().join(format!("ftc-ffi-c-example-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let exe = dir.join("paper_fault_loop");
-    compile(&exe);
+    compile("paper_fault_loop.c", &exe);
     let toml = repo().join("scenarios/paper-fault.toml");
     let text = std::fs::read_to_string(&toml).unwrap();
     let out = Command::new(&exe).arg(&toml).current_dir(repo()).output().unwrap();
@@ -82,5 +83,24 @@ fn the_c_loop_reproduces_the_simulator() {
     }
     assert_eq!(rows, rec.rows(), "the C loop printed {rows} samples, the simulator recorded {}", rec.rows());
     eprintln!("{rows} samples, max |C - Rust| = {max_diff:e}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// `examples/c/clock_statuses.c`: the clock's statuses reach C under their documented names
+/// (FTC_REPEATED_TIMESTAMP, FTC_BACKWARD_TIMESTAMP, FTC_SAMPLES_MISSED, FTC_EARLY_SAMPLE,
+/// FTC_CLOCK_JUMP), each with a finite torque; the program checks them and exits 1 otherwise.
+#[test]
+fn the_c_clock_statuses_are_the_documented_ones() {
+    let dir = std::env::temp_dir().join(format!("ftc-ffi-c-clock-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let exe = dir.join("clock_statuses");
+    compile("clock_statuses.c", &exe);
+    let toml = std::fs::File::open(repo().join("scenarios/paper-fault.toml")).unwrap();
+    let out = Command::new(&exe).stdin(toml).output().unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "the C clock program failed: {}\n{stdout}", String::from_utf8_lossy(&out.stderr));
+    let codes: Vec<&str> = stdout.lines().map(|l| l.split(',').nth(1).unwrap()).collect();
+    assert_eq!(codes, ["0", "0", "0", "8", "9", "0", "6", "7", "10", "0"]);
+    assert!(stdout.contains("samples were missed"), "{stdout}");
     std::fs::remove_dir_all(&dir).ok();
 }
