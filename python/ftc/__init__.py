@@ -20,6 +20,19 @@ import numpy as np
 
 from . import _native
 from ._native import Nominal, OnlineController, Problem, Reference, Robot, Scenario, ScenarioError
+from ._native import (
+    STATUS_BACKWARD_TIMESTAMP,
+    STATUS_CLOCK_JUMP,
+    STATUS_EARLY_SAMPLE,
+    STATUS_MEASUREMENT_OUT_OF_RANGE,
+    STATUS_NON_FINITE_MEASUREMENT,
+    STATUS_NON_FINITE_TORQUE,
+    STATUS_OBSERVER_DIVERGED,
+    STATUS_OK,
+    STATUS_REPEATED_TIMESTAMP,
+    STATUS_SAMPLES_MISSED,
+    STATUS_SINGULAR_MASS_MATRIX,
+)
 
 __all__ = [
     "Robot",
@@ -37,6 +50,17 @@ __all__ = [
     "sweep",
     "evaluate",
     "names",
+    "STATUS_OK",
+    "STATUS_NON_FINITE_MEASUREMENT",
+    "STATUS_MEASUREMENT_OUT_OF_RANGE",
+    "STATUS_NON_FINITE_TORQUE",
+    "STATUS_SINGULAR_MASS_MATRIX",
+    "STATUS_OBSERVER_DIVERGED",
+    "STATUS_SAMPLES_MISSED",
+    "STATUS_EARLY_SAMPLE",
+    "STATUS_REPEATED_TIMESTAMP",
+    "STATUS_BACKWARD_TIMESTAMP",
+    "STATUS_CLOCK_JUMP",
 ]
 
 ScenarioLike = Union[Scenario, str, "os.PathLike[str]"]

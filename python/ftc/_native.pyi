@@ -72,6 +72,18 @@ class Scenario:
     def __getitem__(self, key: str) -> Any: ...
     def __setitem__(self, key: str, value: Any) -> None: ...
 
+STATUS_OK: int
+STATUS_NON_FINITE_MEASUREMENT: int
+STATUS_MEASUREMENT_OUT_OF_RANGE: int
+STATUS_NON_FINITE_TORQUE: int
+STATUS_SINGULAR_MASS_MATRIX: int
+STATUS_OBSERVER_DIVERGED: int
+STATUS_SAMPLES_MISSED: int
+STATUS_EARLY_SAMPLE: int
+STATUS_REPEATED_TIMESTAMP: int
+STATUS_BACKWARD_TIMESTAMP: int
+STATUS_CLOCK_JUMP: int
+
 class OnlineController:
     """The scenario's online fault-tolerant block (observers, detector, identification, control
     law, torque limits) for a user's own loop. Call ``step`` once per ``sample_period`` at
@@ -84,7 +96,10 @@ class OnlineController:
     def sample_period(self) -> float: ...
     @property
     def status(self) -> int:
-        """0 ok, 1 non-finite measurement, 2 out of range, 3 non-finite torque, 4 singular M, 5 observer diverged."""
+        """0 ok, 1 non-finite measurement, 2 out of range, 3 non-finite torque, 4 singular M, 5 observer diverged, 6 samples missed, 7 early sample, 8 repeated timestamp, 9 backward timestamp, 10 clock jump (the STATUS_* constants)."""
+    @property
+    def torque_valid(self) -> bool:
+        """The last torque is the control law's (status 0, 6 or 7): apply it as on success."""
     @property
     def status_message(self) -> str: ...
     def step(self, t: float, q: ArrayLike, qd: ArrayLike, reference: Optional[Tuple[ArrayLike, ArrayLike, ArrayLike]] = None) -> np.ndarray:

@@ -61,6 +61,9 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<robot::Robot>()?;
     m.add_class::<scenario::Scenario>()?;
     m.add_class::<online::OnlineController>()?;
+    for (name, status) in online::STATUS_CONSTANTS {
+        m.add(name, status.code())?;
+    }
     m.add_class::<scenario::Problem>()?;
     m.add_class::<controller::Reference>()?;
     m.add_class::<controller::Nominal>()?;

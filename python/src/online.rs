@@ -3,7 +3,7 @@
 
 use ftc_core::control::Reference;
 use ftc_core::observer::{AlarmKind, IdentifiedKind};
-use ftc_core::online::Role;
+use ftc_core::online::{Role, Status};
 use ftc_core::robot::{Arm, ArmVisitorMut};
 use ftc_core::run::{AnyRun, Built, BuiltRun};
 use ftc_core::state::JointState;
@@ -14,6 +14,22 @@ use pyo3::types::{PyDict, PyList};
 
 use crate::arrays;
 use crate::runs::{build_run, scenario_arg};
+
+/// The step statuses as the module's constants (`ftc.STATUS_SAMPLES_MISSED`, ...), the C
+/// API's `FTC_*` names with STATUS_ for FTC_.
+pub const STATUS_CONSTANTS: [(&str, Status); 11] = [
+    ("STATUS_OK", Status::Ok),
+    ("STATUS_NON_FINITE_MEASUREMENT", Status::NonFiniteMeasurement),
+    ("STATUS_MEASUREMENT_OUT_OF_RANGE", Status::MeasurementOutOfRange),
+    ("STATUS_NON_FINITE_TORQUE", Status::NonFiniteTorque),
+    ("STATUS_SINGULAR_MASS_MATRIX", Status::SingularMassMatrix),
+    ("STATUS_OBSERVER_DIVERGED", Status::ObserverDiverged),
+    ("STATUS_SAMPLES_MISSED", Status::SamplesMissed),
+    ("STATUS_EARLY_SAMPLE", Status::EarlySample),
+    ("STATUS_REPEATED_TIMESTAMP", Status::RepeatedTimestamp),
+    ("STATUS_BACKWARD_TIMESTAMP", Status::BackwardTimestamp),
+    ("STATUS_CLOCK_JUMP", Status::ClockJump),
+];
 
 /// One step's inputs, in the caller's slices.
 struct Step<'a> {
@@ -91,8 +107,10 @@ impl ArmVisitorMut<Built> for DiagnoseSensors {
 /// The online fault-tolerant controller of a scenario: call `step(t, q, qd)` once per control
 /// period (`sample_period`), at t = 0, h, 2h, ...; it returns the torque to apply. A step that
 /// cannot be trusted (non-finite or out-of-range measurement, non-finite law output, singular
-/// M, diverged observer) still returns a finite torque, the scenario's safe output
-/// (`[online] bad_measurement`), and sets `status` (0 = ok) and `status_message`.
+/// M, diverged observer, a backward or jumping t) still returns a finite torque, the
+/// scenario's safe output (`[online] bad_measurement`), and sets `status` (0 = ok) and
+/// `status_message`. The block measures its clock: within 10 % of h the status is 0; a missed
+/// sample (6) or an early one (7) come with the law's valid torque (`torque_valid`).
 #[pyclass(module = "ftc._native", unsendable)]
 pub struct OnlineController {
     run: AnyRun,
@@ -126,10 +144,19 @@ impl OnlineController {
     }
 
     /// Status code of the last step: 0 ok, 1 non-finite measurement, 2 out of range,
-    /// 3 non-finite torque, 4 singular mass matrix, 5 observer diverged.
+    /// 3 non-finite torque, 4 singular mass matrix, 5 observer diverged, 6 samples missed,
+    /// 7 early sample, 8 repeated timestamp, 9 backward timestamp, 10 clock jump (the
+    /// module's STATUS_* constants).
     #[getter]
     fn status(&self) -> i32 {
         self.status
+    }
+
+    /// Whether the last step's torque is the control law's, to apply as on success: status
+    /// 0, 6 (samples missed) or 7 (early sample).
+    #[getter]
+    fn torque_valid(&self) -> bool {
+        Status::ALL.get(self.status as usize).is_some_and(|s| s.torque_is_valid())
     }
 
     #[getter]
