@@ -288,9 +288,9 @@ fn jittered_loop(jitter: f64, seed: u64) -> LoopSummary {
             n += 1.0;
         }
         for (f, s) in first.iter_mut().zip(p.online.observers()) {
-            for i in 0..3 {
-                if s.diagnosis().raised[i] && f[i].is_none() && t >= 9.0 {
-                    f[i] = Some(t);
+            for (first, raised) in f.iter_mut().zip(s.diagnosis().raised) {
+                if raised && first.is_none() && t >= 9.0 {
+                    *first = Some(t);
                 }
             }
         }
@@ -315,7 +315,8 @@ fn jittered_loop(jitter: f64, seed: u64) -> LoopSummary {
 /// 5 % h of the loop's own discretisation (the tracking error at 1 kHz is itself a few
 /// discretisation errors, so a quarter of it is a generous but failing bound); the detection
 /// dwell is measured on t, but the estimate crosses the threshold a few samples earlier or
-/// later (8 ms at most over the seeds tried), so 20 ms is the bound.
+/// later (10 ms at most over five seeds tried, whose RMS errors stayed within 5 %), so 20 ms is
+/// the bound.
 #[test]
 fn a_jittered_loop_tracks_and_diagnoses_as_the_regular_one() {
     let regular = jittered_loop(0.0, 1);
