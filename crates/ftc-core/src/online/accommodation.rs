@@ -150,7 +150,7 @@ pub struct SensorAccommodation<const N: usize> {
 }
 
 impl<const N: usize> SensorAccommodation<N> {
-    /// Nothing reconstructed, samples `sample_period` s apart.
+    /// Nothing reconstructed, samples nominally `sample_period` s apart.
     pub fn new(p: AccommodationParams<N>, sample_period: f64) -> Self {
         Self { p, h: sample_period, joints: [JointReconstruction::default(); N], last: None }
     }
@@ -171,15 +171,16 @@ impl<const N: usize> SensorAccommodation<N> {
         self.joints.iter().any(|j| j.safe_stop)
     }
 
-    /// The measurement the block uses at sample time t: `x` (raw, after the monitor has seen
-    /// it) with each bad channel replaced. `acceleration` is the last step's nominal
-    /// acceleration under its applied torque and `omega` the observer's lumped estimate then.
-    pub fn update(&mut self, t: f64, x: &JointState<N>, monitor: &SensorConsistencyMonitor<N>, acceleration: &SVector<f64, N>, omega: &SVector<f64, N>) -> JointState<N> {
+    /// The measurement the block uses at sample time t, `interval` s after the last sample:
+    /// `x` (raw, after the monitor has seen it) with each bad channel replaced. `acceleration`
+    /// is the last step's nominal acceleration under its applied torque and `omega` the
+    /// observer's lumped estimate then.
+    pub fn update(&mut self, t: f64, interval: f64, x: &JointState<N>, monitor: &SensorConsistencyMonitor<N>, acceleration: &SVector<f64, N>, omega: &SVector<f64, N>) -> JointState<N> {
         let Some((raw, used)) = self.last else {
             self.last = Some((*x, *x));
             return *x;
         };
-        let h = self.h;
+        let h = interval;
         let mut out = *x;
         for i in 0..N {
             let j = &mut self.joints[i];
@@ -195,7 +196,7 @@ impl<const N: usize> SensorAccommodation<N> {
                 continue;
             }
             let a = acceleration[i] + omega[i];
-            if t <= alarm + monitor.window() + 0.5 * h {
+            if t <= alarm + monitor.window() + 0.5 * self.h {
                 let surprise = (x.qd[i] - raw.qd[i] - h * a).abs() > self.p.velocity_jump[i];
                 let first = j.channel.is_none();
                 j.by_hold = if first { (qd_held || q_held) && !surprise } else { j.by_hold && !surprise };
@@ -295,7 +296,7 @@ mod tests {
                 m = corrupt(k, m, held);
             }
             mon.update(k as f64 * H, &m.q, &m.qd);
-            used.push(acc.update(k as f64 * H, &m, &mon, &Vector1::new(model_a), &Vector1::zeros()));
+            used.push(acc.update(k as f64 * H, H, &m, &mon, &Vector1::new(model_a), &Vector1::zeros()));
         }
         (used, acc)
     }

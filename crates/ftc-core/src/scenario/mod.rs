@@ -302,6 +302,11 @@ pub struct OnlineConfig {
     /// the block asks for a safe stop, s.
     #[serde(default = "default_reconstruction_model_horizon")]
     pub reconstruction_model_horizon: f64,
+    /// The longest interval between two steps of the online block, in sample periods h, that
+    /// still counts as missed samples (the observers caught up over it, status 6); a longer
+    /// one is a clock jump (status 10: the safe torque, the block reset). In (1.1, 1000].
+    #[serde(default = "default_max_clock_gap")]
+    pub max_clock_gap: f64,
 }
 
 impl Default for OnlineConfig {
@@ -314,6 +319,7 @@ impl Default for OnlineConfig {
             sensor_velocity_jump: default_sensor_velocity_jump(),
             reconstruction_bandwidth: default_reconstruction_bandwidth(),
             reconstruction_model_horizon: default_reconstruction_model_horizon(),
+            max_clock_gap: default_max_clock_gap(),
         }
     }
 }
@@ -334,6 +340,11 @@ pub fn default_reconstruction_bandwidth() -> f64 {
 /// the open-loop position by 50 mrad in that time.
 pub fn default_reconstruction_model_horizon() -> f64 {
     1.0
+}
+
+/// 10 samples: a control thread that misses more than that has lost its clock, not a cycle.
+fn default_max_clock_gap() -> f64 {
+    crate::online::DEFAULT_MAX_CLOCK_GAP
 }
 
 /// What happens when the reference leaves the robot model's joint ranges (qlim).
