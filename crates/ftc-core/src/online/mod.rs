@@ -3,8 +3,9 @@
 //!
 //! This is what a robot's control thread, a co-simulation or ftc's own closed loop calls; the
 //! simulator is only one of its users (`sim::advance` drives the plant with it). It holds no
-//! plant and no faults. A step does, in the order of SPEC section 3: check the measurement;
-//! reference at t; nominal M and C q' + G at the measurement; the controller's torque from the
+//! plant and no faults. A step does, in the order of SPEC section 3: check the measurement
+//! (and, with the accommodation on, replace a channel the sensor residual declared bad by its
+//! reconstruction, `accommodation`); reference at t; nominal M and C q' + G at the measurement; the controller's torque from the
 //! driving observer's current compensation; clip to the torque and rate limits; the diagnosis at
 //! t (estimates, gains, alarms, identification, the sensor-consistency residual and each alarm's
 //! actuator / sensor label); then every observer advances over [t, t + h]
