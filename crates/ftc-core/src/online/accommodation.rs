@@ -196,6 +196,7 @@ impl<const N: usize> SensorAccommodation<N> {
                 continue;
             }
             let a = acceleration[i] + omega[i];
+            let mut declared = false;
             if t <= alarm + monitor.window() + 0.5 * self.h {
                 let surprise = (x.qd[i] - raw.qd[i] - h * a).abs() > self.p.velocity_jump[i];
                 let first = j.channel.is_none();
@@ -218,18 +219,14 @@ impl<const N: usize> SensorAccommodation<N> {
                         j.omega = omega[i];
                     }
                     *j = JointReconstruction { channel: Some(want), q: q0, qd: qd0, bias: 0.0, ..*j };
-                    out.q[i] = if want == ReconstructedChannel::Velocity { x.q[i] } else { q0 };
-                    out.qd[i] = if want == ReconstructedChannel::Position { x.qd[i] } else { qd0 };
-                    continue;
+                    declared = true;
                 }
             }
             let a = acceleration[i] + j.omega;
             match j.channel {
+                _ if declared => {}
                 None => {}
-                Some(ReconstructedChannel::Position) => {
-                    j.q += 0.5 * h * (raw.qd[i] + x.qd[i]);
-                    j.qd = x.qd[i];
-                }
+                Some(ReconstructedChannel::Position) => j.q += 0.5 * h * (raw.qd[i] + x.qd[i]),
                 Some(ReconstructedChannel::Velocity) => {
                     let w = self.p.bandwidth;
                     let qd_pred = j.qd + h * (a + j.bias);

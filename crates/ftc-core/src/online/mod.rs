@@ -5,10 +5,11 @@
 //! simulator is only one of its users (`sim::advance` drives the plant with it). It holds no
 //! plant and no faults. A step does, in the order of SPEC section 3: check the measurement
 //! (and, with the accommodation on, replace a channel the sensor residual declared bad by its
-//! reconstruction, `accommodation`); reference at t; nominal M and C q' + G at the measurement; the controller's torque from the
-//! driving observer's current compensation; clip to the torque and rate limits; the diagnosis at
-//! t (estimates, gains, alarms, identification, the sensor-consistency residual and each alarm's
-//! actuator / sensor label); then every observer advances over [t, t + h]
+//! reconstruction, `accommodation`); reference at t; nominal M and C q' + G at the
+//! measurement; the controller's torque from the driving observer's current compensation;
+//! clip to the torque and rate limits; the diagnosis at t (estimates, gains, alarms,
+//! identification, the sensor-consistency residual and each alarm's actuator / sensor label);
+//! then every observer advances over [t, t + h]
 //! with the measured q' and this torque held (the applied one unless `observer_torque` says
 //! otherwise), ready for the next step at t + h. The block measures its own clock (`clock`):
 //! a step that comes late first catches the observers up, one that comes early advances them
@@ -515,17 +516,10 @@ impl<M: RobotModel<N>, const N: usize> FaultTolerantController<M, N> {
         // Early (lead > 0): the observers already stand lead past t; h - lead lands them at t + h.
         let (pieces, length) = if lead > 0.0 { clock::pieces(h - lead, h) } else { (1, h) };
         self.previous = Some((t, held));
-        self.last_interval = if lead == 0.0 { h } else { interval };
-        let input = held.input();
-        for (j, s) in self.slots.iter_mut().enumerate() {
-            s.observer.hold_gain_growth(&hold);
-            for _ in 0..pieces {
-                s.observer.advance(length, &input);
-            }
-            if !s.observer.is_finite() {
-                self.diverged = Some(j);
-                return Err(StepError { status: Status::ObserverDiverged, index: j, value: f64::NAN, tau });
-            }
+        self.last_interval = interval;
+        if let Some(j) = advance_observers(&mut self.slots, &held, pieces, length) {
+            self.diverged = Some(j);
+            return Err(StepError { status: Status::ObserverDiverged, index: j, value: f64::NAN, tau });
         }
         if clock_status == Status::Ok {
             Ok(tau)
@@ -539,16 +533,22 @@ impl<M: RobotModel<N>, const N: usize> FaultTolerantController<M, N> {
     fn catch_up(&mut self, span: f64) -> Option<usize> {
         let (_, held) = self.previous.as_ref()?;
         let (pieces, length) = clock::pieces(span, self.sample_period);
-        let input = held.input();
-        for (j, s) in self.slots.iter_mut().enumerate() {
-            s.observer.hold_gain_growth(&held.hold);
-            for _ in 0..pieces {
-                s.observer.advance(length, &input);
-            }
-            if !s.observer.is_finite() {
-                return Some(j);
-            }
-        }
-        None
+        advance_observers(&mut self.slots, held, pieces, length)
     }
+}
+
+/// Advances every observer `pieces` times over `length` s with `held` inputs; the slot of the
+/// first that turned non-finite (the later ones are left where they were).
+fn advance_observers<const N: usize>(slots: &mut [ObserverSlot<N>], held: &HeldInput<N>, pieces: usize, length: f64) -> Option<usize> {
+    let input = held.input();
+    for (j, s) in slots.iter_mut().enumerate() {
+        s.observer.hold_gain_growth(&held.hold);
+        for _ in 0..pieces {
+            s.observer.advance(length, &input);
+        }
+        if !s.observer.is_finite() {
+            return Some(j);
+        }
+    }
+    None
 }

@@ -88,32 +88,25 @@ impl Case {
         c
     }
 
-    fn sensor(base: &Scenario, controller: &'static str, (kind, table): (&'static str, &str), actuator_faults: bool) -> Result<Self, Error> {
+    /// The sensor case of `fault` on joint 2 at 15 s (None: no sensor fault), with or without
+    /// the actuator faults.
+    fn sensor(base: &Scenario, controller: &'static str, fault: Option<(&'static str, &str)>, actuator_faults: bool) -> Result<Self, Error> {
         let mut s = base.clone();
         if !actuator_faults {
             s.faults.clear();
         }
-        let name = format!("sensor-{kind}{}", if actuator_faults { "+actuator" } else { "" });
+        let name = format!("sensor-{}{}", fault.map_or("none", |f| f.0), if actuator_faults { "+actuator" } else { "" });
         s.name = name.clone();
-        let text = format!("{}\n[[sensor_faults]]\njoint = {SENSOR_JOINT}\nonset = {SENSOR_ONSET:?}\n{table}\n", s.to_toml());
-        let scenario = Scenario::from_toml(&text, &name).map_err(|e| Error::Input(format!("study case {name}: {e}")))?;
-        Ok(Case { controller, name, group: "sensor", limit_fraction: None, observer_torque: "applied", sensor_fault: Some(kind), actuator_faults, accommodation: false, scenario })
+        let table = fault.map_or(String::new(), |(_, table)| format!("\n[[sensor_faults]]\njoint = {SENSOR_JOINT}\nonset = {SENSOR_ONSET:?}\n{table}\n"));
+        let scenario = Scenario::from_toml(&(s.to_toml() + &table), &name).map_err(|e| Error::Input(format!("study case {name}: {e}")))?;
+        Ok(Case { controller, name, group: "sensor", limit_fraction: None, observer_torque: "applied", sensor_fault: fault.map(|f| f.0), actuator_faults, accommodation: false, scenario })
     }
 
-    /// The sensor case of `fault` (None: no sensor fault, the reference run) with the
+    /// The sensor case of `fault` (None: the reference run without one) with the
     /// accommodation on.
     fn accommodated(base: &Scenario, controller: &'static str, fault: Option<(&'static str, &str)>, actuator_faults: bool) -> Result<Self, Error> {
-        let mut c = match fault {
-            Some(f) => Self::sensor(base, controller, f, actuator_faults)?,
-            None => {
-                let mut s = base.clone();
-                if !actuator_faults {
-                    s.faults.clear();
-                }
-                Case { controller, name: String::new(), group: "sensor", limit_fraction: None, observer_torque: "applied", sensor_fault: None, actuator_faults, accommodation: false, scenario: s }
-            }
-        };
-        c.name = format!("accommodated-{}{}", fault.map_or("none", |f| f.0), if actuator_faults { "+actuator" } else { "" });
+        let mut c = Self::sensor(base, controller, fault, actuator_faults)?;
+        c.name = c.name.replacen("sensor-", "accommodated-", 1);
         c.scenario.name = c.name.clone();
         c.scenario.online.sensor_accommodation = SensorAccommodationMode::Reconstruct;
         (c.group, c.accommodation) = ("accommodation", true);
@@ -139,7 +132,7 @@ pub fn all(base: &Scenario, peak: &[f64], groups: &[String]) -> Result<Vec<Case>
         }
         for actuator_faults in [false, true].into_iter().filter(|_| want("sensor")) {
             for fault in SENSOR_FAULTS {
-                cases.push(Case::sensor(base, controller, fault, actuator_faults)?);
+                cases.push(Case::sensor(base, controller, Some(fault), actuator_faults)?);
             }
         }
         for actuator_faults in [false, true].into_iter().filter(|_| want("accommodation")) {
