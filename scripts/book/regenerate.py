@@ -11,7 +11,7 @@ in docs/src. NAME is a generator (below) or one of its blocks. `cosim` needs a P
 Generator            ftc commands                                                blocks
 paper                ftc paper --out P --no-figures                              paper-rms paper-cartesian paper-chatter paper-estimation paper-detection identification paper-limit-violations
 claims               ftc paper, ftc observer-study, ftc run (paper-fault-literal: ctc, nftsmc)   paper-claims observer-study
-robustness           ftc robustness --out R --no-figures                         robustness-limits robustness-sensor robustness-accommodation
+robustness           ftc robustness --out R --no-figures                         robustness-limits robustness-sensor robustness-accommodation robustness-degradation
 bounds               ftc settle --out S; ftc bounds --scenario paper-fault --json  bounds-paper-fault settle-comparison settle-closed-loop
 limits               ftc scenario show paper-fault; ftc run FILE (13 cases)      limits-cases
 sensor               ftc scenario show paper-fault; ftc run FILE (7 cases)       sensor-kinds
@@ -40,7 +40,7 @@ from _common import BOOK, ROOT, ftc  # noqa: E402
 GENERATORS: dict[str, list[str]] = {
     "paper": ["paper-rms", "paper-cartesian", "paper-chatter", "paper-estimation", "paper-detection", "identification", "paper-limit-violations"],
     "claims": ["paper-claims", "observer-study"],
-    "robustness": ["robustness-limits", "robustness-sensor", "robustness-accommodation"],
+    "robustness": ["robustness-limits", "robustness-sensor", "robustness-accommodation", "robustness-degradation"],
     "bounds": ["bounds-paper-fault", "settle-comparison", "settle-closed-loop"],
     "limits": ["limits-cases"],
     "sensor": ["sensor-kinds"],

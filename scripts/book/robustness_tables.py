@@ -4,7 +4,8 @@
     ftc robustness --out DIR --no-figures
     python3 scripts/book/robustness_tables.py DIR [--book docs/src]
 
-Rewrites blocks `robustness-limits`, `robustness-sensor` and `robustness-accommodation` of
+Rewrites blocks `robustness-limits`, `robustness-sensor`, `robustness-accommodation` and
+`robustness-degradation` of
 results/robustness.md.
 """
 from __future__ import annotations
@@ -128,6 +129,33 @@ def accommodation_table(study: dict) -> str:
     return f"Fault-free e RMS {last} over all joints (mrad), alone / with the actuator faults: {'; '.join(base)}.\n\n" + table(head, rows)
 
 
+def degradation_table(study: dict) -> str:
+    """Per limit and law, the limited run (the reference on the clock) against the same with the
+    reference time-scaled: whether it completed, how far along the path it got, when it stopped,
+    whether the hold fitted, and the largest error over the last window (against the scaled
+    reference)."""
+    last = f"{study['windows'][-1][0]:g}-{study['windows'][-1][1]:g} s"
+    rows = []
+    for c in study["cases"]:
+        if c["group"] != "degradation":
+            continue
+        frac = c["limit_fraction"]
+        before = find(study["cases"], c["controller"], f"limit-{100 * frac:.0f}-applied")
+        s = c["scaling"]
+
+        def done(r):
+            return "yes" if r["completed"] else f"no ({r['t_end']:.2f} s)"
+
+        def worst(r):
+            e = [j[-1] for j in r["tracking_rms"] if j[-1] is not None]
+            return g(max(e), 1e3) if e and r["completed"] else "-"
+        stop = "-" if s["stopped_at"] is None else f"{s['stopped_at']:.2f}"
+        rows.append([f"{100 * frac:.0f} %", c["controller"], done(before), worst(before), done(c), f"{s['path_time']:.2f}", stop, "yes" if s["hold_fits"] else "no", worst(c)])
+    head = ["limit (of the peak)", "controller", "clock: completed", f"e RMS {last}, worst joint (mrad)",
+            "scaled: completed", "path reached (s of 40)", "stopped at (s)", "hold within the limits", f"e RMS {last}, worst joint (mrad)"]
+    return table(head, rows)
+
+
 def main(argv=None) -> None:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("dir", type=Path, help="output folder of `ftc robustness --out DIR`")
@@ -138,6 +166,8 @@ def main(argv=None) -> None:
     write(book, PAGE, "robustness-limits", limits_table(study))
     write(book, PAGE, "robustness-sensor", sensor_table(study))
     write(book, PAGE, "robustness-accommodation", accommodation_table(study))
+    if any(c["group"] == "degradation" for c in study["cases"]):
+        write(book, PAGE, "robustness-degradation", degradation_table(study))
 
 
 if __name__ == "__main__":

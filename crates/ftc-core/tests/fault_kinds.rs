@@ -64,7 +64,7 @@ fn scenario_files_take_a_ramp_or_a_rate_and_say_when_neither_or_both() {
     // Written back without a rate, read again the same.
     let again = Scenario::from_toml(&s.to_toml(), "again").unwrap();
     assert_eq!(again.faults, s.faults);
-    assert!(!s.to_toml().contains("rate ="), "{}", s.to_toml());
+    assert!(!s.to_toml().lines().any(|l| l.starts_with("rate =")), "{}", s.to_toml());
     let neither = with_fault("[[faults]]\nkind = \"loss_of_effectiveness\"\njoint = 2\nonset = 5.0\nc = 0.5\n").unwrap_err();
     assert!(neither.contains("faults[0].rate = 0: must be a finite number > 0") && neither.contains("or give ramp"), "{neither}");
     let both = with_fault("[[faults]]\nkind = \"loss_of_effectiveness\"\njoint = 2\nonset = 5.0\nrate = 10.0\nramp = 1.0\nc = 0.5\n").unwrap_err();

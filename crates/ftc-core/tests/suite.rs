@@ -21,3 +21,4 @@ mod reference_akb;
 mod scenario_fuzz;
 mod sensor;
 mod threshold_grid;
+mod time_scaling;

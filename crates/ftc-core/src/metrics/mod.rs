@@ -46,6 +46,32 @@ pub struct SensorDetectionMetrics {
     pub reconstructed: Vec<Option<ReconstructedChannel>>,
 }
 
+/// The time scaling of the reference under torque limits (`online.time_scaling = "dynamic"`).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TimeScalingMetrics {
+    /// How far along its path the reference got, s of path time (the run's duration when it
+    /// was never slowed).
+    pub path_time: f64,
+    /// The slowest speed ds/dt of the run (0: it stopped).
+    pub slowest_speed: f64,
+    /// When the safe stop began, s; null: it never did.
+    pub stopped_at: Option<f64>,
+    /// Whether the torque at rest where the reference stood fitted the limits at every sample
+    /// of the run (false: somewhere not even a hold was within them).
+    pub hold_fits: bool,
+}
+
+/// The scaling's state as a sample records it: path time, speed, stopping, hold fits.
+pub(crate) fn scaling_row(s: &crate::online::ScalingState) -> [f64; 4] {
+    [s.path_time, s.speed, if s.stopping { 1.0 } else { 0.0 }, if s.hold_fits { 1.0 } else { 0.0 }]
+}
+
+/// Folds one sample's `scaling_row` into the run's metrics so far.
+pub(crate) fn fold_scaling(m: Option<TimeScalingMetrics>, t: f64, row: [f64; 4]) -> TimeScalingMetrics {
+    let m = m.unwrap_or(TimeScalingMetrics { path_time: 0.0, slowest_speed: 1.0, stopped_at: None, hold_fits: true });
+    TimeScalingMetrics { path_time: row[0], slowest_speed: m.slowest_speed.min(row[1]), stopped_at: m.stopped_at.or((row[2] != 0.0).then_some(t)), hold_fits: m.hold_fits && row[3] != 0.0 }
+}
+
 /// Fault identification per joint, from the recorded `NAME.kind` / `NAME.loss` columns.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct IdentificationMetrics {
@@ -116,6 +142,9 @@ pub struct RunMetrics {
     pub identification: BTreeMap<String, IdentificationMetrics>,
     /// Per joint, on the true state.
     pub limit_violations: Vec<LimitViolations>,
+    /// With `online.time_scaling = "dynamic"`: how the reference was slowed. Absent otherwise.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub time_scaling: Option<TimeScalingMetrics>,
 }
 
 /// Row ranges of each window: [start, end), the last window closed at its end.
@@ -199,6 +228,7 @@ struct Computed {
     alarm_kind: Vec<Vec<Option<AlarmKind>>>,
     sensor_detection: SensorDetectionMetrics,
     limit_violations: Vec<LimitViolations>,
+    time_scaling: Option<TimeScalingMetrics>,
 }
 
 /// How long after an observer alarm a sensor alarm still labels it `sensor`: the window W.
@@ -244,6 +274,7 @@ fn assemble<const N: usize>(run: &RunSpec, scenario: &Scenario, stop: &Option<St
         sensor_detection: c.sensor_detection,
         identification,
         limit_violations: c.limit_violations,
+        time_scaling: c.time_scaling,
     }
 }
 
@@ -296,6 +327,11 @@ pub fn compute<const N: usize>(run: &RunSpec, scenario: &Scenario, result: &SimR
         alarm_kind.push(joints(&format!("{name}.alarm")).iter().enumerate().map(|(i, a)| classify(i, first_alarm(&t, a), &sensor_alarm, grace, !scenario.online.sensor_accommodation.is_off())).collect());
     }
 
+    let time_scaling = result.recording.column_index("scaling.path_time").map(|_| {
+        let cols: Vec<Vec<f64>> = ["scaling.path_time", "scaling.speed", "scaling.stopping", "scaling.hold_fits"].iter().map(|c| col(result, c)).collect();
+        (0..t.len()).fold(None, |m, k| Some(fold_scaling(m, t[k], [cols[0][k], cols[1][k], cols[2][k], cols[3][k]])))
+    });
+    let time_scaling = time_scaling.flatten();
     let limit_violations = joints("q").iter().zip(result.joint_limits).map(|(q, lim)| limit_violations(q, lim)).collect();
     let tau = joints("tau");
     let torque_rms = tau.iter().map(|x| rms(x.iter().copied())).collect();
@@ -317,6 +353,7 @@ pub fn compute<const N: usize>(run: &RunSpec, scenario: &Scenario, result: &SimR
         sensor_detection,
         identification: identified,
         limit_violations,
+        time_scaling,
     };
     assemble(run, scenario, &result.stop, &result.detection, c)
 }

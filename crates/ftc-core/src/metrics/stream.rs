@@ -131,6 +131,7 @@ pub struct MetricsAccumulator<const N: usize> {
     /// With the accommodation on: per joint, the first reconstructed sample and the last
     /// channels reconstructed.
     reconstruction: Option<[(Option<f64>, Option<ReconstructedChannel>); N]>,
+    time_scaling: Option<TimeScalingMetrics>,
 }
 
 impl<const N: usize> MetricsAccumulator<N> {
@@ -168,6 +169,7 @@ impl<const N: usize> MetricsAccumulator<N> {
             sensor_alarm: [None; N],
             residual_max: [0.0; N],
             reconstruction: None,
+            time_scaling: None,
         }
     }
 
@@ -200,6 +202,7 @@ impl<const N: usize> MetricsAccumulator<N> {
                 reconstructed_at: self.reconstructed().map(|r| r.0).collect(),
                 reconstructed: self.reconstructed().map(|r| r.1).collect(),
             },
+            time_scaling: self.time_scaling,
             limit_violations: self.joint_limits.iter().zip(&self.violations).map(|(&qlim, &(samples, worst_excess))| LimitViolations { qlim, samples, worst_excess }).collect(),
         };
         assemble(run, scenario, &outcome.stop, &outcome.detection, c)
@@ -248,6 +251,9 @@ impl<const N: usize> Recorder<N> for MetricsAccumulator<N> {
             if s.sensor.alarm()[i] && self.sensor_alarm[i].is_none() {
                 self.sensor_alarm[i] = Some(s.t);
             }
+        }
+        if let Some(ts) = s.time_scaling {
+            self.time_scaling = Some(fold_scaling(self.time_scaling, s.t, scaling_row(ts)));
         }
         if let Some(joints) = s.reconstruction {
             let seen = self.reconstruction.get_or_insert([(None, None); N]);

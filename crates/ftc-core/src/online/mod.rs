@@ -21,6 +21,7 @@ mod accommodation;
 mod clock;
 mod input_limits;
 mod status;
+mod time_scaling;
 
 use nalgebra::SVector;
 use serde::{Deserialize, Serialize};
@@ -29,9 +30,10 @@ pub use accommodation::{AccommodationParams, JointReconstruction, ReconstructedC
 pub use clock::{DEFAULT_MAX_CLOCK_GAP, JITTER, MAX_CLOCK_GAP_LIMIT, REGULAR};
 pub use input_limits::{AntiWindup, InputLimits, ObserverTorque};
 pub use status::{SafeOutput, Status, StepError};
+pub use time_scaling::{DynamicTimeScaling, ScalingState, TimeScalingMode, TimeScalingParams};
 
 use crate::control::{Controller, Reference};
-use crate::observer::{classify, AlarmKind, FaultDetector, FaultIdentifier, HealthyResidualBound, JointIdentification, Observer, ObserverInput, SensorConsistencyMonitor};
+use crate::observer::{classify, AlarmKind, FaultDetector, FaultIdentifier, HealthyResidualBound, IdentifiedKind, JointIdentification, Observer, ObserverInput, SensorConsistencyMonitor};
 use crate::robot::{DynamicsTerms, RobotModel};
 use crate::state::{DivergenceGuard, JointState};
 use crate::trajectory::{AnyTrajectory, Trajectory};
@@ -161,6 +163,7 @@ pub struct FaultTolerantController<M, const N: usize> {
     needs_momentum_drift: bool,
     sensor: SensorConsistencyMonitor<N>,
     accommodation: Option<SensorAccommodation<N>>,
+    time_scaling: Option<DynamicTimeScaling>,
     input_limits: InputLimits<N>,
     observer_torque: ObserverTorque,
     anti_windup: AntiWindup,
@@ -196,6 +199,9 @@ pub struct OnlineParts<M, const N: usize> {
     pub sensor: SensorConsistencyMonitor<N>,
     /// Replaces a channel the monitor declares bad; None: the measurement is used as it comes.
     pub accommodation: Option<SensorAccommodation<N>>,
+    /// Slows the block's own reference until it fits the torque limits; None: the reference
+    /// runs on the clock. Needs `input_limits.torque`.
+    pub time_scaling: Option<DynamicTimeScaling>,
     /// Torque magnitude and rate limits.
     pub input_limits: InputLimits<N>,
     /// Which torque the observers are fed.
@@ -231,6 +237,7 @@ impl<M: RobotModel<N>, const N: usize> FaultTolerantController<M, N> {
             driver,
             sensor: p.sensor,
             accommodation: p.accommodation,
+            time_scaling: p.time_scaling,
             input_limits: p.input_limits,
             observer_torque: p.observer_torque,
             anti_windup: p.anti_windup,
@@ -263,6 +270,7 @@ impl<M: RobotModel<N>, const N: usize> FaultTolerantController<M, N> {
             needs_momentum_drift: self.needs_momentum_drift,
             sensor: self.sensor.clone(),
             accommodation: self.accommodation.clone(),
+            time_scaling: self.time_scaling.clone(),
             driver: self.driver,
             input_limits: self.input_limits,
             observer_torque: self.observer_torque,
@@ -329,6 +337,12 @@ impl<M: RobotModel<N>, const N: usize> FaultTolerantController<M, N> {
         self.accommodation.as_ref()
     }
 
+    /// The time scaling of the reference: path time, speed, target, stopping; None when the
+    /// scenario leaves it off.
+    pub fn time_scaling(&self) -> Option<&ScalingState> {
+        self.time_scaling.as_ref().map(DynamicTimeScaling::state)
+    }
+
     /// What the last step computed besides the torque (after a refused step, `tau` is the safe
     /// torque and the rest is that of the last step that reached the diagnosis).
     pub fn output(&self) -> &StepOutput<N> {
@@ -363,6 +377,9 @@ impl<M: RobotModel<N>, const N: usize> FaultTolerantController<M, N> {
         self.sensor.reset();
         if let Some(a) = &mut self.accommodation {
             a.reset();
+        }
+        if let Some(ts) = &mut self.time_scaling {
+            ts.reset();
         }
         if let Some(b) = &mut self.healthy_bound {
             b.reset();
@@ -411,9 +428,34 @@ impl<M: RobotModel<N>, const N: usize> FaultTolerantController<M, N> {
         None
     }
 
-    /// One control period at sample time t with the reference of the block's trajectory.
+    /// One control period at sample time t with the reference of the block's trajectory (on
+    /// the clock, or time-scaled to the torque limits).
     pub fn step(&mut self, t: f64, x: &JointState<N>) -> Result<SVector<f64, N>, StepError<N>> {
-        let r = self.trajectory.at(t);
+        let r = match (&mut self.time_scaling, &self.input_limits.torque) {
+            (Some(ts), Some(limit)) => {
+                // What the driver (or else the first observer) has identified so far: a loss
+                // lowers its joint's limit; any other estimate (an additive fault, a kind not
+                // decided yet) is compensation the torque at rest must carry.
+                let (mut effectiveness, mut compensation) = (SVector::repeat(1.0), SVector::zeros());
+                if let Some(s) = self.slots.get(self.driver.unwrap_or(0)) {
+                    let d = &s.diagnosis;
+                    for i in 0..N {
+                        match d.identification[i].kind {
+                            Some(IdentifiedKind::Loss) => effectiveness[i] = (1.0 - d.identification[i].loss).clamp(0.05, 1.0),
+                            _ => compensation[i] = d.estimate[i],
+                        }
+                    }
+                }
+                // The path advances over the measured interval; a step the clock refuses
+                // (repeated, backward, a jump) does not move it.
+                let dt = match clock::tick(t, self.previous.as_ref().map(|(t, _)| *t), self.sample_period, self.max_clock_gap) {
+                    clock::Tick::Run { interval, .. } => interval,
+                    clock::Tick::Refuse { .. } => 0.0,
+                };
+                ts.reference(t, dt, &self.nominal, &self.trajectory, limit, &effectiveness, &compensation)
+            }
+            _ => self.trajectory.at(t),
+        };
         self.step_with_reference(t, x, &r)
     }
 
@@ -429,7 +471,12 @@ impl<M: RobotModel<N>, const N: usize> FaultTolerantController<M, N> {
             clock::Tick::Refuse { status: Status::ClockJump, value } => {
                 // The drive holds what this step outputs: the rate limit starts from it.
                 let tau = self.safe_torque();
+                let scaling = self.time_scaling.take().map(|mut ts| {
+                    ts.skip(value);
+                    ts
+                });
                 self.reset();
+                self.time_scaling = scaling;
                 self.last_tau = tau;
                 self.output.tau = tau;
                 return Err(StepError { status: Status::ClockJump, index: 0, value, tau });

@@ -6,7 +6,7 @@ use super::BuiltRun;
 use crate::control::{ComputedTorque, Controller, NonsingularFastTerminalSmc, NonsingularFixedTimeSmc};
 use crate::fault::{Friction, FrictionTerm, JointFriction, SensorFault, SensorFaults, Uncertainty};
 use crate::observer::{ConsistencyParams, FaultDetector, FaultIdentifier, FixedTimeSlidingModeObserver, FixedTimeSuperTwistingObserver, GeneralizedMomentumObserver, HealthyResidualBound, Observer, SensorConsistencyMonitor};
-use crate::online::{AccommodationParams, FaultTolerantController, InputLimits, ObserverSlot, OnlineParts, Role, SensorAccommodation};
+use crate::online::{AccommodationParams, DynamicTimeScaling, FaultTolerantController, InputLimits, ObserverSlot, OnlineParts, Role, SensorAccommodation, TimeScalingParams};
 use crate::plant::FaultyPlant;
 use crate::robot::{MismatchedModel, Puma560Akb, RobotModel};
 use crate::scenario::{RunSpec, Scenario, ScenarioError, CONTROLLERS, OBSERVERS, PAPER_JOINTS};
@@ -45,6 +45,13 @@ fn accommodation<const M: usize>(scenario: &Scenario) -> AccommodationParams<M> 
     let o = &scenario.online;
     let floor = |i: usize| scenario.noise.as_ref().map_or(0.0, |n| std::f64::consts::SQRT_2 * n.velocity_std[i]);
     AccommodationParams { velocity_jump: SVector::from_fn(|i, _| o.sensor_velocity_jump + 5.0 * floor(i)), bandwidth: o.reconstruction_bandwidth, model_horizon: o.reconstruction_model_horizon }
+}
+
+/// The time scaling's settings; it rises at a quarter of the rate it falls, so that it does not
+/// hunt between speeds, and checks the lookahead at five path times.
+fn time_scaling(scenario: &Scenario) -> TimeScalingParams {
+    let o = &scenario.online;
+    TimeScalingParams { margin: o.time_scaling_margin, rate_down: o.time_scaling_rate, rate_up: 0.25 * o.time_scaling_rate, min_speed: o.time_scaling_min_speed, lookahead: o.time_scaling_lookahead, points: 5 }
 }
 
 /// The online block of a run: reference, observers, detector, identification, controller and
@@ -86,6 +93,7 @@ pub fn online_block<R: RobotModel<M> + MismatchedModel, const M: usize>(scenario
         observers,
         sensor: SensorConsistencyMonitor::new(sensor_consistency::<M>(scenario), h),
         accommodation: (!scenario.online.sensor_accommodation.is_off()).then(|| SensorAccommodation::new(accommodation::<M>(scenario), h)),
+        time_scaling: (!scenario.online.time_scaling.is_off()).then(|| DynamicTimeScaling::new(time_scaling(scenario))),
         input_limits: InputLimits { torque: scenario.torque_limit.as_ref().map(|l| vector(l)), rate: scenario.torque_rate_limit.as_ref().map(|l| vector(l)) },
         observer_torque: scenario.online.observer_torque,
         anti_windup: scenario.online.anti_windup,

@@ -51,7 +51,7 @@ pub struct BuiltRun<R, const N: usize> {
 impl<R: RobotModel<N>, const N: usize> BuiltRun<R, N> {
     /// The run from x0 with every sample in a recording.
     pub fn simulate(&mut self) -> SimResult<N> {
-        let mut sink = RecordingSink::new(self.online.observers(), self.online.accommodation().is_some(), self.timing.intervals() + 1);
+        let mut sink = RecordingSink::new(self.online.observers(), self.online.accommodation().is_some(), self.online.time_scaling().is_some(), self.timing.intervals() + 1);
         let outcome = self.simulate_into(&mut sink);
         SimResult { recording: sink.recording, stop: outcome.stop, detection: outcome.detection, joint_limits: outcome.joint_limits }
     }
@@ -60,7 +60,7 @@ impl<R: RobotModel<N>, const N: usize> BuiltRun<R, N> {
     /// the scenario's faults and mismatch itself), made from ftc's plant for what it may borrow
     /// (the faults' time inputs, the kinematics); the actuation delay is still applied here.
     pub fn simulate_on<'a, P: Plant<N>>(&'a mut self, make: impl FnOnce(&'a FaultyPlant<R, N>) -> P) -> SimResult<N> {
-        let mut sink = RecordingSink::new(self.online.observers(), self.online.accommodation().is_some(), self.timing.intervals() + 1);
+        let mut sink = RecordingSink::new(self.online.observers(), self.online.accommodation().is_some(), self.online.time_scaling().is_some(), self.timing.intervals() + 1);
         let o = self.simulate_on_into(make, &mut sink);
         SimResult { recording: sink.recording, stop: o.stop, detection: o.detection, joint_limits: o.joint_limits }
     }

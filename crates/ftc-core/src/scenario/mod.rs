@@ -13,7 +13,7 @@ use serde::{Deserialize, Serialize};
 use crate::control::{CtcParams, GfxtsmcParams, NftsmcParams};
 use crate::fault::{Fault, FrictionTerm, SensorFault, TrigSeries};
 use crate::observer::{FxtsmoParams, FxtsosmoParams, MomentumParams};
-use crate::online::{AntiWindup, ObserverTorque, SafeOutput, SensorAccommodationMode};
+use crate::online::{AntiWindup, ObserverTorque, SafeOutput, SensorAccommodationMode, TimeScalingMode};
 use crate::state::{DivergenceGuard, Timing};
 use crate::trajectory::{AnyTrajectory, HarmonicJoint, HarmonicTrajectory, QuinticTrajectory, SineSumJoint, SineSumTrajectory};
 
@@ -307,6 +307,23 @@ pub struct OnlineConfig {
     /// one is a clock jump (status 10: the safe torque, the block reset). In (1.1, 1000].
     #[serde(default = "default_max_clock_gap")]
     pub max_clock_gap: f64,
+    /// The block's reference under `torque_limit`: `off` (on the clock, the paper's) or
+    /// `dynamic` (slowed until its torque fits, a safe stop when none does;
+    /// `online::time_scaling`).
+    #[serde(default)]
+    pub time_scaling: TimeScalingMode,
+    /// Share of each joint's limit the scaled reference's feedforward may use.
+    #[serde(default = "default_time_scaling_margin")]
+    pub time_scaling_margin: f64,
+    /// How fast the speed of the scaled reference may fall, 1/s (it rises at a quarter of this).
+    #[serde(default = "default_time_scaling_rate")]
+    pub time_scaling_rate: f64,
+    /// Below this speed no scaling fits: the reference is brought to rest and held.
+    #[serde(default = "default_time_scaling_min_speed")]
+    pub time_scaling_min_speed: f64,
+    /// How far ahead along the path the demand is checked, s of path time.
+    #[serde(default = "default_time_scaling_lookahead")]
+    pub time_scaling_lookahead: f64,
 }
 
 impl Default for OnlineConfig {
@@ -320,6 +337,11 @@ impl Default for OnlineConfig {
             reconstruction_bandwidth: default_reconstruction_bandwidth(),
             reconstruction_model_horizon: default_reconstruction_model_horizon(),
             max_clock_gap: default_max_clock_gap(),
+            time_scaling: TimeScalingMode::default(),
+            time_scaling_margin: default_time_scaling_margin(),
+            time_scaling_rate: default_time_scaling_rate(),
+            time_scaling_min_speed: default_time_scaling_min_speed(),
+            time_scaling_lookahead: default_time_scaling_lookahead(),
         }
     }
 }
@@ -334,6 +356,26 @@ pub fn default_sensor_velocity_jump() -> f64 {
 /// 100 rad/s (16 Hz): above the paper's motion (0.1-0.5 Hz harmonics), below the sample rate.
 pub fn default_reconstruction_bandwidth() -> f64 {
     100.0
+}
+
+/// 0.8: a fifth of each limit is left to the feedback that rejects what the model misses.
+pub fn default_time_scaling_margin() -> f64 {
+    0.8
+}
+
+/// 2 per second: from full speed to half in 0.25 s, within the lookahead.
+pub fn default_time_scaling_rate() -> f64 {
+    2.0
+}
+
+/// 0.1: a tenth of the planned speed, below which the motion is not worth keeping.
+pub fn default_time_scaling_min_speed() -> f64 {
+    0.1
+}
+
+/// 0.5 s of path: what slowing from full speed to the minimum covers at the default rate.
+pub fn default_time_scaling_lookahead() -> f64 {
+    0.5
 }
 
 /// 1 s: an acceleration error of 0.1 rad/s^2 (a twentieth of the detector's threshold) moves

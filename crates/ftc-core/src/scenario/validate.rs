@@ -188,6 +188,14 @@ impl Scenario {
         let (w, h) = (self.online.reconstruction_bandwidth, self.timing.sample_period);
         c.check(w.is_finite() && w > 0.0 && w * h <= 0.5, "online.reconstruction_bandwidth", w, &format!("must be > 0 and at most 0.5 / timing.sample_period = {} rad/s (the tracking loop's sampled stability)", 0.5 / h));
         c.positive("online.reconstruction_model_horizon", self.online.reconstruction_model_horizon);
+        let o = &self.online;
+        c.check(o.time_scaling_margin.is_finite() && o.time_scaling_margin > 0.0 && o.time_scaling_margin <= 1.0, "online.time_scaling_margin", o.time_scaling_margin, "must lie in (0, 1]: the share of each torque limit the scaled reference may use");
+        c.positive("online.time_scaling_rate", o.time_scaling_rate);
+        c.check(o.time_scaling_min_speed.is_finite() && o.time_scaling_min_speed > 0.0 && o.time_scaling_min_speed < 1.0, "online.time_scaling_min_speed", o.time_scaling_min_speed, "must lie in (0, 1)");
+        c.positive("online.time_scaling_lookahead", o.time_scaling_lookahead);
+        if !o.time_scaling.is_off() && self.torque_limit.is_none() {
+            c.check(false, "online.time_scaling", "\"dynamic\"", "needs torque_limit: the scaling slows the reference until its torque fits those limits");
+        }
         c.check(!self.windows.is_empty(), "windows", "[]", "must list at least one [start, end] window");
         for (i, w) in self.windows.iter().enumerate() {
             c.check(w[0].is_finite() && w[1].is_finite() && w[0] < w[1], format!("windows[{i}]"), format!("[{}, {}]", w[0], w[1]), "must be [start, end] with start < end");

@@ -241,7 +241,7 @@ impl<P: Plant<N>, M: RobotModel<N>, S: Recorder<N>, const N: usize> LockstepRun<
             score.record(t, &slot.diagnosis().raised);
         }
         let (tool, tool_reference) = (self.plant.tool_position(&x.q), self.plant.tool_position(&r.q));
-        self.recorder.record(&Sample { t, x: &x, reference: &r.q, tau: &tau, omega: &omega, tool: &tool, tool_reference: &tool_reference, observers: self.online.observers(), sensor: self.online.sensor_monitor(), reconstruction: self.online.accommodation().map(|a| a.joints()) });
+        self.recorder.record(&Sample { t, x: &x, reference: &r.q, tau: &tau, omega: &omega, tool: &tool, tool_reference: &tool_reference, observers: self.online.observers(), sensor: self.online.sensor_monitor(), reconstruction: self.online.accommodation().map(|a| a.joints()), time_scaling: self.online.time_scaling() });
         self.at.next = k + 1;
         if k == intervals {
             return Flow::End;

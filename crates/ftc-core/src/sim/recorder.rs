@@ -9,7 +9,7 @@ use nalgebra::{SVector, Vector3};
 
 use super::recording::{ColumnSpec, Recording};
 use crate::observer::{AlarmKind, IdentifiedKind, SensorConsistencyMonitor};
-use crate::online::{JointReconstruction, ObserverSlot, ReconstructedChannel};
+use crate::online::{JointReconstruction, ObserverSlot, ReconstructedChannel, ScalingState};
 use crate::state::JointState;
 
 /// The signals of one control sample t_k, true state and true Omega (not the measurement).
@@ -34,6 +34,8 @@ pub struct Sample<'a, const N: usize> {
     pub sensor: &'a SensorConsistencyMonitor<N>,
     /// Which channels the step reconstructed; None: accommodation off.
     pub reconstruction: Option<&'a [JointReconstruction; N]>,
+    /// Where the time-scaled reference stands; None: it runs on the clock.
+    pub time_scaling: Option<&'a ScalingState>,
 }
 
 /// Receives every sample of a run, in time order. Called inside the sample loop: an
@@ -57,6 +59,9 @@ const JOINT_GROUPS: [(&str, &str); 6] =
 /// Per observer: omega_hat, k, alarm, then the identification (kind code, loss, its std).
 const OBSERVER_GROUPS: usize = 6;
 
+/// The time scaling's columns, in the order of `metrics::scaling_row`.
+const SCALING: [(&str, &str); 4] = [("scaling.path_time", "s"), ("scaling.speed", "1"), ("scaling.stopping", "1"), ("scaling.hold_fits", "1")];
+
 const CARTESIAN: [&str; 6] = ["x", "y", "z", "x_d", "y_d", "z_d"];
 
 /// Every signal of every sample, as `ftc run` writes it.
@@ -70,12 +75,13 @@ pub struct RecordingSink {
     cart_base: usize,
     sensor_base: usize,
     reconstruction_base: Option<usize>,
+    scaling_base: Option<usize>,
 }
 
 impl RecordingSink {
-    /// Columns for these observers (and the reconstruction's when `accommodated`), room for
-    /// `rows` samples.
-    pub fn new<const N: usize>(observers: &[ObserverSlot<N>], accommodated: bool, rows: usize) -> Self {
+    /// Columns for these observers (and the reconstruction's when `accommodated`, the time
+    /// scaling's when `scaled`), room for `rows` samples.
+    pub fn new<const N: usize>(observers: &[ObserverSlot<N>], accommodated: bool, scaled: bool, rows: usize) -> Self {
         let mut cols = vec![ColumnSpec { name: "t".into(), unit: "s" }];
         let joint = |cols: &mut Vec<ColumnSpec>, prefix: &str, unit: &'static str| {
             for i in 1..=N {
@@ -109,7 +115,13 @@ impl RecordingSink {
         if accommodated {
             joint(&mut cols, "sensor.reconstructed", "code");
         }
-        Self { recording: Recording::with_capacity(cols, rows), obs_base, cart_base, sensor_base, reconstruction_base }
+        let scaling_base = scaled.then_some(cols.len());
+        if scaled {
+            for (name, unit) in SCALING {
+                cols.push(ColumnSpec { name: name.into(), unit });
+            }
+        }
+        Self { recording: Recording::with_capacity(cols, rows), obs_base, cart_base, sensor_base, reconstruction_base, scaling_base }
     }
 }
 
@@ -160,6 +172,9 @@ impl<const N: usize> Recorder<N> for RecordingSink {
             for i in 0..N {
                 row[base + i] = ReconstructedChannel::code(joints[i].channel);
             }
+        }
+        if let (Some(base), Some(ts)) = (self.scaling_base, s.time_scaling) {
+            row[base..base + 4].copy_from_slice(&crate::metrics::scaling_row(ts));
         }
     }
 }

@@ -1,6 +1,6 @@
 //! The cases of the study, each a `paper-fault` scenario changed in one respect.
 
-use ftc_core::online::{ObserverTorque, SensorAccommodationMode};
+use ftc_core::online::{ObserverTorque, SensorAccommodationMode, TimeScalingMode};
 use ftc_core::scenario::{RunSpec, Scenario};
 
 use crate::jobs::Job;
@@ -8,6 +8,10 @@ use crate::Error;
 
 /// Torque limits as fractions of GFxTSMC's peak demand on paper-fault.
 pub const LIMIT_FRACTIONS: [f64; 3] = [1.0, 0.5, 0.25];
+
+/// Torque limits of the degradation cases, as fractions of the peak: those at which every law
+/// diverges without the time scaling.
+pub const SCALED_FRACTIONS: [f64; 2] = [0.5, 0.25];
 
 /// Sensor faults on joint 2 from 15 s: name and the `[[sensor_faults]]` table that makes it.
 /// Sizes are those an encoder or its interface plausibly gets wrong, each well above the
@@ -35,7 +39,7 @@ pub struct Case {
     pub controller: &'static str,
     /// The case's name (also its scenario's).
     pub name: String,
-    /// `limits`, `sensor` or `accommodation`.
+    /// `limits`, `sensor`, `accommodation` or `degradation`.
     pub group: &'static str,
     /// Torque limit as a fraction of the peak (None: unlimited).
     pub limit_fraction: Option<f64>,
@@ -47,6 +51,8 @@ pub struct Case {
     pub actuator_faults: bool,
     /// Whether the online block reconstructs a bad sensor channel (`[online] sensor_accommodation`).
     pub accommodation: bool,
+    /// Whether the reference is time-scaled to the limits (`[online] time_scaling`).
+    pub time_scaling: bool,
     /// The scenario the case runs.
     pub scenario: Scenario,
 }
@@ -76,7 +82,7 @@ impl Case {
         let mut s = base.clone();
         s.name = format!("unlimited-{torque}");
         s.online.observer_torque = observer_torque(torque);
-        Case { controller, name: s.name.clone(), group: "limits", limit_fraction: None, observer_torque: torque, sensor_fault: None, actuator_faults: true, accommodation: false, scenario: s }
+        Case { controller, name: s.name.clone(), group: "limits", limit_fraction: None, observer_torque: torque, sensor_fault: None, actuator_faults: true, accommodation: false, time_scaling: false, scenario: s }
     }
 
     fn limited(base: &Scenario, controller: &'static str, fraction: f64, torque: &'static str, peak: &[f64]) -> Self {
@@ -85,6 +91,16 @@ impl Case {
         c.scenario.name = format!("limit-{:.0}-{torque}", 100.0 * fraction);
         c.name = c.scenario.name.clone();
         c.limit_fraction = Some(fraction);
+        c
+    }
+
+    /// The limited case at `fraction` with the reference time-scaled to the limits.
+    fn scaled(base: &Scenario, controller: &'static str, fraction: f64, peak: &[f64]) -> Self {
+        let mut c = Self::limited(base, controller, fraction, "applied", peak);
+        c.scenario.name = format!("scaled-{:.0}", 100.0 * fraction);
+        c.name = c.scenario.name.clone();
+        c.scenario.online.time_scaling = TimeScalingMode::Dynamic;
+        (c.group, c.time_scaling) = ("degradation", true);
         c
     }
 
@@ -99,7 +115,7 @@ impl Case {
         s.name = name.clone();
         let table = fault.map_or(String::new(), |(_, table)| format!("\n[[sensor_faults]]\njoint = {SENSOR_JOINT}\nonset = {SENSOR_ONSET:?}\n{table}\n"));
         let scenario = Scenario::from_toml(&(s.to_toml() + &table), &name).map_err(|e| Error::Input(format!("study case {name}: {e}")))?;
-        Ok(Case { controller, name, group: "sensor", limit_fraction: None, observer_torque: "applied", sensor_fault: fault.map(|f| f.0), actuator_faults, accommodation: false, scenario })
+        Ok(Case { controller, name, group: "sensor", limit_fraction: None, observer_torque: "applied", sensor_fault: fault.map(|f| f.0), actuator_faults, accommodation: false, time_scaling: false, scenario })
     }
 
     /// The sensor case of `fault` (None: the reference run without one) with the
@@ -116,7 +132,8 @@ impl Case {
 
 /// The cases of `groups` (all if empty) in the study's order: per controller the unlimited
 /// run, the limits, the sensor faults alone and with the actuator faults, then the same with
-/// the accommodation on, each set led by its run without a sensor fault.
+/// the accommodation on, each set led by its run without a sensor fault, then the limits
+/// with the time scaling.
 pub fn all(base: &Scenario, peak: &[f64], groups: &[String]) -> Result<Vec<Case>, Error> {
     let want = |g: &str| groups.is_empty() || groups.iter().any(|x| x == g);
     let mut cases = Vec::new();
@@ -139,6 +156,9 @@ pub fn all(base: &Scenario, peak: &[f64], groups: &[String]) -> Result<Vec<Case>
             for fault in std::iter::once(None).chain(SENSOR_FAULTS.map(Some)) {
                 cases.push(Case::accommodated(base, controller, fault, actuator_faults)?);
             }
+        }
+        for f in SCALED_FRACTIONS.into_iter().filter(|_| want("degradation")) {
+            cases.push(Case::scaled(base, controller, f, peak));
         }
     }
     Ok(cases)

@@ -2,14 +2,15 @@
 //! GFxTSMC on `paper-fault` under torque limits at fractions of the peak torque GFxTSMC demands
 //! there, with the observers fed the applied or the commanded torque; then each sensor fault
 //! kind on joint 2 at 15 s, alone and with the paper's actuator faults, without and with the
-//! online block's sensor-fault accommodation.
+//! online block's sensor-fault accommodation; then the limits at which every law diverges with
+//! the reference time-scaled to them (`online::time_scaling`).
 
 mod cases;
 mod table;
 
 use std::path::Path;
 
-use ftc_core::metrics::RunMetrics;
+use ftc_core::metrics::{RunMetrics, TimeScalingMetrics};
 use ftc_core::online::ReconstructedChannel;
 use ftc_core::scenario::Scenario;
 use rayon::prelude::*;
@@ -21,7 +22,7 @@ pub use cases::{Case, CONTROLLERS, LIMIT_FRACTIONS, SENSOR_FAULTS};
 pub use table::{csv, markdown};
 
 /// Case groups, selectable with `--group`.
-pub const GROUPS: [&str; 3] = ["limits", "sensor", "accommodation"];
+pub const GROUPS: [&str; 4] = ["limits", "sensor", "accommodation", "degradation"];
 
 /// The observer whose detection the study reports for every controller (GFxTSMC's driver, a
 /// monitor of CTC and NFTSMC), so that detection is compared on the same residual.
@@ -34,7 +35,7 @@ pub struct Record {
     pub controller: String,
     /// The case's name.
     pub case: String,
-    /// `limits`, `sensor` or `accommodation`.
+    /// `limits`, `sensor`, `accommodation` or `degradation`.
     pub group: &'static str,
     /// Torque limit as a fraction of GFxTSMC's unlimited peak per joint (None: unlimited).
     pub limit_fraction: Option<f64>,
@@ -46,6 +47,10 @@ pub struct Record {
     pub actuator_faults: bool,
     /// The online block reconstructs a bad sensor channel.
     pub accommodation: bool,
+    /// The reference is time-scaled to the limits.
+    pub time_scaling: bool,
+    /// How it was slowed (path time reached, slowest speed, the stop); None: not scaled.
+    pub scaling: Option<TimeScalingMetrics>,
     /// Per joint, the channels last reconstructed (`position`, `velocity`, `both`; None: none).
     pub reconstructed: Vec<Option<ReconstructedChannel>>,
     /// Whether the run reached its end.
@@ -76,6 +81,8 @@ fn record(case: &Case, m: &RunMetrics) -> Record {
         sensor_fault: case.sensor_fault.map(str::to_string),
         actuator_faults: case.actuator_faults,
         accommodation: case.accommodation,
+        time_scaling: case.time_scaling,
+        scaling: m.time_scaling,
         reconstructed: if m.sensor_detection.reconstructed.is_empty() { vec![None; m.sensor_detection.time.len()] } else { m.sensor_detection.reconstructed.clone() },
         completed: m.completed,
         t_end: m.t_end,
@@ -99,7 +106,8 @@ fn run_cases(cases: &[Case]) -> Result<Vec<RunMetrics>, Error> {
 /// What the study found, as written to `study.json`.
 #[derive(Serialize)]
 pub struct Study {
-    /// Version of the file's layout (2: `accommodation` and `reconstructed` per case).
+    /// Version of the file's layout (2: `accommodation` and `reconstructed` per case; 3:
+    /// `time_scaling` and `scaling`).
     pub schema: u32,
     /// The base scenario (`paper-fault`).
     pub scenario: String,
@@ -133,7 +141,7 @@ pub fn study(groups: &[String], duration: Option<f64>) -> Result<Study, Error> {
     let cases = cases::all(&base, &peak, groups)?;
     let metrics = run_cases(&cases)?;
     let records = cases.iter().zip(&metrics).map(|(c, m)| record(c, m)).collect();
-    Ok(Study { schema: 2, scenario: base.name.clone(), peak_torque: peak, windows: base.windows.clone(), cases: records })
+    Ok(Study { schema: 3, scenario: base.name.clone(), peak_torque: peak, windows: base.windows.clone(), cases: records })
 }
 
 /// Writes study.json, study.csv and study.md of `s` into `out` (made and checked first by

@@ -29,7 +29,7 @@ fn joints(s: &Study) -> usize {
 /// study.csv: one row per case.
 pub fn csv(s: &Study) -> String {
     let (n, w) = (joints(s), s.windows.len());
-    let mut head: Vec<String> = ["controller", "case", "group", "limit_fraction", "observer_torque", "sensor_fault", "actuator_faults", "accommodation", "completed", "t_end"].map(String::from).to_vec();
+    let mut head: Vec<String> = ["controller", "case", "group", "limit_fraction", "observer_torque", "sensor_fault", "actuator_faults", "accommodation", "time_scaling", "completed", "t_end", "path_time", "slowest_speed", "stopped_at", "hold_fits"].map(String::from).to_vec();
     for i in 1..=n {
         head.extend((1..=w).map(|k| format!("tracking_rms_j{i}_w{k}")));
     }
@@ -47,8 +47,13 @@ pub fn csv(s: &Study) -> String {
             r.sensor_fault.clone().unwrap_or_default(),
             r.actuator_faults.to_string(),
             r.accommodation.to_string(),
+            r.time_scaling.to_string(),
             r.completed.to_string(),
             format!("{:e}", r.t_end),
+            opt(r.scaling.map(|s| s.path_time)),
+            opt(r.scaling.map(|s| s.slowest_speed)),
+            opt(r.scaling.and_then(|s| s.stopped_at)),
+            r.scaling.map_or(String::new(), |s| s.hold_fits.to_string()),
         ];
         for j in &r.tracking_rms {
             row.extend((0..w).map(|k| opt(j.get(k).copied().flatten())));
@@ -86,7 +91,7 @@ pub fn markdown(s: &Study) -> String {
     let last = s.windows.len().saturating_sub(1);
     let win = s.windows.last().map_or(String::new(), |w| format!("{}-{} s", w[0], w[1]));
     let mut out = String::new();
-    let _ = writeln!(out, "GFxTSMC peak |tau| on unlimited {}: {} N m. Tracking RMS in the last window ({win}) per joint, mrad; detection from the {REPORTED_OBSERVER} per joint (time s of the first alarm after the true onset, and the label of the joint's first alarm: `- sensor` is a joint labelled without an alarm after an onset), its false alarms per joint, the first alarm of the sensor-consistency residual per joint, and the channels the accommodation reconstructed per joint (cases `accommodated-*`).\n", s.scenario, s.peak_torque.iter().map(|p| format!("{p:.1}")).collect::<Vec<_>>().join(" / "));
+    let _ = writeln!(out, "GFxTSMC peak |tau| on unlimited {}: {} N m. Tracking RMS in the last window ({win}) per joint, mrad; detection from the {REPORTED_OBSERVER} per joint (time s of the first alarm after the true onset, and the label of the joint's first alarm: `- sensor` is a joint labelled without an alarm after an onset), its false alarms per joint, the first alarm of the sensor-consistency residual per joint, and the channels the accommodation reconstructed per joint (cases `accommodated-*`). Cases `scaled-*` slow the reference to the limits: how far along its path it got, when it stopped; their errors are against that reference.\n", s.scenario, s.peak_torque.iter().map(|p| format!("{p:.1}")).collect::<Vec<_>>().join(" / "));
     let _ = writeln!(out, "| controller | case | completed | e RMS (mrad) | max abs tau (N m) | chatter (N m) | detection | false alarms | sensor alarm (s) | reconstructed |");
     let _ = writeln!(out, "|---|---|---|---|---|---|---|---|---|---|");
     for r in &s.cases {
@@ -94,7 +99,11 @@ pub fn markdown(s: &Study) -> String {
         let tau = r.torque_max.iter().map(|v| format!("{v:.0}")).collect::<Vec<_>>().join(" / ");
         let chat = r.torque_chatter.iter().map(|v| format!("{v:.2}")).collect::<Vec<_>>().join(" / ");
         let fa = detection_field(r, "false_alarms", n).iter().map(plain).collect::<Vec<_>>().join(" / ");
-        let done = if r.completed { "yes".to_string() } else { format!("no ({:.2} s)", r.t_end) };
+        let mut done = if r.completed { "yes".to_string() } else { format!("no ({:.2} s)", r.t_end) };
+        if let Some(ts) = r.scaling {
+            let stop = ts.stopped_at.map_or(String::new(), |t| format!(", stopped at {t:.2} s{}", if ts.hold_fits { "" } else { ", hold over the limits" }));
+            done += &format!(" (path {:.2} s{stop})", ts.path_time);
+        }
         let sensor = r.sensor_alarm.iter().map(|t| t.map_or("-".into(), |t| format!("{t:.3}"))).collect::<Vec<_>>().join(" / ");
         let rec = r.reconstructed.iter().map(|c| c.map_or("-", |c| c.name())).collect::<Vec<_>>().join(" / ");
         let _ = writeln!(out, "| {} | {} | {done} | {e} | {tau} | {chat} | {} | {fa} | {sensor} | {rec} |", r.controller, r.case, detection_cell(r, n));
