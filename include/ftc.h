@@ -204,6 +204,20 @@ int ftc_controller_reconstruction(const struct FtcController *h,
                                   double *since,
                                   int *safe_stop);
 
+// The time scaling of the block's reference at the last step (`[online] time_scaling =
+// "dynamic"`; any pointer may be NULL): the path time the reference stands at (s), its speed
+// ds/dt, whether the safe stop holds it (0/1; it holds until `ftc_controller_reset`) and
+// whether the torque at rest there fits the limits (0/1: where it does not, no law can hold
+// the arm). With the scaling off: NaN, 1, 0, 1.
+//
+// # Safety
+// `h` is NULL or a live handle; every non-NULL output is valid for one write.
+int ftc_controller_time_scaling(const struct FtcController *h,
+                                double *path_time,
+                                double *speed,
+                                int *stopping,
+                                int *hold_fits);
+
 // Observer slot `observer`'s residual at the last step, per joint (N elements): Omega_hat
 // (rad/s^2) for the sliding-mode observers, the generalized-momentum residual r (N m, the
 // external joint torque it estimates) for `momentum`. Zeros before the first step.

@@ -112,6 +112,8 @@ class OnlineController:
         """The sensor-consistency residual (dof,) rad, its latched alarm and alarm_time (s or None) per joint."""
     def reconstruction(self) -> Dict[str, Any]:
         """The sensor-fault accommodation per joint: channel ("position" / "velocity" / "both" / None), since (s or None), safe_stop."""
+    def time_scaling(self) -> Optional[Dict[str, Any]]:
+        """The time-scaled reference: path_time (s), speed, stopping, hold_fits; None with [online] time_scaling off."""
 
 class Reference:
     """Desired trajectory at the sample."""

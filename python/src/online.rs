@@ -117,6 +117,15 @@ impl ArmVisitorMut<Built> for Reconstructions {
     }
 }
 
+struct Scalings;
+
+impl ArmVisitorMut<Built> for Scalings {
+    type Output = Option<ftc_core::online::ScalingState>;
+    fn visit<R: Arm<N>, const N: usize>(self, run: &mut BuiltRun<R, N>) -> Self::Output {
+        run.online.time_scaling().copied()
+    }
+}
+
 /// The online fault-tolerant controller of a scenario: call `step(t, q, qd)` once per control
 /// period (`sample_period`), at t = 0, h, 2h, ...; it returns the torque to apply. A step that
 /// cannot be trusted (non-finite or out-of-range measurement, non-finite law output, singular
@@ -254,6 +263,19 @@ impl OnlineController {
         d.set_item("since", since)?;
         d.set_item("safe_stop", safe_stop)?;
         Ok(d)
+    }
+
+    /// The time scaling of the block's reference after the last step (`[online] time_scaling =
+    /// "dynamic"`): `path_time` (s), `speed` (ds/dt), `stopping` (the safe stop holds it, until
+    /// `reset`), `hold_fits` (the torque at rest there fits the limits); None with it off.
+    fn time_scaling<'py>(&mut self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
+        let Some(s) = self.run.visit_mut(Scalings) else { return Ok(None) };
+        let d = PyDict::new(py);
+        d.set_item("path_time", s.path_time)?;
+        d.set_item("speed", s.speed)?;
+        d.set_item("stopping", s.stopping)?;
+        d.set_item("hold_fits", s.hold_fits)?;
+        Ok(Some(d))
     }
 }
 

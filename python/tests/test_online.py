@@ -165,3 +165,24 @@ def test_a_biased_encoder_fed_by_the_caller_is_reconstructed_as_in_the_simulator
     rec = c.reconstruction()
     assert rec["channel"] == [None, "position", None] and rec["since"][1] == 5.0 and rec["safe_stop"] == [False] * 3
     assert list(r["sensor.reconstructed2"][4_999:5_001]) == [0.0, 1.0]
+
+
+def test_the_time_scaled_reference_is_the_simulators():
+    """With `[online] time_scaling = "dynamic"` under half the peak torque the caller's loop gets
+    the simulator's torques bit for bit, and the block reports the path time the simulator
+    recorded; it ends stopped with the hold within the limits (the robustness study's
+    `scaled-50`). Off, it reports nothing."""
+    text = ftc.Scenario.builtin("paper-fault").to_toml().replace('time_scaling = "off"', 'time_scaling = "dynamic"')
+    text = "torque_limit = [68.25, 64.25, 21.0]\n" + text.replace("duration = 40.0", "duration = 13.0", 1)
+    s = ftc.Scenario.from_toml(text)
+    r = ftc.run(s)
+    tau = np.array([r[f"tau{i}"] for i in (1, 2, 3)]).T
+    c = ftc.OnlineController(s)
+    for k in range(0, 13_001):
+        q, qd = states(r, k)
+        out = c.step(r.t[k], q, qd)
+        assert out.tobytes() == tau[k].tobytes(), f"sample {k}: {out} != {tau[k]}"
+        assert c.time_scaling()["path_time"] == r["scaling.path_time"][k], f"sample {k}"
+    ts = c.time_scaling()
+    assert ts["stopping"] and ts["hold_fits"] and ts["speed"] == 0.0 and 12.0 < ts["path_time"] < 13.0, ts
+    assert ftc.OnlineController("paper-fault").time_scaling() is None

@@ -191,6 +191,36 @@ pub unsafe extern "C" fn ftc_controller_reconstruction(h: *const FtcController, 
     })
 }
 
+/// The time scaling of the block's reference at the last step (`[online] time_scaling =
+/// "dynamic"`; any pointer may be NULL): the path time the reference stands at (s), its speed
+/// ds/dt, whether the safe stop holds it (0/1; it holds until `ftc_controller_reset`) and
+/// whether the torque at rest there fits the limits (0/1: where it does not, no law can hold
+/// the arm). With the scaling off: NaN, 1, 0, 1.
+///
+/// # Safety
+/// `h` is NULL or a live handle; every non-NULL output is valid for one write.
+#[no_mangle]
+pub unsafe extern "C" fn ftc_controller_time_scaling(h: *const FtcController, path_time: *mut f64, speed: *mut f64, stopping: *mut c_int, hold_fits: *mut c_int) -> c_int {
+    guard(FTC_ERR_PANIC, || {
+        // SAFETY: forwarded caller contract.
+        match unsafe { get(h) } {
+            Ok(c) => {
+                let s = with_arm!(&c.online, o => o.time_scaling().copied());
+                let (p, r, stop, hold) = s.map_or((f64::NAN, 1.0, false, true), |s| (s.path_time, s.speed, s.stopping, s.hold_fits));
+                // SAFETY: per the contract, one element each.
+                unsafe {
+                    put(path_time, 0, p);
+                    put(speed, 0, r);
+                    put(stopping, 0, c_int::from(stop));
+                    put(hold_fits, 0, c_int::from(hold));
+                }
+                FTC_OK
+            }
+            Err(e) => e,
+        }
+    })
+}
+
 /// # Safety
 /// `residual` is NULL or valid for N writes.
 /// Which per-joint vector of an observer's diagnosis a reader copies out.

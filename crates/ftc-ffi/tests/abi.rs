@@ -271,6 +271,42 @@ fn the_accommodation_is_the_simulators() {
     unsafe { ftc_controller_free(c) };
 }
 
+/// The time-scaled reference under half the peak torque (the robustness study's `scaled-50`):
+/// the torques and the path time read through the ABI are the simulator's, sample by sample,
+/// and the block ends stopped, the hold within the limits.
+#[test]
+fn the_time_scaling_is_the_simulators() {
+    let text = "torque_limit = [68.25, 64.25, 21.0]\n".to_string() + &paper_fault().replacen("duration = 40.0", "duration = 13.0", 1).replacen("time_scaling = \"off\"", "time_scaling = \"dynamic\"", 1);
+    let scenario = Scenario::from_toml(&text, "x").unwrap();
+    let rec = ftc_core::run::BuiltRun::akb(&scenario, &RunSpec::of(&scenario)).unwrap().simulate().recording;
+    let c = new_controller(&text).unwrap();
+    let p = new_plant(&text);
+    let (mut q, mut qd, mut tau) = ([0.0; 3], [0.0; 3], [0.0; 3]);
+    let (mut path, mut speed, mut stopping, mut hold) = (0.0, 0.0, 0 as c_int, 0 as c_int);
+    unsafe {
+        assert_eq!(ftc_controller_time_scaling(null(), null_mut(), null_mut(), null_mut(), null_mut()), FTC_ERR_NULL);
+        let h = ftc_controller_sample_period(c);
+        for k in 0..=ftc_plant_intervals(p) {
+            ftc_plant_state(p, q.as_mut_ptr(), qd.as_mut_ptr());
+            assert_eq!(ftc_controller_step(c, k as f64 * h, q.as_ptr(), qd.as_ptr(), tau.as_mut_ptr()), FTC_OK);
+            assert_eq!(ftc_controller_time_scaling(c, &mut path, &mut speed, &mut stopping, &mut hold), FTC_OK);
+            let col = |name: &str| rec.row(k)[rec.column_index(name).unwrap()];
+            assert_eq!((tau, path, speed), ([col("tau1"), col("tau2"), col("tau3")], col("scaling.path_time"), col("scaling.speed")), "sample {k}");
+            ftc_plant_step(p, tau.as_ptr(), null_mut(), null_mut());
+        }
+        assert!(stopping == 1 && hold == 1 && speed == 0.0 && path > 12.0 && path < 13.0, "stopped at path {path} s");
+        ftc_plant_free(p);
+        ftc_controller_free(c);
+    }
+    // Off, it says so: the path time is not defined.
+    let c = new_controller(&paper_fault()).unwrap();
+    unsafe {
+        assert_eq!(ftc_controller_time_scaling(c, &mut path, &mut speed, &mut stopping, &mut hold), FTC_OK);
+        assert!(path.is_nan() && (speed, stopping, hold) == (1.0, 0, 1));
+        ftc_controller_free(c);
+    }
+}
+
 /// A rigid-body-engine robot (the 6-joint `puma560`) goes through the same handles: the loop
 /// over the ABI reproduces `ftc run`'s own run of that scenario.
 #[test]
