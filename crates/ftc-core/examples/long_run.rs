@@ -1,6 +1,7 @@
 //! A day of the online block at 1 kHz on ftc's plant (not a test: it takes minutes):
 //! `cargo run --profile ci -p ftc-core --example long_run -- --hours 24 [--miss-every N]
-//! [--seed S]` (`--miss-every 0`: no sample missed).
+//! [--seed S] [--rho-max R]` (`--miss-every 0`: no sample missed; `--rho-max`: both
+//! observers' `adaptive.rho_max`, absent by default as in the spec).
 //!
 //! paper-fault's block and plant (every fault of (59) on from 10 s and 20 s, for the rest of the
 //! day), white measurement noise on what the block sees, and one sample in every million
@@ -42,7 +43,12 @@ fn main() {
     let hours = arg("--hours", 24.0);
     let seed = arg("--seed", 1.0) as u64;
     let miss_every = arg("--miss-every", 1e6) as u64;
-    let s = Scenario::paper_fault();
+    let mut s = Scenario::paper_fault();
+    let rho_max = arg("--rho-max", f64::NAN);
+    if rho_max.is_finite() {
+        s.observers.fxtsmo.adaptive.rho_max = Some(rho_max);
+        s.observers.fxtsosmo.adaptive.rho_max = Some(rho_max);
+    }
     let spec = RunSpec::paper_runs().into_iter().find(|r| r.id == "fault-gfxtsmc").expect("the paper's run");
     let mut p = BuiltRun::akb(&s, &spec).expect("paper-fault builds");
     let (h, sub) = (p.timing.sample_period, p.timing.plant_substeps);
@@ -59,7 +65,7 @@ fn main() {
     let max_gain = |p: &BuiltRun<_, 3>| p.online.observers().iter().map(|o| o.diagnosis().gain.max()).fold(0.0f64, f64::max);
     let mut first_unexpected: Option<(f64, Status, f64)> = None;
     let mut gain_per_hour = Vec::new();
-    println!("{steps} steps of h = {h} s ({hours} h of simulated time), paper-fault's faults, noise {POSITION_STD} rad / {VELOCITY_STD} rad/s, one sample in {miss_every} missed (0: none), seed {seed}");
+    println!("{steps} steps of h = {h} s ({hours} h of simulated time), paper-fault's faults, noise {POSITION_STD} rad / {VELOCITY_STD} rad/s, one sample in {miss_every} missed (0: none), seed {seed}, rho_max {}", if rho_max.is_finite() { rho_max.to_string() } else { "none (the spec's)".into() });
     for k in 0..steps {
         let t = k as f64 * h;
         if miss_every > 0 && k % miss_every == miss_every / 2 {

@@ -27,11 +27,17 @@ pub struct AdaptiveGainParams {
     pub k0: f64,
     /// Floor on k.
     pub k_min: f64,
+    /// Ceiling on rho (beyond the paper and the spec, which let rho grow for ever; absent: no
+    /// ceiling). Under faults that never end rho keeps growing outside the dead zone, and k's
+    /// step (rho0 + rho) h with it, until k's own chattering feeds |w_eq|: in a day at 1 kHz
+    /// the observer leaves the finite numbers (`examples/long_run.rs`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rho_max: Option<f64>,
 }
 
 impl Default for AdaptiveGainParams {
     fn default() -> Self {
-        Self { nu0: 3.0, nu1: 1.9, rho0: 3.0, beta: 5.0, delta0: 0.2, tau_w: 0.01, k0: 3.0, k_min: 0.1 }
+        Self { nu0: 3.0, nu1: 1.9, rho0: 3.0, beta: 5.0, delta0: 0.2, tau_w: 0.01, k0: 3.0, k_min: 0.1, rho_max: None }
     }
 }
 
@@ -42,7 +48,7 @@ pub struct AdaptiveGain<const N: usize> {
     pub params: AdaptiveGainParams,
     /// The sliding gain k(t).
     pub k: SVector<f64, N>,
-    /// The outer layer rho(t), k's unit per s; it never decreases.
+    /// The outer layer rho(t), k's unit per s; it never decreases (and stops at `rho_max`).
     pub rho: SVector<f64, N>,
     /// w_eq(t), the low-pass filtered injection, in k's unit.
     pub w_eq: SVector<f64, N>,
@@ -77,7 +83,8 @@ impl<const N: usize> AdaptiveGain<N> {
         }
         let dw = (injection - w) / p.tau_w;
         self.k[i] = (k + dt * dk).max(p.k_min);
-        self.rho[i] = rho + dt * drho;
+        let rho = rho + dt * drho;
+        self.rho[i] = p.rho_max.map_or(rho, |m| rho.min(m));
         self.w_eq[i] = w + dt * dw;
     }
 
@@ -123,5 +130,27 @@ mod tests {
         }
         assert_eq!((g.k[0], g.rho[0]), (3.0, 0.0));
         assert!(g.k[1] > 10.0 && g.rho[1] > 1.0, "the free joint adapts: k = {}, rho = {}", g.k[1], g.rho[1]);
+    }
+
+    /// rho stops at `rho_max` where it would grow past it; without one it grows on, and the
+    /// two agree bit for bit until the ceiling is reached.
+    #[test]
+    fn rho_max_is_a_ceiling_and_nothing_else() {
+        let free = AdaptiveGainParams::default();
+        let (mut a, mut b) = (AdaptiveGain::<1>::new(free), AdaptiveGain::<1>::new(AdaptiveGainParams { rho_max: Some(2.0), ..free }));
+        let mut reached = None;
+        for n in 0..20_000 {
+            // An injection that flips sign every 0.1 s keeps |delta| out of the dead zone.
+            let w = if (n / 1000) % 2 == 0 { 40.0 } else { -40.0 };
+            a.euler_step(0, w, 1e-4);
+            b.euler_step(0, w, 1e-4);
+            if reached.is_none() && b.rho[0] == 2.0 {
+                reached = Some(n);
+            }
+            if reached.is_none() {
+                assert_eq!((a.k[0], a.rho[0]), (b.k[0], b.rho[0]), "step {n}");
+            }
+        }
+        assert!(reached.is_some() && b.rho[0] == 2.0 && a.rho[0] > 4.0, "rho {} free, {} capped", a.rho[0], b.rho[0]);
     }
 }

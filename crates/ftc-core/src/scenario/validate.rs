@@ -342,6 +342,9 @@ impl Scenario {
             c.positive(&format!("{p}.tau_w"), a.tau_w);
             c.non_negative(&format!("{p}.k_min"), a.k_min);
             c.check(a.k0.is_finite() && a.k0 >= a.k_min, format!("{p}.k0"), a.k0, &format!("must be finite and >= k_min = {}", a.k_min));
+            if let Some(m) = a.rho_max {
+                c.positive(&format!("{p}.rho_max"), m);
+            }
         }
     }
 
