@@ -76,7 +76,7 @@ pub enum ModelError {
     },
 
     /// A URDF tree that branches into more than one moving chain.
-    #[error("URDF link '{link}' has {count} branches with moving joints ({children}); only serial chains are supported: pass a tip link to choose one branch")]
+    #[error("URDF link '{link}' has {count} branches with moving joints ({children}); only serial chains are supported: pass a tip link to end the chain (--tip {link}, the link where the chain branches, or a link further down one branch; robot.tip_link in a scenario): the branches beyond it and off the chain are then locked as a rigid payload, or left out with --branches drop")]
     Branching {
         /// The link where the tree branches.
         link: String,

@@ -12,10 +12,12 @@ use std::path::{Path, PathBuf};
 
 use thiserror::Error;
 
+use crate::branches::Branches;
 use crate::dh::DhTable;
 use crate::error::ModelError;
 use crate::inertia_check::InertiaChecks;
 use crate::loaded_model::LoadedModel;
+use crate::mjcf::MjcfReadOptions;
 use crate::model::Model;
 use crate::urdf::UrdfOptions;
 
@@ -145,16 +147,18 @@ pub fn load_dh_file(path: &Path) -> Result<Model, RobotFileError> {
 }
 
 /// A model from a URDF file with the loader's notes: the chain ends at link
-/// `tip` (or follows the only moving branch), inertias checked as `checks`
-/// says.
-pub fn load_urdf_file(path: &Path, tip: Option<&str>, checks: InertiaChecks) -> Result<LoadedModel, RobotFileError> {
+/// `tip` (or follows the only moving branch), moving branches off it locked
+/// or dropped as `branches` says, inertias checked as `checks` says.
+pub fn load_urdf_file(path: &Path, tip: Option<&str>, branches: Branches, checks: InertiaChecks) -> Result<LoadedModel, RobotFileError> {
     let text = read_text(path, "URDF")?;
-    let opts = UrdfOptions { tip_link: tip.map(str::to_string), checks, ..UrdfOptions::default() };
+    let opts = UrdfOptions { tip_link: tip.map(str::to_string), branches, checks, ..UrdfOptions::default() };
     Model::load_urdf_str(&text, &opts).map_err(|error| RobotFileError::Urdf { path: path.to_path_buf(), error })
 }
 
 /// A model from an MJCF file with the loader's notes (`<include>`s resolved
-/// relative to the file's folder), inertias checked as `checks` says.
-pub fn load_mjcf_file(path: &Path, checks: InertiaChecks) -> Result<LoadedModel, RobotFileError> {
-    Model::load_mjcf_file(path, checks).map_err(RobotFileError::Mjcf)
+/// relative to the file's folder): the chain ends at body `tip` (or follows
+/// the only branch with joints), branches off it locked or dropped as
+/// `branches` says, inertias checked as `checks` says.
+pub fn load_mjcf_file(path: &Path, tip: Option<&str>, branches: Branches, checks: InertiaChecks) -> Result<LoadedModel, RobotFileError> {
+    Model::load_mjcf_file_with(path, &MjcfReadOptions { tip: tip.map(str::to_string), branches, checks }).map_err(RobotFileError::Mjcf)
 }

@@ -45,6 +45,7 @@
 
 #![warn(missing_docs)]
 
+mod branches;
 mod builtin;
 mod crba;
 mod data;
@@ -66,6 +67,7 @@ pub mod spatial;
 mod urdf;
 mod xml;
 
+pub use branches::{Branches, BRANCHES};
 pub use builtin::{builtin, builtin_table, BUILTIN_NAMES};
 pub use data::Data;
 pub use dh::{DhConvention, DhLink, DhTable, InertiaSpec, Placement};
@@ -73,6 +75,6 @@ pub use error::ModelError;
 pub use files::{load_dh_file, load_mjcf_file, load_urdf_file, read_text, FileError, RobotFileError, MAX_FILE_BYTES};
 pub use inertia_check::{InertiaChecks, PSD_TOLERANCE, TRIANGLE_TOLERANCE};
 pub use loaded_model::LoadedModel;
-pub use mjcf::{to_mjcf, Integrator, MjcfOptions};
+pub use mjcf::{to_mjcf, Integrator, MjcfOptions, MjcfReadOptions};
 pub use model::{FixedModel, JointInfo, JointKind, Model};
 pub use urdf::{to_urdf, UrdfOptions};

@@ -6,12 +6,14 @@
 //!
 //! MJCF fixtures are loaded from files in a scratch folder holding all of
 //! them, so `<include>` resolves: a fragment (a file another fixture
-//! includes) is loaded through the file that includes it.
+//! includes) is loaded through the file that includes it. Fixtures named
+//! `refused_*` are made to be refused and are left out here; the gripper is
+//! read with its tip.
 
 
 use std::path::{Path, PathBuf};
 
-use ftc_dynamics::{to_mjcf, InertiaChecks, MjcfOptions, Model, UrdfOptions};
+use ftc_dynamics::{to_mjcf, MjcfOptions, MjcfReadOptions, Model, UrdfOptions};
 
 /// Every fixture (name, text), sorted; at least one of each kind.
 fn fixtures() -> Vec<(String, String)> {
@@ -19,7 +21,7 @@ fn fixtures() -> Vec<(String, String)> {
     let mut v: Vec<(String, String)> = std::fs::read_dir(&dir)
         .unwrap_or_else(|e| panic!("fixtures folder {}: {e}", dir.display()))
         .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|e| e == "urdf" || e == "xml"))
+        .filter(|p| p.extension().is_some_and(|e| e == "urdf" || e == "xml") && !p.file_name().is_some_and(|n| n.to_string_lossy().starts_with("refused_")))
         .map(|p| {
             let name = p.file_name().unwrap().to_string_lossy().into_owned();
             let text = crate::common::fixture_text(&name);
@@ -62,7 +64,8 @@ fn try_load(name: &str, text: &str, dir: &Path, fixtures: &[(String, String)]) -
         return Model::load_urdf_str(text, &UrdfOptions::default()).map(|l| l.model).map_err(|e| e.to_string());
     }
     std::fs::write(dir.join(name), text).unwrap();
-    let r = Model::load_mjcf_file(&dir.join(entry(name, fixtures)), InertiaChecks::Lenient).map(|l| l.model).map_err(|e| e.to_string());
+    let tip = (name == "gripper.xml").then(|| "hand".to_string());
+    let r = Model::load_mjcf_file_with(&dir.join(entry(name, fixtures)), &MjcfReadOptions { tip, ..Default::default() }).map(|l| l.model).map_err(|e| e.to_string());
     let original = &fixtures.iter().find(|(n, _)| n == name).unwrap().1;
     std::fs::write(dir.join(name), original).unwrap();
     if let Err(e) = &r {

@@ -5,7 +5,7 @@
 
 use std::path::{Path, PathBuf};
 
-use ftc_dynamics::{builtin, builtin_table, load_dh_file, load_mjcf_file, load_urdf_file, read_text, Data, DhTable, FileError, InertiaChecks, Model, RobotFileError, UrdfOptions, MAX_FILE_BYTES};
+use ftc_dynamics::{builtin, builtin_table, Branches, load_dh_file, load_mjcf_file, load_urdf_file, read_text, Data, DhTable, FileError, InertiaChecks, Model, RobotFileError, UrdfOptions, MAX_FILE_BYTES};
 use crate::common::fixture;
 use nalgebra::DVector;
 
@@ -92,43 +92,43 @@ fn dh_files_load_and_bad_ones_name_the_file() {
 fn urdf_files_load_and_bad_ones_name_the_file() {
     for name in ["frame_only.urdf", "point_mass.urdf", "rod_plate.urdf", "extensions.urdf"] {
         let path = fixture(name);
-        let from_file = load_urdf_file(&path, None, InertiaChecks::Lenient).unwrap_or_else(|e| panic!("{e}"));
+        let from_file = load_urdf_file(&path, None, Branches::Lock, InertiaChecks::Lenient).unwrap_or_else(|e| panic!("{e}"));
         let from_text = Model::load_urdf_str(&std::fs::read_to_string(&path).unwrap(), &UrdfOptions::default()).unwrap();
         assert_eq!((from_file.model.dof(), &from_file.notes), (from_text.model.dof(), &from_text.notes), "{name}");
     }
     // Strict checks reach the loader.
-    let e = load_urdf_file(&fixture("point_mass.urdf"), None, InertiaChecks::Strict).unwrap_err().to_string();
+    let e = load_urdf_file(&fixture("point_mass.urdf"), None, Branches::Lock, InertiaChecks::Strict).unwrap_err().to_string();
     assert!(e.starts_with(&format!("{}: URDF link 'slider'", fixture("point_mass.urdf").display())), "{e}");
     // So does the tip.
-    let e = load_urdf_file(&fixture("frame_only.urdf"), Some("nowhere"), InertiaChecks::Lenient).unwrap_err().to_string();
+    let e = load_urdf_file(&fixture("frame_only.urdf"), Some("nowhere"), Branches::Lock, InertiaChecks::Lenient).unwrap_err().to_string();
     assert_eq!(e, format!("{}: URDF: tip link 'nowhere' is not defined", fixture("frame_only.urdf").display()));
 
     let d = dir("urdf");
     let floating = write(&d, "floating.urdf", br#"<robot name="x"><link name="a"/><link name="b"/><joint name="j" type="floating"><parent link="a"/><child link="b"/></joint></robot>"#);
-    let e = load_urdf_file(&floating, None, InertiaChecks::Lenient).unwrap_err();
+    let e = load_urdf_file(&floating, None, Branches::Lock, InertiaChecks::Lenient).unwrap_err();
     assert!(matches!(e, RobotFileError::Urdf { .. }), "{e:?}");
     assert_eq!(e.to_string(), format!("{}: URDF joint 'j' has type 'floating'; supported types: revolute, continuous, prismatic, fixed", floating.display()));
     let malformed = write(&d, "malformed.urdf", br#"<robot name="x"><link name="a"></robot>"#);
-    let e = load_urdf_file(&malformed, None, InertiaChecks::Lenient).unwrap_err().to_string();
+    let e = load_urdf_file(&malformed, None, Branches::Lock, InertiaChecks::Lenient).unwrap_err().to_string();
     assert!(e.starts_with(&format!("{}: malformed URDF: ", malformed.display())), "{e}");
     let bin = write(&d, "robot.urdf", b"<robot>\0</robot>");
-    assert_eq!(load_urdf_file(&bin, None, InertiaChecks::Lenient).unwrap_err().to_string(), format!("{} is a binary file, not a TOML URDF file", bin.display()));
+    assert_eq!(load_urdf_file(&bin, None, Branches::Lock, InertiaChecks::Lenient).unwrap_err().to_string(), format!("{} is a binary file, not a TOML URDF file", bin.display()));
 }
 
 #[test]
 fn mjcf_files_load_and_bad_ones_name_file_and_line() {
     for name in ["arm_classes.xml", "arm_plain.xml"] {
         let path = fixture(name);
-        let from_file = load_mjcf_file(&path, InertiaChecks::Lenient).unwrap_or_else(|e| panic!("{e}"));
+        let from_file = load_mjcf_file(&path, None, Branches::Lock, InertiaChecks::Lenient).unwrap_or_else(|e| panic!("{e}"));
         let direct = Model::load_mjcf_file(&path, InertiaChecks::Lenient).unwrap();
         assert_eq!((from_file.model.dof(), &from_file.notes), (direct.model.dof(), &direct.notes), "{name}");
     }
     let d = dir("mjcf");
     let missing = d.join("missing.xml");
     let os = std::fs::read_to_string(&missing).unwrap_err();
-    assert_eq!(load_mjcf_file(&missing, InertiaChecks::Lenient).unwrap_err().to_string(), format!("{}:0: <mujoco>: cannot read the file: {os}", missing.display()));
+    assert_eq!(load_mjcf_file(&missing, None, Branches::Lock, InertiaChecks::Lenient).unwrap_err().to_string(), format!("{}:0: <mujoco>: cannot read the file: {os}", missing.display()));
     let ball = write(&d, "ball.xml", b"<mujoco>\n<worldbody>\n<body name=\"b1\"><joint name=\"j1\" type=\"ball\"/></body>\n</worldbody>\n</mujoco>\n");
-    let e = load_mjcf_file(&ball, InertiaChecks::Lenient).unwrap_err();
+    let e = load_mjcf_file(&ball, None, Branches::Lock, InertiaChecks::Lenient).unwrap_err();
     assert!(matches!(e, RobotFileError::Mjcf(_)), "{e:?}");
     assert_eq!(e.to_string(), format!("{}:3: <joint name=\"j1\">: type=\"ball\": only hinge and slide joints make a serial arm", ball.display()));
 }

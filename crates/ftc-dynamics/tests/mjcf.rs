@@ -97,8 +97,8 @@ const ONE: &str = r#"<mujoco><worldbody><body name="b1" pos="0 0 1"><joint name=
 
 #[test]
 fn refusals_name_file_body_and_value() {
-    let e = refusal(&ONE.replace("INERTIAL", r#"<geom type="sphere" size="0.1"/>"#));
-    assert!(e.contains("bad.xml:1") && e.contains("<body name=\"b1\">") && e.contains("geoms") && e.contains("<inertial>"), "{e}");
+    let e = refusal(&ONE.replace("INERTIAL", r#"<geom type="mesh" mesh="m"/>"#));
+    assert!(e.contains("bad.xml:1") && e.contains("<geom>") && e.contains("'b1'") && e.contains("mesh 'm'") && e.contains("<inertial>"), "{e}");
     let e = refusal(&ONE.replace("INERTIAL", r#"<inertial pos="0 0 0" mass="-1" diaginertia="1 1 1"/>"#));
     assert!(e.contains("'b1'") && e.contains("mass=\"-1\""), "{e}");
     let e = refusal(&ONE.replace("INERTIAL", r#"<inertial pos="0 0 0" mass="1" diaginertia="1 1 3"/>"#));

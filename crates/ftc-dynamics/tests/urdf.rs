@@ -190,10 +190,16 @@ fn fixed_joints_merge_like_locking() {
     assert_eq!(with_extra.dof(), 4);
     // Same as making the extra links moving (continuous) joints locked at 0.
     let as_moving = arm_urdf(&extra.replace("type=\"fixed\"", "type=\"continuous\"").replace("sensor_mount\" type=\"continuous\"", "sensor_mount\" type=\"fixed\""));
-    let m = Model::from_urdf_str(&as_moving, Some("tcp"));
-    // The camera branch then moves off the chain: a branching error naming l2.
-    let err = m.unwrap_err();
-    assert!(matches!(err, ModelError::Branching { ref link, .. } if link == "l2"), "{err}");
+    // To tip l4 the camera branch moves off the chain and the flange beyond the tip: locked at
+    // 0, they are the fixed camera and flange again.
+    let locked = Model::load_urdf_str(&as_moving, &UrdfOptions { tip_link: Some("l4".into()), ..Default::default() }).unwrap();
+    assert!(locked.notes.iter().any(|n| n.contains("'camera_mount'") && n.contains("locked at 0") && n.contains("'l2'")), "{:?}", locked.notes);
+    assert!(locked.notes.iter().any(|n| n.contains("'flange_mount'") && n.contains("flange_mount, tcp_mount") && n.contains("'l4'")), "{:?}", locked.notes);
+    let (dm, db) = crate::mjcf::worst(&locked.model, &with_extra);
+    assert!(dm < 1e-14 && db < 1e-14, "{dm:e} {db:e}");
+    // Without a tip the tree branches there: refused, naming the link to pass.
+    let err = Model::from_urdf_str(&as_moving, None).unwrap_err();
+    assert!(matches!(err, ModelError::Branching { ref link, .. } if link == "l2") && err.to_string().contains("--tip l2"), "{err}");
     let total = |m: &Model| m.total_mass();
     assert!((total(&with_extra) - (3.0 + 2.0 + 1.5 + 0.7 + 0.4 + 0.2)).abs() < 1e-12);
     // End effector at the tcp: tip given explicitly or found along the fixed tail.

@@ -6,6 +6,7 @@ use std::path::PathBuf;
 use ftc_core::robot::Robot;
 use ftc_core::run::RobotSource;
 use ftc_core::scenario::ROBOTS;
+use ftc_dynamics::Branches;
 
 use crate::failure::Failure;
 
@@ -81,9 +82,12 @@ pub struct RobotArgs {
     /// URDF file of a serial chain.
     #[arg(long, conflicts_with_all = ["robot", "dh", "mjcf"])]
     urdf: Option<PathBuf>,
-    /// Link ending the URDF chain (default: the only leaf).
-    #[arg(long, requires = "urdf")]
+    /// Link (URDF) or body (MJCF) ending the chain (default: follow the only branch with joints).
+    #[arg(long, conflicts_with_all = ["robot", "dh"])]
     pub tip: Option<String>,
+    /// Branches with joints beyond the tip or off the chain: lock (a rigid payload) or drop.
+    #[arg(long, requires = "tip", value_parser = parse_branches)]
+    pub branches: Option<Branches>,
     /// DH table (TOML, Robotics Toolbox conventions).
     #[arg(long, conflicts_with_all = ["robot", "urdf", "mjcf"])]
     pub dh: Option<PathBuf>,
@@ -97,7 +101,7 @@ pub struct RobotArgs {
 impl RobotArgs {
     /// The robot these arguments name.
     pub fn resolve(&self) -> Result<Robot, Failure> {
-        self.load.resolve(RobotSource { builtin: self.robot.clone(), dh: self.dh.clone(), urdf: self.urdf.clone(), mjcf: self.mjcf.clone(), tip: self.tip.clone(), strict: false })
+        self.load.resolve(RobotSource { builtin: self.robot.clone(), dh: self.dh.clone(), urdf: self.urdf.clone(), mjcf: self.mjcf.clone(), tip: self.tip.clone(), branches: self.branches.unwrap_or_default(), strict: false })
     }
 }
 
@@ -110,9 +114,12 @@ pub struct ShowArgs {
     /// Read the model from a URDF file.
     #[arg(long, conflicts_with_all = ["dh", "mjcf_file"])]
     pub urdf_file: Option<PathBuf>,
-    /// Link ending the URDF chain.
-    #[arg(long, requires = "urdf_file")]
+    /// Link (URDF) or body (MJCF) ending the chain.
+    #[arg(long, conflicts_with_all = ["name", "dh"])]
     pub tip: Option<String>,
+    /// Branches with joints beyond the tip or off the chain: lock (a rigid payload) or drop.
+    #[arg(long, requires = "tip", value_parser = parse_branches)]
+    pub branches: Option<Branches>,
     /// Read the model from a DH table (TOML).
     #[arg(long, conflicts_with_all = ["urdf_file", "mjcf_file"])]
     pub dh: Option<PathBuf>,
@@ -150,6 +157,10 @@ pub struct Values(Vec<f64>);
 
 fn parse_values(s: &str) -> Result<Values, String> {
     s.split(',').map(|v| v.trim().parse::<f64>().map_err(|_| format!("'{v}' is not a number; give one value or one per joint, comma-separated"))).collect::<Result<_, _>>().map(Values)
+}
+
+fn parse_branches(s: &str) -> Result<Branches, String> {
+    s.parse()
 }
 
 fn parse_integrator(s: &str) -> Result<ftc_dynamics::Integrator, String> {

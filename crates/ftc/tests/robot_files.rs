@@ -103,7 +103,7 @@ fn scenario_files_take_an_mjcf_robot() {
     std::fs::write(d.join("puma.xml"), ftc(&["robot", "show", "puma560", "--mjcf"]).stdout).unwrap();
     let mut s = ftc_core::scenario::Scenario::builtin("paper-fault-rtb").unwrap();
     s.timing.duration = 0.3;
-    s.robot = ftc_core::scenario::RobotSpec { builtin: None, dh: None, urdf: None, mjcf: Some("puma.xml".into()), tip_link: None, lock: vec![(4, 0.0), (5, 0.0), (6, 0.0)] };
+    s.robot = ftc_core::scenario::RobotSpec { builtin: None, dh: None, urdf: None, mjcf: Some("puma.xml".into()), tip_link: None, branches: None, lock: vec![(4, 0.0), (5, 0.0), (6, 0.0)] };
     let f = d.join("s.toml");
     std::fs::write(&f, s.to_toml()).unwrap();
     let out = d.join("out");

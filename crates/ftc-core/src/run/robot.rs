@@ -4,7 +4,7 @@
 
 use std::path::{Path, PathBuf};
 
-use ftc_dynamics::{InertiaChecks, LoadedModel, Model, ModelError};
+use ftc_dynamics::{Branches, InertiaChecks, LoadedModel, Model, ModelError};
 
 use crate::robot::{ArmError, Robot, MAX_JOINTS};
 use crate::scenario::{engine_name, RobotSpec, Scenario, ROBOTS};
@@ -49,8 +49,10 @@ pub struct RobotSource {
     pub urdf: Option<PathBuf>,
     /// MJCF file of a serial arm.
     pub mjcf: Option<PathBuf>,
-    /// Link ending a URDF chain (default: the only leaf).
+    /// Link (URDF) or body (MJCF) ending the chain (default: follow the only branch with joints).
     pub tip: Option<String>,
+    /// Branches with joints beyond the tip or off the chain: locked as a payload (default) or dropped.
+    pub branches: Branches,
     /// The physical inertia checks of `--strict` instead of the lenient ones.
     pub strict: bool,
 }
@@ -60,7 +62,7 @@ impl RobotSource {
     /// file's folder).
     pub fn of_scenario(spec: &RobotSpec, base_dir: &Path) -> Self {
         let file = |p: &Option<String>| p.as_ref().map(|p| base_dir.join(p));
-        RobotSource { builtin: spec.builtin.clone(), dh: file(&spec.dh), urdf: file(&spec.urdf), mjcf: file(&spec.mjcf), tip: spec.tip_link.clone(), strict: false }
+        RobotSource { builtin: spec.builtin.clone(), dh: file(&spec.dh), urdf: file(&spec.urdf), mjcf: file(&spec.mjcf), tip: spec.tip_link.clone(), branches: spec.branches.as_deref().and_then(|b| b.parse().ok()).unwrap_or_default(), strict: false }
     }
 
     /// The robot with 1-based `[joint, angle]` locks applied, and the loader's notes (what it
@@ -75,8 +77,8 @@ impl RobotSource {
                 LoadedModel { model: ftc_dynamics::builtin(engine).ok_or_else(|| RobotError::MissingBuiltin(name.to_string()))?, notes: vec![] }
             }
             (None, Some(f), None, None) => LoadedModel { model: ftc_dynamics::load_dh_file(f)?, notes: vec![] },
-            (None, None, Some(f), None) => ftc_dynamics::load_urdf_file(f, self.tip.as_deref(), checks)?,
-            (None, None, None, Some(f)) => ftc_dynamics::load_mjcf_file(f, checks)?,
+            (None, None, Some(f), None) => ftc_dynamics::load_urdf_file(f, self.tip.as_deref(), self.branches, checks)?,
+            (None, None, None, Some(f)) => ftc_dynamics::load_mjcf_file(f, self.tip.as_deref(), self.branches, checks)?,
             _ => return Err(RobotError::NotExactlyOne),
         };
         let model = lock(&loaded.model, locks)?;

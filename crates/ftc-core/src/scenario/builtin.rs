@@ -39,7 +39,7 @@ impl Scenario {
             windows: vec![[0.0, 10.0], [10.0, 20.0], [20.0, 40.0]],
             torque_limit: None,
             torque_rate_limit: None,
-            robot: RobotSpec { builtin: Some("puma560-akb".into()), dh: None, urdf: None, mjcf: None, tip_link: None, lock: vec![] },
+            robot: RobotSpec { builtin: Some("puma560-akb".into()), dh: None, urdf: None, mjcf: None, tip_link: None, branches: None, lock: vec![] },
             run: RunChoice { controller: "gfxtsmc".into(), observer: Some("fxtsosmo".into()), monitors: vec!["fxtsmo".into()] },
             trajectory: TrajectorySpec::Harmonic {
                 omega: PI / 5.0,
@@ -99,7 +99,7 @@ impl Scenario {
         let mut s = Self::paper_fault();
         s.name = "paper-fault-rtb".into();
         s.description = "paper-fault on the Robotics Toolbox Puma560, wrist locked at 0, same physical motion in RTB angles".into();
-        s.robot = RobotSpec { builtin: Some("puma560".into()), dh: None, urdf: None, mjcf: None, tip_link: None, lock: vec![(4, 0.0), (5, 0.0), (6, 0.0)] };
+        s.robot = RobotSpec { builtin: Some("puma560".into()), dh: None, urdf: None, mjcf: None, tip_link: None, branches: None, lock: vec![(4, 0.0), (5, 0.0), (6, 0.0)] };
         if let TrajectorySpec::Harmonic { joints, .. } = &mut s.trajectory {
             joints[1].offset -= PI;
             joints[2].offset -= PI;

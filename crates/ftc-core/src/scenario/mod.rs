@@ -48,9 +48,13 @@ pub struct RobotSpec {
     /// MJCF (MuJoCo XML) file of a serial arm.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub mjcf: Option<String>,
-    /// URDF link that ends the chain (default: the only leaf).
+    /// URDF link or MJCF body that ends the chain (default: follow the only branch with joints).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub tip_link: Option<String>,
+    /// Branches with joints beyond the tip or off the chain: `lock` (a rigid payload, the
+    /// default) or `drop`; only with `tip_link`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub branches: Option<String>,
     /// Joints held fixed: `[joint (1-based), angle rad]` pairs.
     #[serde(default)]
     pub lock: Vec<(usize, f64)>,

@@ -108,6 +108,13 @@ impl Scenario {
                 c.check(r.lock.is_empty(), "robot.lock", format!("{:?}", r.lock), "the closed-form puma560-akb has only its 3 arm joints; lock wrist joints of puma560 or puma560-akb-links instead");
             }
         }
+        if let Some(t) = &r.tip_link {
+            c.check(r.urdf.is_some() || r.mjcf.is_some(), "robot.tip_link", format!("{t:?}"), "a tip ends the chain of a URDF or MJCF file; give robot.urdf or robot.mjcf, or remove it");
+        }
+        if let Some(b) = &r.branches {
+            c.name("robot.branches", b, &ftc_dynamics::BRANCHES);
+            c.check(r.tip_link.is_some(), "robot.branches", format!("{b:?}"), "branches are what lies beyond or off the chain to robot.tip_link; give robot.tip_link, or remove it");
+        }
         c.name("run.controller", &self.run.controller, &CONTROLLERS);
         if let Some(o) = &self.run.observer {
             c.name("run.observer", o, &OBSERVERS);

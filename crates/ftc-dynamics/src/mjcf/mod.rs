@@ -10,4 +10,5 @@
 mod read;
 mod write;
 
+pub use read::MjcfReadOptions;
 pub use write::{to_mjcf, Integrator, MjcfOptions};

@@ -53,7 +53,7 @@ fn scenario_for(dof: usize) -> Scenario {
     }
     let mut s = Scenario::builtin("puma560-6dof-fault").expect("built-in scenario");
     let cycle = |v: &[f64]| (0..dof).map(|i| v[i % v.len()]).collect::<Vec<f64>>();
-    s.robot = ftc_core::scenario::RobotSpec { builtin: None, dh: Some("bench".into()), urdf: None, mjcf: None, tip_link: None, lock: vec![] };
+    s.robot = ftc_core::scenario::RobotSpec { builtin: None, dh: Some("bench".into()), urdf: None, mjcf: None, tip_link: None, branches: None, lock: vec![] };
     s.initial.position_offset = cycle(&s.initial.position_offset);
     s.initial.velocity = cycle(&s.initial.velocity);
     s.detection.threshold = cycle(&s.detection.threshold);

@@ -46,7 +46,7 @@ fn show(a: ShowArgs) -> Result<(), ftc_run::Error> {
         print!("{}", robot_text::dh_table_text(a.name.as_deref(), a.dh.as_deref(), a.load.lock.is_some())?);
         return Ok(());
     }
-    let src = a.load.source(RobotSource { builtin: a.name.clone(), dh: a.dh.clone(), urdf: a.urdf_file.clone(), mjcf: a.mjcf_file.clone(), tip: a.tip.clone(), strict: false });
+    let src = a.load.source(RobotSource { builtin: a.name.clone(), dh: a.dh.clone(), urdf: a.urdf_file.clone(), mjcf: a.mjcf_file.clone(), tip: a.tip.clone(), branches: a.branches.unwrap_or_default(), strict: false });
     let (model, notes) = robot_text::rigid_body_model(&src, a.load.locks())?;
     a.load.print_notes(&notes);
     if a.urdf {

@@ -52,7 +52,7 @@ fn job(a: &Args) -> Result<Job, Failure> {
         (None, None) => return Err(Failure::input("give a scenario file or --scenario NAME (built-ins: ".to_string() + &SCENARIOS.join(", ") + ")")),
     };
     if let Some(r) = &a.robot {
-        scenario.robot = RobotSpec { builtin: Some(r.clone()), dh: None, urdf: None, mjcf: None, tip_link: None, lock: vec![] };
+        scenario.robot = RobotSpec { builtin: Some(r.clone()), dh: None, urdf: None, mjcf: None, tip_link: None, branches: None, lock: vec![] };
     }
     if let Some(l) = &a.lock {
         scenario.robot.lock = l.0.clone();

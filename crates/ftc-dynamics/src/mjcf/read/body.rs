@@ -1,7 +1,7 @@
 //! What one MJCF body holds for the dynamics: its `<inertial>` (checked
-//! like a URDF link) and its `<joint>` (defaults applied, angles in the
-//! compiler's unit). Split from the tree walk in `reader.rs`, which calls
-//! these for each body it meets.
+//! like a URDF link, or derived from its geoms in `geom.rs`) and its
+//! `<joint>` (defaults applied, angles in the compiler's unit). Split from
+//! the tree walk in `chain.rs`, which calls these for each body it meets.
 
 use nalgebra::{Matrix3, Vector3};
 
@@ -15,19 +15,27 @@ use crate::spatial::{Inertia, Iso};
 
 impl Reader {
     /// The body's inertia in its own frame (the rules are on `Model::load_mjcf_file`).
-    pub(super) fn inertial(&mut self, body: &El, name: &str) -> Result<Inertia, ModelError> {
+    pub(super) fn inertial(&mut self, body: &El, name: &str, class: &str) -> Result<Inertia, ModelError> {
         let mut it = body.kids("inertial");
         let (inl, more) = (it.next(), it.next());
         if more.is_some() {
             return Err(body.err("has two <inertial> elements; MuJoCo takes one"));
         }
         let geoms = has_geom(body);
-        if geoms && (self.from_geom == FromGeom::Always || (self.from_geom == FromGeom::Auto && inl.is_none())) {
-            let why = if inl.is_some() { "inertiafromgeom=\"true\" makes MuJoCo replace its <inertial> by the inertia of its geoms" } else { "it has geoms and no <inertial>, so MuJoCo would compute its inertia from the geoms" };
-            return Err(body.err(format!("{why}; ftc does not compute geom inertias: give the body an <inertial> (or inertiafromgeom=\"false\" if the geoms are massless)")));
+        let from_geoms = self.from_geom == FromGeom::Always || (self.from_geom == FromGeom::Auto && inl.is_none());
+        if from_geoms && self.has_inertia_geom(body, class)? {
+            if inl.is_some() {
+                self.notes.push(format!("MJCF body '{name}': <inertial> replaced by the inertia of its geoms (inertiafromgeom=\"true\"), as in MuJoCo"));
+            }
+            return self.geom_inertia(body, class, name);
         }
         let Some(inl) = inl else {
-            self.notes.push(format!("MJCF body '{name}': no <inertial>{}: massless (a frame only)", if geoms { " (geoms ignored: inertiafromgeom=\"false\")" } else { " and no geoms" }));
+            let why = match (geoms, self.from_geom) {
+                (false, _) => " and no geoms",
+                (true, FromGeom::Never) => " (geoms ignored: inertiafromgeom=\"false\")",
+                (true, _) => " and no geoms in inertiagrouprange",
+            };
+            self.notes.push(format!("MJCF body '{name}': no <inertial>{why}: massless (a frame only)"));
             return Ok(Inertia::ZERO);
         };
         let m = num(inl, "mass", inl.attr("mass"), f64::NAN).map_err(|_| inl.err(format!("mass=\"{}\": a mass must be a finite number >= 0 kg", inl.attr("mass").unwrap_or("(missing)"))))?;

@@ -1,13 +1,16 @@
-//! The walk down an MJCF body tree: compiler settings, the bodies under each
-//! body (through `<frame>`s and default classes), welded subtrees merged into
-//! the link they ride on, and the one chain of moving bodies. What a single
-//! body holds (`<inertial>`, `<joint>`) is read in `body.rs`.
+//! What the walk down an MJCF body tree reads first and keeps: compiler
+//! settings, mesh assets, default classes, and the bodies under each body
+//! (through `<frame>`s). The walk itself is in `chain.rs`; what a single
+//! body holds (`<inertial>`, `<joint>`, geoms) in `body.rs` and `geom.rs`.
+
+use std::collections::HashMap;
 
 use nalgebra::Vector3;
 
 use super::defaults::Defaults;
-use super::orient::{orientation, vec3, Units};
+use super::orient::{numbers, orientation, vec3, Units};
 use super::tree::El;
+use crate::branches::Branches;
 use crate::error::ModelError;
 use crate::inertia_check::InertiaChecks;
 use crate::model::{welded_to, RawJoint, DEFAULT_GRAVITY};
@@ -28,6 +31,13 @@ pub(super) struct Reader {
     pub(super) autolimits: bool,
     pub(super) from_geom: FromGeom,
     pub(super) checks: InertiaChecks,
+    /// `<compiler inertiagrouprange>`: geoms of other groups carry no mass.
+    pub(super) group_range: [f64; 2],
+    /// Mesh asset name -> its file, for the refusal of mesh inertias.
+    pub(super) meshes: HashMap<String, String>,
+    /// The bodies from the world to the tip (identity, not names: names may repeat), if a tip was given.
+    pub(super) path: Option<Vec<*const El>>,
+    pub(super) branches: Branches,
     pub(super) notes: Vec<String>,
     pub(super) raw: Vec<RawJoint>,
     pub(super) world: Inertia,
@@ -52,11 +62,17 @@ pub(super) fn pose(el: &El, units: &Units) -> Result<Iso, ModelError> {
 }
 
 impl Reader {
-    pub fn new(root: &El, checks: InertiaChecks) -> Result<(Self, Vector3<f64>), ModelError> {
-        let mut r = Reader { defaults: Defaults::of(root)?, units: Units::default(), autolimits: true, from_geom: FromGeom::Auto, checks, notes: vec![], raw: vec![], world: Inertia::ZERO, ee: Iso::IDENTITY };
+    pub fn new(root: &El, checks: InertiaChecks, branches: Branches) -> Result<(Self, Vector3<f64>), ModelError> {
+        let mut r = Reader { defaults: Defaults::of(root)?, units: Units::default(), autolimits: true, from_geom: FromGeom::Auto, checks, group_range: [0.0, 5.0], meshes: HashMap::new(), path: None, branches, notes: vec![], raw: vec![], world: Inertia::ZERO, ee: Iso::IDENTITY };
+        let mut meshdir = String::new();
         for c in root.kids("compiler") {
             for (k, v) in &c.attrs {
                 match (k.as_str(), v.as_str()) {
+                    ("inertiagrouprange", g) => {
+                        let x = numbers(c, k, g, 2)?;
+                        r.group_range = [x[0], x[1]];
+                    }
+                    ("meshdir" | "assetdir", d) => meshdir = format!("{}/", d.trim_end_matches('/')),
                     ("angle", "degree") => r.units.degree = true,
                     ("angle", "radian") => r.units.degree = false,
                     ("eulerseq", s) => r.units.set_eulerseq(c, s)?,
@@ -71,6 +87,13 @@ impl Reader {
                     }
                     _ => {}
                 }
+            }
+        }
+        for m in root.kids("asset").flat_map(|a| a.kids("mesh")) {
+            if let Some(f) = m.attr("file") {
+                // MuJoCo names an unnamed mesh after its file, without folder and extension.
+                let stem = std::path::Path::new(f).file_stem().map_or_else(|| f.to_string(), |s| s.to_string_lossy().into_owned());
+                r.meshes.insert(m.attr("name").map_or(stem, str::to_string), format!("{meshdir}{f}"));
             }
         }
         let mut gravity = Vector3::from(DEFAULT_GRAVITY);
@@ -92,18 +115,23 @@ impl Reader {
         Ok(c)
     }
 
+    /// The class `el`'s children take: its `childclass`, else `inherited`.
+    pub(super) fn child_class(&self, el: &El, inherited: &str) -> Result<String, ModelError> {
+        match el.attr("childclass") {
+            Some(cc) => {
+                self.defaults.check(el, cc)?;
+                Ok(cc.to_string())
+            }
+            None => Ok(inherited.to_string()),
+        }
+    }
+
     /// The bodies under `el` (through `<frame>`s), poses in `el`'s frame.
     pub fn kids<'a>(&self, el: &'a El, class: &str, x: Iso, out: &mut Vec<Kid<'a>>) -> Result<(), ModelError> {
         for c in &el.children {
             match c.tag.as_str() {
                 "body" | "frame" => {
-                    let cc = match c.attr("childclass") {
-                        Some(cc) => {
-                            self.defaults.check(c, cc)?;
-                            cc.to_string()
-                        }
-                        None => class.to_string(),
-                    };
+                    let cc = self.child_class(c, class)?;
                     let p = x.compose(&pose(c, &self.units)?);
                     if c.tag == "body" {
                         out.push((c, p, cc));
@@ -116,72 +144,5 @@ impl Reader {
             }
         }
         Ok(())
-    }
-
-    /// Adds `body`'s own inertia (at pose `x` in the current link's frame) to
-    /// the current link; returns the bodies under it.
-    fn take_in<'a>(&mut self, body: &'a El, name: &str, x: &Iso, class: &str) -> Result<Vec<Kid<'a>>, ModelError> {
-        let i = self.inertial(body, name)?.to_parent(x);
-        *self.target() = self.target().add(&i);
-        let mut kids = vec![];
-        self.kids(body, class, Iso::IDENTITY, &mut kids)?;
-        Ok(kids)
-    }
-
-    /// Everything in the subtree of a welded body, added to the current link.
-    pub fn weld(&mut self, body: &El, x: Iso, class: &str) -> Result<(), ModelError> {
-        let name = body.attr("name").unwrap_or("(unnamed)").to_string();
-        for (k, p, c) in self.take_in(body, &name, &x, class)? {
-            self.weld(k, x.compose(&p), &c)?;
-        }
-        Ok(())
-    }
-
-    /// A body of the chain at pose `x` in the current link's frame.
-    pub fn visit(&mut self, body: &El, x: Iso, class: &str) -> Result<(), ModelError> {
-        let name = body.attr("name").map_or_else(|| format!("body{}", self.raw.len() + 1), str::to_string);
-        if let Some(f) = body.kids("freejoint").next() {
-            return Err(f.err("a free joint makes a floating base; only fixed-base serial arms load"));
-        }
-        let joints: Vec<&El> = body.kids("joint").collect();
-        let x = match joints.as_slice() {
-            [] => x,
-            [j] => self.joint(j, class, x, &name)?,
-            many => return Err(body.err(format!("has {} joints; a serial arm has one per body (split the body)", many.len()))),
-        };
-        let kids = self.take_in(body, &name, &x, class)?;
-        let (moving, welded): (Vec<Kid>, Vec<Kid>) = kids.into_iter().partition(|(k, _, _)| has_joint(k));
-        let tail = if moving.is_empty() && welded.len() == 1 { Some(welded[0].1) } else { None };
-        for (k, p, c) in welded {
-            self.weld(k, x.compose(&p), &c)?;
-        }
-        match moving.as_slice() {
-            [] => {
-                // End effector: this body's frame, down an unbranched welded tail.
-                let mut ee = x;
-                let (mut cur, mut next) = (body, tail);
-                while let Some(p) = next {
-                    ee = ee.compose(&p);
-                    let mut k = vec![];
-                    self.kids(cur, class, Iso::IDENTITY, &mut k)?;
-                    cur = k[0].0;
-                    let mut k2 = vec![];
-                    self.kids(cur, class, Iso::IDENTITY, &mut k2)?;
-                    next = if k2.len() == 1 { Some(k2[0].1) } else { None };
-                }
-                // A site named "ee" (as to_mjcf writes) marks the end effector.
-                if let Some(site) = cur.kids("site").find(|s| s.attr("name") == Some("ee")) {
-                    ee = ee.compose(&pose(site, &self.units)?);
-                }
-                self.ee = ee;
-                Ok(())
-            }
-            [(k, p, c)] => self.visit(k, x.compose(p), c),
-            many => Err(body.err(format!(
-                "has {} child bodies with joints ({}); only serial chains load",
-                many.len(),
-                many.iter().map(|(k, _, _)| k.label()).collect::<Vec<_>>().join(", ")
-            ))),
-        }
     }
 }

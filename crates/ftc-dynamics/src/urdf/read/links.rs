@@ -7,6 +7,7 @@ use std::collections::{HashMap, HashSet};
 use nalgebra::{Matrix3, Vector3};
 use urdf_rs::{JointType, Robot};
 
+use crate::branches::Branches;
 use crate::error::ModelError;
 use crate::inertia_check::{check, InertiaChecks, Refusal};
 use crate::spatial::{Inertia, Iso};
@@ -43,10 +44,11 @@ pub(super) struct Tree<'a> {
     children: HashMap<&'a str, Vec<&'a urdf_rs::Joint>>,
     parent: HashMap<&'a str, &'a urdf_rs::Joint>,
     checks: InertiaChecks,
+    branches: Branches,
 }
 
 impl<'a> Tree<'a> {
-    pub fn new(robot: &'a Robot, checks: InertiaChecks) -> Result<Self, ModelError> {
+    pub fn new(robot: &'a Robot, checks: InertiaChecks, branches: Branches) -> Result<Self, ModelError> {
         let mut links = HashMap::new();
         for l in &robot.links {
             if links.insert(l.name.as_str(), l).is_some() {
@@ -74,7 +76,7 @@ impl<'a> Tree<'a> {
             }
             children.entry(j.parent.link.as_str()).or_default().push(j);
         }
-        Ok(Tree { robot, links, children, parent, checks })
+        Ok(Tree { robot, links, children, parent, checks, branches })
     }
 
     pub fn root(&self) -> Result<&'a str, ModelError> {
@@ -95,8 +97,7 @@ impl<'a> Tree<'a> {
     }
 
     /// The joints from `root` to the tip link (`tip`, or the end of the only
-    /// branch that holds moving joints, down an unbranched fixed tail);
-    /// branches off the chain above the tip may only be fixed.
+    /// branch that holds moving joints, down an unbranched fixed tail).
     pub fn chain(&self, root: &'a str, tip: Option<&str>) -> Result<Vec<&'a urdf_rs::Joint>, ModelError> {
         let path: Vec<&'a urdf_rs::Joint> = match tip {
             Some(tip) => {
@@ -141,15 +142,45 @@ impl<'a> Tree<'a> {
                 p
             }
         };
-        // Branches off the chain above the tip may only be fixed.
-        for j in &path {
-            let l = j.parent.link.as_str();
-            let off: Vec<String> = self.kids(l).iter().filter(|c| c.name != j.name && (c.joint_type != JointType::Fixed || self.has_moving(&c.child.link))).map(|c| format!("joint '{}' to '{}'", c.name, c.child.link)).collect();
-            if !off.is_empty() {
-                return Err(ModelError::Branching { link: l.to_string(), count: off.len() + 1, children: format!("joint '{}' to '{}' on the chain, {}", j.name, j.child.link, off.join(", ")) });
-            }
-        }
         Ok(path)
+    }
+
+    /// Inertia of `link` and of its subtrees but `skip` (the next link of the
+    /// chain), added to `acc` in the frame `pose` (as `subtree_inertia`);
+    /// the subtrees holding moving joints are branches, locked at 0 or
+    /// left out as the tree's `branches` says, each with a note. `onto` names the link
+    /// that carries them (None: the world).
+    pub fn off_chain(&self, link: &str, pose: &Iso, skip: Option<&str>, acc: &mut Inertia, onto: Option<&str>, notes: &mut Vec<String>) -> Result<(), ModelError> {
+        *acc = acc.add(&link_inertia(self.links[link], self.checks)?.0.to_parent(pose));
+        for j in self.kids(link) {
+            if Some(j.child.link.as_str()) == skip {
+                continue;
+            }
+            if j.joint_type != JointType::Fixed || self.has_moving(&j.child.link) {
+                let mut names = vec![];
+                self.moving_names(j, &mut names);
+                let what = format!("URDF joint '{}' to link '{}' and the links below it (moving joint{} {})", j.name, j.child.link, if names.len() == 1 { "" } else { "s" }, names.join(", "));
+                notes.push(match (self.branches, onto) {
+                    (Branches::Drop, _) => format!("{what}: dropped (--branches drop): no part of the model, their mass left out"),
+                    (Branches::Lock, None) => format!("{what}: off the chain and fixed to the world: no part of the model"),
+                    (Branches::Lock, Some(l)) => format!("{what}: locked at 0 and merged into '{l}' as a rigid payload"),
+                });
+                if self.branches == Branches::Drop {
+                    continue;
+                }
+            }
+            self.subtree_inertia(&j.child.link, &pose.compose(&joint_origin(j)?), None, acc)?;
+        }
+        Ok(())
+    }
+
+    fn moving_names(&self, j: &urdf_rs::Joint, out: &mut Vec<String>) {
+        if j.joint_type != JointType::Fixed {
+            out.push(j.name.clone());
+        }
+        for c in self.kids(&j.child.link) {
+            self.moving_names(c, out);
+        }
     }
 
     /// Inertia of `link` and its whole subtree (joints at 0), in the frame

@@ -11,6 +11,7 @@ mod transmission;
 use nalgebra::Vector3;
 use urdf_rs::JointType;
 
+use crate::branches::Branches;
 use crate::error::ModelError;
 use crate::inertia_check::InertiaChecks;
 use crate::loaded_model::LoadedModel;
@@ -23,6 +24,9 @@ use links::{joint_origin, link_inertia, Tree};
 pub struct UrdfOptions {
     /// Last link of the chain (default: follow the only moving branch).
     pub tip_link: Option<String>,
+    /// Branches with moving joints beyond the tip or off the chain: locked
+    /// at 0 as a rigid payload (default) or dropped.
+    pub branches: Branches,
     /// Which masses and inertias load (default: what robot files have, see
     /// [`InertiaChecks`]); `Strict` is the CLI's `--strict`.
     pub checks: InertiaChecks,
@@ -33,7 +37,7 @@ pub struct UrdfOptions {
 
 impl Default for UrdfOptions {
     fn default() -> Self {
-        UrdfOptions { tip_link: None, checks: InertiaChecks::default(), gravity: Vector3::from(DEFAULT_GRAVITY) }
+        UrdfOptions { tip_link: None, branches: Branches::Lock, checks: InertiaChecks::default(), gravity: Vector3::from(DEFAULT_GRAVITY) }
     }
 }
 
@@ -68,7 +72,11 @@ impl Model {
     /// from (parallel-axis theorem, in that link's frame), so is every branch
     /// below a fixed joint and everything below the tip (moving joints there
     /// count as locked at 0). Links fixed to the root join the world and drop
-    /// out. A `continuous` joint is a revolute joint without limits.
+    /// out. A `continuous` joint is a revolute joint without limits. With a
+    /// tip, branches holding moving joints beyond it or off the chain (a
+    /// gripper's fingers) are locked at 0 as a payload or dropped
+    /// ([`UrdfOptions::branches`]), each with a note; without one, a tree
+    /// that branches is refused naming the link where it does.
     ///
     /// Motor inertia is not part of URDF proper; it is read, as Drake does, from
     /// `<transmission>` elements: `<joint name="..."/>` and in `<actuator>`
@@ -83,7 +91,7 @@ impl Model {
     pub fn load_urdf_str(xml: &str, opts: &UrdfOptions) -> Result<LoadedModel, ModelError> {
         let robot = urdf_rs::read_from_string(xml).map_err(|e| ModelError::UrdfParse(e.to_string()))?;
         let arm = transmission::armatures(xml)?;
-        let tree = Tree::new(&robot, opts.checks)?;
+        let tree = Tree::new(&robot, opts.checks, opts.branches)?;
         let mut notes = vec![];
         for l in &robot.links {
             notes.extend(link_inertia(l, opts.checks)?.1);
@@ -97,7 +105,8 @@ impl Model {
         let mut world = Inertia::ZERO;
         let mut link = root;
         for j in &path {
-            tree.subtree_inertia(link, &acc, Some(&j.child.link), welded_to(&mut raw, &mut world))?;
+            let onto = raw.last().map(|r| r.info.link.clone());
+            tree.off_chain(link, &acc, Some(&j.child.link), welded_to(&mut raw, &mut world), onto.as_deref(), &mut notes)?;
             let origin = joint_origin(j)?;
             if j.joint_type == JointType::Fixed {
                 acc = acc.compose(&origin);
@@ -135,7 +144,8 @@ impl Model {
             return Err(ModelError::Structure("the chain has no revolute, continuous or prismatic joint".into()));
         };
         // The tip and everything below it ride on the last moving link.
-        tree.subtree_inertia(link, &acc, None, &mut last.inertia)?;
+        let onto = last.info.link.clone();
+        tree.off_chain(link, &acc, None, &mut last.inertia, Some(&onto), &mut notes)?;
         Ok(LoadedModel { model: Model::assemble(robot.name.clone(), raw, acc, opts.gravity), notes })
     }
 }
