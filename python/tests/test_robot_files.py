@@ -9,6 +9,16 @@
   agrees too (M from crba, nonLinearEffects).
 * The MJCF fixture with <include>, nested default classes, degrees and eulerseq: MuJoCo's own
   reading of it agrees with `ftc dynamics --mjcf FILE`.
+* The Menagerie patterns: a base fixed to the world with geoms (a mesh among them) and no
+  <inertial> (world_fixed.xml); every body's inertia from its geoms (geom_inertia.xml: each
+  primitive, mass and density, fromto, offsets and rotations, classes, inertiagrouprange);
+  an arm with a two-finger gripper coupled by an <equality> (gripper.xml), read with
+  `--tip hand`. MuJoCo keeps the finger DoFs, ftc locks them at qpos0: with the fingers at
+  qpos0 and their velocities 0, MuJoCo's arm block of M is exactly the M of the arm carrying
+  the fingers as a rigid payload (M of a tree restricted to the arm joints is the arm's
+  composite inertia with everything beyond held rigid), and the arm rows of qfrc_bias are the
+  locked arm's C qd + G (the fingers move only with the arm). With `--branches drop` the
+  comparison is a MuJoCo model of the same file without the finger bodies.
 
 FTC_BIN names the ftc binary (default: <repo>/target/release/ftc). Run with `-s` to see the
 largest differences measured.
@@ -104,6 +114,45 @@ def test_mujoco_reads_the_classes_fixture_as_ftc_does():
     model = mujoco.MjModel.from_xml_path(str(path))
     sts = states(model.nv, seed=3)
     check("MuJoCo vs ftc, arm_classes.xml (include, nested defaults, degrees)", mujoco_terms(model, sts), ftc_terms(["--mjcf", str(path)], sts))
+
+
+@pytest.mark.parametrize("fixture", ["world_fixed.xml", "geom_inertia.xml"])
+def test_mujoco_agrees_on_menagerie_patterns(fixture):
+    path = FIXTURES / fixture
+    model = mujoco.MjModel.from_xml_path(str(path))
+    sts = states(model.nv, seed=5)
+    check(f"MuJoCo vs ftc, {fixture}", mujoco_terms(model, sts), ftc_terms(["--mjcf", str(path)], sts))
+
+
+def test_gripper_fingers_locked_at_qpos0_are_the_arm_block_of_mujoco():
+    path = FIXTURES / "gripper.xml"
+    model = mujoco.MjModel.from_xml_path(str(path))
+    arm = [model.jnt_dofadr[model.joint(j).id] for j in ("j1", "j2", "j3")]
+    fingers = [model.joint(j).id for j in ("finger_l", "finger_r")]
+    assert model.nv == 5 and model.qpos0[model.jnt_qposadr[fingers[1]]] == 0.01
+    sts = states(3, seed=6)
+    theirs = []
+    for q, qd in sts:
+        qpos, qvel = model.qpos0.copy(), np.zeros(model.nv)
+        qpos[arm], qvel[arm] = q, qd
+        m, bias = mujoco_terms(model, [(qpos, qvel)])[0]
+        theirs.append((m[np.ix_(arm, arm)], bias[arm]))
+    check("MuJoCo (fingers at qpos0) vs ftc --tip hand, gripper.xml", theirs, ftc_terms(["--mjcf", str(path), "--tip", "hand"], sts))
+
+
+def test_gripper_fingers_dropped_are_mujoco_without_them():
+    import xml.etree.ElementTree as ET
+
+    path = FIXTURES / "gripper.xml"
+    root = ET.parse(path).getroot()
+    hand = root.find(".//body[@name='hand']")
+    for f in hand.findall("body"):
+        hand.remove(f)
+    root.remove(root.find("equality"))
+    model = mujoco.MjModel.from_xml_string(ET.tostring(root, encoding="unicode"))
+    assert model.nv == 3
+    sts = states(3, seed=7)
+    check("MuJoCo without fingers vs ftc --tip hand --branches drop", mujoco_terms(model, sts), ftc_terms(["--mjcf", str(path), "--tip", "hand", "--branches", "drop"], sts))
 
 
 @pytest.mark.parametrize("fixture", URDF_FIXTURES)
