@@ -5,6 +5,7 @@ mod common;
 mod bad_input;
 mod dh;
 mod files;
+mod menagerie;
 mod mjcf;
 mod physics;
 mod reference_armstrong;

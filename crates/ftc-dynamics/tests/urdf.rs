@@ -197,6 +197,9 @@ fn fixed_joints_merge_like_locking() {
     assert!(locked.notes.iter().any(|n| n.contains("'flange_mount'") && n.contains("flange_mount, tcp_mount") && n.contains("'l4'")), "{:?}", locked.notes);
     let (dm, db) = crate::mjcf::worst(&locked.model, &with_extra);
     assert!(dm < 1e-14 && db < 1e-14, "{dm:e} {db:e}");
+    // Dropped, the camera and the flange take their mass with them.
+    let dropped = Model::load_urdf_str(&as_moving, &UrdfOptions { tip_link: Some("l4".into()), branches: ftc_dynamics::Branches::Drop, ..Default::default() }).unwrap();
+    assert!((dropped.model.total_mass() - (3.0 + 2.0 + 1.5 + 0.7)).abs() < 1e-12 && dropped.notes.iter().filter(|n| n.contains("dropped")).count() == 2, "{:?}", dropped.notes);
     // Without a tip the tree branches there: refused, naming the link to pass.
     let err = Model::from_urdf_str(&as_moving, None).unwrap_err();
     assert!(matches!(err, ModelError::Branching { ref link, .. } if link == "l2") && err.to_string().contains("--tip l2"), "{err}");
