@@ -112,3 +112,34 @@ fn scenario_files_take_an_mjcf_robot() {
     assert!(Path::new(&out.join("metrics.json")).exists());
     std::fs::remove_dir_all(&d).ok();
 }
+
+#[test]
+fn a_gripper_loads_with_a_tip_and_branches_are_validated() {
+    let g = fixture("gripper.xml");
+    let q = "{\"q\":[0.1,0.2,0.3],\"qd\":[0,0,0]}\n";
+    let o = ftc(&["dynamics", "--mjcf", &g]);
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success() && e.contains("gripper.xml:") && e.contains("--tip hand"), "{e}");
+    let locked = answer(&["dynamics", "--mjcf", &g, "--tip", "hand"], q);
+    let dropped = answer(&["dynamics", "--mjcf", &g, "--tip", "hand", "--branches", "drop"], q);
+    assert_eq!(locked["M"].as_array().unwrap().len(), 3);
+    assert_ne!(locked["G"], dropped["G"]);
+    let o = ftc(&["dynamics", "--mjcf", &g, "--branches", "drop"]);
+    assert!(!o.status.success() && String::from_utf8_lossy(&o.stderr).contains("--tip"));
+    let o = ftc(&["dynamics", "--mjcf", &g, "--tip", "hand", "--branches", "sideways"]);
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success() && e.contains("sideways") && e.contains("lock") && e.contains("drop"), "{e}");
+    let o = ftc(&["dynamics", "--robot", "puma560", "--tip", "hand"]);
+    assert!(!o.status.success());
+    // The scenario's keys are checked like the rest.
+    let mut s = ftc_core::scenario::Scenario::builtin("paper-fault-rtb").unwrap();
+    s.robot = ftc_core::scenario::RobotSpec { builtin: None, dh: None, urdf: None, mjcf: Some("gripper.xml".into()), tip_link: Some("hand".into()), branches: Some("drop".into()), lock: vec![] };
+    assert!(s.validate().is_ok(), "{:?}", s.validate());
+    s.robot.branches = Some("sideways".into());
+    let e = s.validate().unwrap_err().to_string();
+    assert!(e.contains("robot.branches") && e.contains("sideways") && e.contains("lock"), "{e}");
+    s.robot.branches = Some("lock".into());
+    s.robot.tip_link = None;
+    let e = s.validate().unwrap_err().to_string();
+    assert!(e.contains("robot.branches") && e.contains("robot.tip_link"), "{e}");
+}
