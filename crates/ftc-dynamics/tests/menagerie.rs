@@ -162,6 +162,7 @@ fn what_needs_more_than_a_primitive_is_refused_naming_it() {
     assert!(e.contains(r#"density="-5""#), "{e}");
     let e = one(r#"<geom type="hfield"/>"#);
     assert!(e.contains(r#"type="hfield""#) && e.contains("sphere, capsule"), "{e}");
-    // A geom in a group outside the range is not looked at.
+    // A mesh of mass 0 adds nothing and needs no reading; nor is a geom in a group outside the range looked at.
+    assert!(mjcf(r#"<mujoco><worldbody><body name="b"><joint/><geom size="0.1"/><geom type="mesh" mesh="m" mass="0"/></body></worldbody></mujoco>"#, None, Branches::Lock).is_ok());
     assert!(mjcf(r#"<mujoco><compiler inertiagrouprange="0 2"/><worldbody><body name="b"><joint/><inertial pos="0 0 0" mass="1" diaginertia="1 1 1"/><body name="c"><geom type="mesh" mesh="m" group="4"/></body></body></worldbody></mujoco>"#, None, Branches::Lock).is_ok());
 }

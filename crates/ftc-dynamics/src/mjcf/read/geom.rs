@@ -75,6 +75,11 @@ impl Reader {
     /// Mass and inertia of one primitive geom, in its parent's frame.
     fn one_geom(&self, g: &El, class: &str, body: &str) -> Result<Inertia, ModelError> {
         let get = |k: &str| self.defaults.attr(g, class, k);
+        // A geom of mass 0 adds nothing, whatever its shape: not even a mesh needs reading.
+        let zero = |k: &str| get(k).and_then(|v| v.trim().parse::<f64>().ok()) == Some(0.0);
+        if zero("mass") || (get("mass").is_none() && zero("density")) {
+            return Ok(Inertia::ZERO);
+        }
         let kind = get("type").unwrap_or("sphere");
         let mesh = get("mesh");
         if kind == "mesh" || mesh.is_some() {

@@ -67,7 +67,9 @@ fn build(root: &El, opts: &MjcfReadOptions) -> Result<LoadedModel, ModelError> {
                 r.weld(k, p, &c)?;
             }
         }
-        let (k, p, c) = &on[0];
+        let Some((k, p, c)) = on.first() else {
+            return Err(worlds[0].err(format!("tip \"{}\" is not under <worldbody>", opts.tip.as_deref().unwrap_or(""))));
+        };
         r.visit(k, *p, c)?;
         if r.raw.is_empty() {
             return Err(worlds[0].err(format!("tip \"{}\": no hinge or slide joint between the world and this body", opts.tip.as_deref().unwrap_or(""))));
