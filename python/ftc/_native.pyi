@@ -28,11 +28,11 @@ class Robot:
     def builtin(name: str) -> Robot:
         """"puma560-akb" (closed form, 3 joints), "puma560" (6), "puma560-akb-links" (6), "panda" (7)."""
     @staticmethod
-    def from_urdf(path: Path, tip: Optional[str] = None, strict: bool = False) -> Robot:
-        """A serial chain from URDF; `strict` applies the physical inertia checks of --strict."""
+    def from_urdf(path: Path, tip: Optional[str] = None, strict: bool = False, branches: str = "lock") -> Robot:
+        """A serial chain from URDF ending at link `tip`; `branches` ("lock" or "drop") off the chain; `strict` applies the physical inertia checks of --strict."""
     @staticmethod
-    def from_mjcf(path: Path, strict: bool = False) -> Robot:
-        """A serial arm from MuJoCo MJCF (includes and default classes resolved)."""
+    def from_mjcf(path: Path, strict: bool = False, tip: Optional[str] = None, branches: str = "lock") -> Robot:
+        """A serial arm from MuJoCo MJCF (includes and default classes resolved), ending at body `tip`; `branches` ("lock" or "drop") off the chain."""
     @staticmethod
     def from_dh(path: Path) -> Robot: ...
     def lock(self, joints: Mapping[int, float]) -> Robot:

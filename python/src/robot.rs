@@ -227,19 +227,25 @@ impl Robot {
         Self::make(src.resolve(&[]).map_err(|e| value_err(e.to_string()))?.0)
     }
 
-    /// A serial chain from a URDF file; `tip` names the link that ends it (default: the only
-    /// leaf). `strict=True` applies the physical inertia checks of `ftc ... --strict`.
+    /// A serial chain from a URDF file; `tip` names the link that ends it (default: follow the
+    /// only branch with moving joints), `branches` ("lock" or "drop") what becomes of the
+    /// branches beyond it or off the chain. `strict=True` applies the physical inertia checks of
+    /// `ftc ... --strict`.
     #[staticmethod]
-    #[pyo3(signature = (path, tip=None, strict=false))]
-    fn from_urdf(path: PathBuf, tip: Option<&str>, strict: bool) -> PyResult<Self> {
-        Self::make(CoreRobot::RigidBody(ftc_dynamics::load_urdf_file(&path, tip, checks(strict)).map_err(|e| value_err(e.to_string()))?.model))
+    #[pyo3(signature = (path, tip=None, strict=false, branches="lock"))]
+    fn from_urdf(path: PathBuf, tip: Option<&str>, strict: bool, branches: &str) -> PyResult<Self> {
+        let b = branches.parse().map_err(value_err)?;
+        Self::make(CoreRobot::RigidBody(ftc_dynamics::load_urdf_file(&path, tip, b, checks(strict)).map_err(|e| value_err(e.to_string()))?.model))
     }
 
-    /// A serial arm from a MuJoCo MJCF file (`<include>` and default classes resolved).
+    /// A serial arm from a MuJoCo MJCF file (`<include>` and default classes resolved); `tip`
+    /// names the body that ends the chain, `branches` ("lock" or "drop") what becomes of the
+    /// branches beyond it or off the chain (a gripper's fingers).
     #[staticmethod]
-    #[pyo3(signature = (path, strict=false))]
-    fn from_mjcf(path: PathBuf, strict: bool) -> PyResult<Self> {
-        Self::make(CoreRobot::RigidBody(ftc_dynamics::load_mjcf_file(&path, checks(strict)).map_err(|e| value_err(e.to_string()))?.model))
+    #[pyo3(signature = (path, strict=false, tip=None, branches="lock"))]
+    fn from_mjcf(path: PathBuf, strict: bool, tip: Option<&str>, branches: &str) -> PyResult<Self> {
+        let b = branches.parse().map_err(value_err)?;
+        Self::make(CoreRobot::RigidBody(ftc_dynamics::load_mjcf_file(&path, tip, b, checks(strict)).map_err(|e| value_err(e.to_string()))?.model))
     }
 
     /// A DH table (TOML, Robotics Toolbox conventions; see `ftc robot show puma560`).
