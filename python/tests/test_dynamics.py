@@ -130,3 +130,20 @@ def test_locked_models_and_files(cli, tmp_path):
         ftc.Robot.builtin("nope")
     with pytest.raises(ValueError, match="cannot read"):
         ftc.Robot.from_urdf(tmp_path / "missing.urdf")
+
+
+def test_a_gripper_file_with_its_tip_equals_the_cli(cli):
+    import pathlib
+
+    gripper = pathlib.Path(__file__).resolve().parents[2] / "crates" / "ftc-dynamics" / "tests" / "fixtures" / "gripper.xml"
+    with pytest.raises(ValueError, match="--tip hand"):
+        ftc.Robot.from_mjcf(gripper)
+    with pytest.raises(ValueError, match="lock.*drop"):
+        ftc.Robot.from_mjcf(gripper, tip="hand", branches="sideways")
+    q, qd, qdd = (x[0] for x in states(3, 1))
+    line = json.dumps({"q": q.tolist(), "qd": qd.tolist(), "qdd": qdd.tolist()}) + "\n"
+    for branches in ("lock", "drop"):
+        r = ftc.Robot.from_mjcf(gripper, tip="hand", branches=branches)
+        assert r.dof == 3
+        ans = json.loads(cli("dynamics", "--mjcf", gripper, "--tip", "hand", "--branches", branches, stdin=line))
+        assert np.array_equal(r.rnea(q, qd, qdd), np.array(ans["tau"])), branches
