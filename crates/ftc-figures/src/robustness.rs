@@ -8,7 +8,7 @@ use plotters::chart::SeriesLabelPosition;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use ftc_run::robustness::{Record, Study, CONTROLLERS, LIMIT_FRACTIONS, SENSOR_FAULTS};
+use ftc_run::robustness::{Record, Study, CONTROLLERS, LIMIT_FRACTIONS, SCALED_FRACTIONS, SENSOR_FAULTS};
 
 use crate::plot::{self, Drawing, PlotArea};
 use crate::theme::{self, font, size, swatch};
@@ -139,6 +139,26 @@ fn sensor_series(s: &Study, m: Metric) -> (Vec<String>, Vec<Series>) {
     (labels, series)
 }
 
+/// The limits of the degradation cases, each law with its reference on the clock (rings, the
+/// limits group's run, observers fed the applied torque) and time-scaled (filled).
+fn degradation_series(s: &Study, m: Metric) -> (Vec<String>, Vec<Series>) {
+    let labels: Vec<String> = SCALED_FRACTIONS.iter().map(|f| format!("{:.0} % of peak", 100.0 * f)).collect();
+    let at = |r: &Record| r.limit_fraction.and_then(|f| SCALED_FRACTIONS.iter().position(|&x| x == f)).map(|i| i as f64);
+    let mut series = Vec::new();
+    for (c, color) in CONTROLLERS.into_iter().map(|c| (c, theme::controller_color(c))) {
+        for scaled in [false, true] {
+            let pts = s
+                .cases
+                .iter()
+                .filter(|r| r.controller == c && if scaled { r.group == "degradation" } else { r.group == "limits" && r.observer_torque == "applied" })
+                .filter_map(|r| Some((at(r)?, m.of(r, &s.windows)?)))
+                .collect();
+            series.push((format!("{c}, {}", if scaled { "reference time-scaled" } else { "reference on the clock" }), color, scaled, pts));
+        }
+    }
+    (labels, series)
+}
+
 /// The sensor cases with the paper's actuator faults or without, each law without the
 /// accommodation (rings) and with it (filled), the run without a sensor fault first (the same
 /// run either way: no sensor alarm, nothing reconstructed).
@@ -168,7 +188,9 @@ fn accommodation_series(s: &Study, m: Metric, actuator: bool) -> (Vec<String>, V
 /// saturation alone), `robustness_limits_duration` (how long each run lasted),
 /// `robustness_sensor` (tracking in the last window) and `robustness_accommodation` and
 /// `robustness_accommodation_actuator` (the same without and with the accommodation, sensor
-/// fault alone and with the actuator faults), those of groups the study ran; returns the
+/// fault alone and with the actuator faults), `robustness_degradation` (how long the runs under
+/// 50 % and 25 % limits last, reference on the clock or time-scaled), those of groups the
+/// study ran; returns the
 /// paths, SVG before PNG.
 pub fn render(s: &Study, dir: &Path) -> Result<Vec<PathBuf>, FigureError> {
     theme::ensure_font()?;
@@ -185,6 +207,9 @@ pub fn render(s: &Study, dir: &Path) -> Result<Vec<PathBuf>, FigureError> {
     if has("accommodation") && has("sensor") {
         figs.push(("robustness_accommodation", "sensor faults on joint 2 at 15 s, alone: reconstructed or not", last, accommodation_series(s, last, false)));
         figs.push(("robustness_accommodation_actuator", "sensor faults on joint 2 at 15 s with the actuator faults: reconstructed or not", last, accommodation_series(s, last, true)));
+    }
+    if has("degradation") && has("limits") {
+        figs.push(("robustness_degradation", "paper-fault under torque limits: reference on the clock or time-scaled", Metric::Duration, degradation_series(s, Metric::Duration)));
     }
     let mut written = Vec::new();
     for (name, title, metric, (labels, series)) in figs {
@@ -210,6 +235,8 @@ mod tests {
             sensor_fault: sensor_fault.map(Into::into),
             actuator_faults,
             accommodation: group == "accommodation",
+            time_scaling: false,
+            scaling: None,
             reconstructed: vec![None; 3],
             completed: true,
             t_end: 40.0 * limit_fraction.unwrap_or(1.0),
@@ -243,6 +270,9 @@ mod tests {
             for actuator in [false, true] {
                 cases.push(record(c, "accommodation", None, "applied", None, actuator, base));
             }
+            for f in SCALED_FRACTIONS {
+                cases.push(Record { time_scaling: true, ..record(c, "degradation", Some(f), "applied", None, true, base) });
+            }
         }
         Study { schema: 2, scenario: "paper-fault".into(), peak_torque: vec![1.0; 3], windows: WINDOWS.to_vec(), cases }
     }
@@ -258,6 +288,7 @@ mod tests {
             // The run without a sensor fault is on both lines.
             ("accommodation", last, accommodation_series(&s, last, false), [7, 7]),
             ("accommodation_actuator", last, accommodation_series(&s, last, true), [7, 7]),
+            ("degradation", Metric::Duration, degradation_series(&s, Metric::Duration), [2, 2]),
         ] {
             assert_eq!(series.len(), 6, "{name}");
             // The unlimited run belongs to both variants' lines in the limits figures.
@@ -285,7 +316,7 @@ mod tests {
         let dir = check::temp_dir("robustness");
         let written = render(&study(), &dir).expect("render");
         let names: Vec<&str> = written.iter().filter_map(|p| p.file_stem()?.to_str()).collect();
-        let want = ["robustness_limits", "robustness_limits_duration", "robustness_sensor", "robustness_accommodation", "robustness_accommodation_actuator"];
+        let want = ["robustness_limits", "robustness_limits_duration", "robustness_sensor", "robustness_accommodation", "robustness_accommodation_actuator", "robustness_degradation"];
         assert_eq!(names, want.iter().flat_map(|n| [*n, *n]).collect::<Vec<_>>());
         assert!(written.iter().all(|p| p.exists()));
         let mut sensor_only = study();

@@ -18,7 +18,7 @@ use serde::Serialize;
 
 use crate::{output, Error};
 
-pub use cases::{Case, CONTROLLERS, LIMIT_FRACTIONS, SENSOR_FAULTS};
+pub use cases::{Case, CONTROLLERS, LIMIT_FRACTIONS, SCALED_FRACTIONS, SENSOR_FAULTS};
 pub use table::{csv, markdown};
 
 /// Case groups, selectable with `--group`.
