@@ -172,7 +172,8 @@ def cosim(scenario: ScenarioLike, controller: Optional[str] = None, observer: Op
 def run(scenario: ScenarioLike, controller: Union[None, str, ControllerFn] = None, observer: Optional[str] = None, monitors: Optional[Sequence[str]] = None) -> Result:
     """Run one scenario (a Scenario, a built-in name or a scenario file's path).
 
-    ``controller``: None (the scenario's ``[run]``), a name ("ctc", "nftsmc", "gfxtsmc"), or a
+    ``controller``: None (the scenario's ``[run]``), a name ("ctc", "nftsmc", "gfxtsmc",
+    "smc", "stsmc", "asmc", "tde", "adrc"), or a
     callable ``fn(t, q, qd, reference, nominal) -> tau`` (``reference.q/.qd/.qdd``,
     ``nominal.M/.bias`` at the sampled state; tau of shape (dof,)). ``observer`` drives gfxtsmc;
     ``monitors`` only watch. The GIL is released while the loop runs (taken per sample by a

@@ -90,7 +90,7 @@ pub fn run_one<'py>(py: Python<'py>, scenario: &Bound<'py, PyAny>, controller: O
     let callable = controller.filter(|c| c.is_callable() && !c.is_instance_of::<pyo3::types::PyString>());
     let name = match (controller, &callable) {
         (_, Some(_)) => None,
-        (Some(c), None) => Some(c.extract::<String>().map_err(|_| pyo3::exceptions::PyTypeError::new_err("controller: expected a name (ctc, nftsmc, gfxtsmc) or a callable (t, q, qd, reference, nominal) -> tau"))?),
+        (Some(c), None) => Some(c.extract::<String>().map_err(|_| pyo3::exceptions::PyTypeError::new_err("controller: expected a name (ctc, nftsmc, gfxtsmc, smc, stsmc, asmc, tde, adrc) or a callable (t, q, qd, reference, nominal) -> tau"))?),
         (None, None) => None,
     };
     if callable.is_some() && observer.is_some() {

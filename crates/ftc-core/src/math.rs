@@ -18,6 +18,13 @@ pub fn sat(s: f64, c: f64) -> f64 {
     s / (s.abs() + c)
 }
 
+/// Slotine and Li's saturation `sat(s / phi)` (Applied Nonlinear Control, 1991, section 7.2):
+/// s / phi inside the boundary layer |s| <= phi, sign(s) outside.
+#[inline(always)]
+pub fn sat_layer(s: f64, phi: f64) -> f64 {
+    (s / phi).clamp(-1.0, 1.0)
+}
+
 /// A fixed exponent `p`, classified once so that the common fractional powers of the paper
 /// (1/2, 3/4, 3/2, 5/2, 7/4, 1/3, 4/3, ...) cost a square or cube root instead of `powf`.
 /// The sample loop evaluates dozens of these per millisecond of simulated time.

@@ -2,7 +2,7 @@
 //! simulated closed-loop trajectories; torque finiteness for random states (property test).
 
 use ftc_core::run::BuiltRun;
-use ftc_core::control::{ComputedTorque, Controller, CtcParams, GfxtsmcParams, NftsmcParams, NonsingularFastTerminalSmc, NonsingularFixedTimeSmc, Reference};
+use ftc_core::control::*;
 use ftc_core::math::{sat, Power};
 use ftc_core::state::JointState;
 use ftc_core::robot::{Puma560Akb, RobotModel};
@@ -162,14 +162,23 @@ fn any_torque_finite(q: [f64; 3], qd: [f64; 3], e: [f64; 3], ed: [f64; 3], comp:
     let r = Reference { q: x.q - Vector3::from(e), qd: x.qd - Vector3::from(ed), qdd: Vector3::new(0.3, -0.2, 0.1) };
     let d = robot.dynamics(&x.q, &x.qd);
     let c = Vector3::from(comp);
-    let mut laws: [Box<dyn Controller<3>>; 3] = [
+    let h = 1e-3;
+    let mut laws: [Box<dyn Controller<3>>; 8] = [
         Box::new(NonsingularFixedTimeSmc::new(GfxtsmcParams::default())),
         Box::new(NonsingularFastTerminalSmc::new(NftsmcParams::default())),
         Box::new(ComputedTorque { p: CtcParams::default() }),
+        Box::new(BoundaryLayerSmc { p: SmcBoundaryLayerParams::default() }),
+        Box::new(SuperTwistingSmc::<3>::new(SuperTwistingParams::default(), h)),
+        Box::new(AdaptiveSmc::<3>::new(AdaptiveSmcParams::default(), h)),
+        Box::new(TimeDelayControl::<3>::new(&TdeParams::default(), h)),
+        Box::new(Adrc::<3>::new(AdrcParams::default(), h)),
     ];
+    // Twice: the stateful laws' second sample uses the state the first left.
     for l in laws.iter_mut() {
-        let tau = l.torque(&x, &r, &d, &c);
-        assert!(tau.iter().all(|v| v.is_finite()), "{}: tau {tau} at e {e:?} ed {ed:?}", l.name());
+        for _ in 0..2 {
+            let tau = l.torque(&x, &r, &d, &c);
+            assert!(tau.iter().all(|v| v.is_finite()), "{}: tau {tau} at e {e:?} ed {ed:?}", l.name());
+        }
     }
 }
 

@@ -5,6 +5,7 @@ mod common;
 mod accommodation;
 mod bounds;
 mod campaign;
+mod baselines;
 mod clock;
 mod closed_loop;
 mod control_laws;

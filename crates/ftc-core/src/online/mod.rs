@@ -297,6 +297,11 @@ impl<M: RobotModel<N>, const N: usize> FaultTolerantController<M, N> {
         self.controller.name()
     }
 
+    /// Whether the control law subtracts a driving observer's compensation.
+    pub fn controller_uses_compensation(&self) -> bool {
+        self.controller.uses_compensation()
+    }
+
     /// Replaces the control law (e.g. with one written in Python), keeping observers and
     /// diagnosis.
     pub fn set_controller(&mut self, controller: Box<dyn Controller<N>>) {
@@ -360,6 +365,7 @@ impl<M: RobotModel<N>, const N: usize> FaultTolerantController<M, N> {
         self.previous = None;
         self.last_interval = self.sample_period;
         self.last_tau = SVector::zeros();
+        self.controller.reset();
         self.sensor.reset();
         if let Some(a) = &mut self.accommodation {
             a.reset();

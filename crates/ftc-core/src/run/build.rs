@@ -3,7 +3,7 @@
 use nalgebra::SVector;
 
 use super::BuiltRun;
-use crate::control::{ComputedTorque, Controller, NonsingularFastTerminalSmc, NonsingularFixedTimeSmc};
+use crate::control::{AdaptiveSmc, Adrc, BoundaryLayerSmc, ComputedTorque, Controller, NonsingularFastTerminalSmc, NonsingularFixedTimeSmc, SuperTwistingSmc, TimeDelayControl};
 use crate::fault::{Friction, FrictionTerm, JointFriction, SensorFault, SensorFaults, Uncertainty};
 use crate::observer::{ConsistencyParams, FaultDetector, FaultIdentifier, FixedTimeSlidingModeObserver, FixedTimeSuperTwistingObserver, GeneralizedMomentumObserver, HealthyResidualBound, Observer, SensorConsistencyMonitor};
 use crate::online::{AccommodationParams, FaultTolerantController, InputLimits, ObserverSlot, OnlineParts, Role, SensorAccommodation};
@@ -55,10 +55,16 @@ pub fn online_block<R: RobotModel<M> + MismatchedModel, const M: usize>(scenario
     if scenario.dof() != M {
         return Err(ScenarioError::Combination(format!("scenario '{}' describes {} joints but the model has {M}", scenario.name, scenario.dof())));
     }
+    let (c, h) = (&scenario.controllers, scenario.timing.sample_period);
     let controller: Box<dyn Controller<M>> = match run.controller.as_str() {
-        "ctc" => Box::new(ComputedTorque { p: scenario.controllers.ctc }),
-        "nftsmc" => Box::new(NonsingularFastTerminalSmc::new(scenario.controllers.nftsmc)),
-        "gfxtsmc" => Box::new(NonsingularFixedTimeSmc::new(scenario.controllers.gfxtsmc)),
+        "ctc" => Box::new(ComputedTorque { p: c.ctc }),
+        "nftsmc" => Box::new(NonsingularFastTerminalSmc::new(c.nftsmc)),
+        "gfxtsmc" => Box::new(NonsingularFixedTimeSmc::new(c.gfxtsmc)),
+        "smc" => Box::new(BoundaryLayerSmc { p: c.smc }),
+        "stsmc" => Box::new(SuperTwistingSmc::<M>::new(c.stsmc, h)),
+        "asmc" => Box::new(AdaptiveSmc::<M>::new(c.asmc, h)),
+        "tde" => Box::new(TimeDelayControl::<M>::new(&c.tde, h)),
+        "adrc" => Box::new(Adrc::<M>::new(c.adrc, h)),
         other => return Err(unknown("controller", other, &CONTROLLERS)),
     };
     if run.observer.is_some() && !controller.uses_compensation() {
@@ -68,7 +74,6 @@ pub fn online_block<R: RobotModel<M> + MismatchedModel, const M: usize>(scenario
         )));
     }
     let names: Vec<(&str, Role)> = run.observer.iter().map(|o| (o.as_str(), Role::Driver)).chain(run.monitors.iter().map(|m| (m.as_str(), Role::Monitor))).collect();
-    let h = scenario.timing.sample_period;
     let mut observers = Vec::new();
     for (i, (name, role)) in names.iter().enumerate() {
         if names[..i].iter().any(|(n, _)| n == name) {
@@ -149,6 +154,6 @@ mod tests {
         let mut run = RunSpec::paper_runs()[0].clone();
         run.controller = "pid".into();
         let msg = BuiltRun::akb(&s, &run).err().unwrap().to_string();
-        assert!(msg.contains("unknown controller 'pid'") && msg.contains("ctc, nftsmc, gfxtsmc"), "{msg}");
+        assert!(msg.contains("unknown controller 'pid'") && msg.contains("ctc, nftsmc, gfxtsmc, smc, stsmc, asmc, tde, adrc"), "{msg}");
     }
 }

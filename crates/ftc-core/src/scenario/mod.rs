@@ -10,7 +10,7 @@ mod validate;
 
 use serde::{Deserialize, Serialize};
 
-use crate::control::{CtcParams, GfxtsmcParams, NftsmcParams};
+use crate::control::{AdaptiveSmcParams, AdrcParams, CtcParams, GfxtsmcParams, NftsmcParams, SmcBoundaryLayerParams, SuperTwistingParams, TdeParams};
 use crate::fault::{Fault, FrictionTerm, SensorFault, TrigSeries};
 use crate::observer::{FxtsmoParams, FxtsosmoParams, MomentumParams};
 use crate::online::{AntiWindup, ObserverTorque, SafeOutput, SensorAccommodationMode};
@@ -25,7 +25,7 @@ pub use crate::observer::healthy_bound::{default_uncertainty_hold, UncertaintySp
 pub const PAPER_JOINTS: usize = 3;
 
 /// Names accepted by `--controller`.
-pub const CONTROLLERS: [&str; 3] = ["ctc", "nftsmc", "gfxtsmc"];
+pub const CONTROLLERS: [&str; 8] = ["ctc", "nftsmc", "gfxtsmc", "smc", "stsmc", "asmc", "tde", "adrc"];
 /// Names accepted by `--observer` / `--monitor`.
 pub const OBSERVERS: [&str; 3] = ["fxtsmo", "fxtsosmo", "momentum"];
 /// Built-in scenario names: the paper's three, then the same faults on the rigid-body engine.
@@ -159,6 +159,21 @@ pub struct ControllerConfig {
     pub nftsmc: NftsmcParams,
     /// The paper's GFxTSMC (45)-(52), (58).
     pub gfxtsmc: GfxtsmcParams,
+    /// Boundary-layer SMC (Slotine and Li 1991).
+    #[serde(default)]
+    pub smc: SmcBoundaryLayerParams,
+    /// Super-twisting SMC (Levant 1993).
+    #[serde(default)]
+    pub stsmc: SuperTwistingParams,
+    /// Adaptive-gain SMC (Plestan et al. 2010).
+    #[serde(default)]
+    pub asmc: AdaptiveSmcParams,
+    /// Time-delay control (Hsia and Gao 1990; Youcef-Toumi and Ito 1990).
+    #[serde(default)]
+    pub tde: TdeParams,
+    /// ADRC with a linear ESO (Han 2009; Gao 2003).
+    #[serde(default)]
+    pub adrc: AdrcParams,
 }
 
 /// Fault detection of Remark 3 (SPEC section 4), identification and the sensor-consistency

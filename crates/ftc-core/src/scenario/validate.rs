@@ -364,6 +364,37 @@ impl Scenario {
         c.open_range("controllers.gfxtsmc.m1", g.m1, 0.0, 1.0);
         c.above("controllers.gfxtsmc.m2", g.m2, 1.0, "Lemma 3");
         c.positive("controllers.gfxtsmc.t_min", g.t_min);
+        let b = &self.controllers.smc;
+        c.positive("controllers.smc.lam", b.lam);
+        c.positive("controllers.smc.k", b.k);
+        c.positive("controllers.smc.phi", b.phi);
+        let h = self.timing.sample_period;
+        c.check(b.k * h / b.phi < 2.0, "controllers.smc.k", b.k, &format!("must be < 2 phi / sample_period = {}: the sampled boundary layer's pole 1 - h k / phi must lie in (-1, 1)", 2.0 * b.phi / h));
+        let st = &self.controllers.stsmc;
+        c.positive("controllers.stsmc.lam", st.lam);
+        c.positive("controllers.stsmc.k1", st.k1);
+        c.positive("controllers.stsmc.k2", st.k2);
+        let a = &self.controllers.asmc;
+        c.positive("controllers.asmc.lam", a.lam);
+        c.positive("controllers.asmc.phi", a.phi);
+        c.positive("controllers.asmc.k_bar", a.k_bar);
+        c.positive("controllers.asmc.eps", a.eps);
+        c.positive("controllers.asmc.mu", a.mu);
+        c.check(a.max_gain.is_finite() && a.max_gain >= a.mu, "controllers.asmc.max_gain", a.max_gain, &format!("must be finite and >= mu = {}", a.mu));
+        c.check(a.max_gain * h / a.phi < 2.0, "controllers.asmc.max_gain", a.max_gain, &format!("must be < 2 phi / sample_period = {}: the sampled boundary layer's pole 1 - h K / phi must lie in (-1, 1)", 2.0 * a.phi / h));
+        c.check(a.k0 >= a.mu && a.k0 <= a.max_gain, "controllers.asmc.k0", a.k0, &format!("must lie in [mu, max_gain] = [{}, {}]", a.mu, a.max_gain));
+        let t = &self.controllers.tde;
+        c.positive("controllers.tde.kp", t.kp);
+        c.positive("controllers.tde.kd", t.kd);
+        if !t.m_bar.is_empty() && c.joints("controllers.tde.m_bar", t.m_bar.len()) {
+            for (i, m) in t.m_bar.iter().enumerate() {
+                c.positive(&format!("controllers.tde.m_bar[{i}]"), *m);
+            }
+        }
+        let d = &self.controllers.adrc;
+        c.positive("controllers.adrc.omega_c", d.omega_c);
+        c.positive("controllers.adrc.omega_o", d.omega_o);
+        c.check(d.omega_o * h < 2.0, "controllers.adrc.omega_o", d.omega_o, &format!("must be < 2 / sample_period = {}: the forward-Euler ESO's pole 1 - h omega_o must lie in (-1, 1)", 2.0 / h));
     }
 }
 
@@ -390,6 +421,26 @@ mod tests {
         assert!(msg.contains("timing.sample_period = -1"), "{msg}");
         assert!(msg.contains("faults[0].joint = 7: must be a joint number 1..=3"), "{msg}");
         assert!(msg.contains("observers.fxtsosmo.g2 = 1.5: must be > 2 (Theorem 2)"), "{msg}");
+    }
+
+    #[test]
+    fn the_baselines_bad_gains_are_all_reported() {
+        let mut s = Scenario::paper_fault();
+        s.controllers.smc.k = 1e4;
+        s.controllers.stsmc.k2 = 0.0;
+        s.controllers.asmc.k0 = 500.0;
+        s.controllers.tde.m_bar = vec![1.0, 2.0];
+        s.controllers.adrc.omega_o = 3000.0;
+        let msg = s.validate().unwrap_err().to_string();
+        assert!(msg.contains("controllers.smc.k = 10000: must be < 2 phi / sample_period = 1000"), "{msg}");
+        assert!(msg.contains("controllers.stsmc.k2 = 0: must be a finite number > 0"), "{msg}");
+        assert!(msg.contains("controllers.asmc.k0 = 500: must lie in [mu, max_gain] = [1, 250]"), "{msg}");
+        assert!(msg.contains("controllers.tde.m_bar = 2 entries: must have 3 entries, one per joint"), "{msg}");
+        assert!(msg.contains("controllers.adrc.omega_o = 3000: must be < 2 / sample_period = 2000"), "{msg}");
+        s = Scenario::paper_fault();
+        s.controllers.tde.m_bar = vec![1.0, -2.0, f64::NAN];
+        let msg = s.validate().unwrap_err().to_string();
+        assert!(msg.contains("controllers.tde.m_bar[1] = -2") && msg.contains("controllers.tde.m_bar[2] = NaN"), "{msg}");
     }
 
     #[test]

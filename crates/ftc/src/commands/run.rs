@@ -19,7 +19,7 @@ pub struct Args {
     scenario: Option<String>,
     #[arg(long, value_parser = clap::builder::PossibleValuesParser::new(CONTROLLERS))]
     controller: Option<String>,
-    /// Observer whose compensation drives the controller (gfxtsmc only; default fxtsosmo).
+    /// Observer whose compensation drives the controller (gfxtsmc, smc, stsmc, asmc; default fxtsosmo for gfxtsmc).
     #[arg(long, value_parser = clap::builder::PossibleValuesParser::new(OBSERVERS))]
     observer: Option<String>,
     /// Observer that only watches (repeatable; replaces the scenario's monitors).
