@@ -39,6 +39,20 @@ def test_replaying_the_simulated_states_gives_the_simulated_torques_bit_for_bit(
     assert (d["fxtsosmo"]["loss_statistic"][1:] > 10.0).all(), d["fxtsosmo"]["loss_statistic"]
 
 
+@pytest.mark.parametrize("law,observer", [("smc", "fxtsosmo"), ("stsmc", "fxtsosmo"), ("asmc", "fxtsosmo"), ("tde", None), ("adrc", None)])
+def test_each_baseline_by_name_gives_the_simulated_torques_bit_for_bit(law, observer):
+    s = ftc.Scenario.builtin("paper-fault")
+    s["timing.duration"] = 12.0
+    r = ftc.run(s, controller=law, observer=observer)
+    c = ftc.OnlineController(s, controller=law, observer=observer)
+    tau = np.array([r[f"tau{i}"] for i in (1, 2, 3)]).T
+    for k in range(len(r.t)):
+        q, qd = states(r, k)
+        out = c.step(r.t[k], q, qd)
+        assert c.status == 0
+        assert out.tobytes() == tau[k].tobytes(), f"{law} sample {k}: {out} != {tau[k]}"
+
+
 def test_a_bad_measurement_gets_a_status_and_a_finite_torque(fault_run):
     c = ftc.OnlineController("paper-fault")
     q, qd = states(fault_run, 0)

@@ -9,8 +9,16 @@ use ftc_test_support::alloc::{allocations as allocs, start_counting, CountingAll
 #[global_allocator]
 static GLOBAL: CountingAllocator = CountingAllocator;
 
+/// The paper's run `id`, or `fault-LAW` for a law the paper does not run (no observer).
+fn run_spec(id: &str) -> RunSpec {
+    RunSpec::paper_runs().into_iter().find(|r| r.id == id).unwrap_or_else(|| {
+        let law = id.strip_prefix("fault-").unwrap();
+        RunSpec { id: id.into(), scenario: "paper-fault".into(), controller: law.into(), observer: None, monitors: vec!["fxtsmo".into()] }
+    })
+}
+
 fn allocations_for(id: &str, duration: f64, limited: bool, sensor: bool) -> usize {
-    let spec = RunSpec::paper_runs().into_iter().find(|r| r.id == id).unwrap();
+    let spec = run_spec(id);
     let mut s = Scenario::builtin(&spec.scenario).unwrap();
     s.timing.duration = duration;
     if limited {
@@ -37,7 +45,9 @@ fn allocations_for(id: &str, duration: f64, limited: bool, sensor: bool) -> usiz
 #[test]
 fn the_sample_loop_does_not_allocate() {
     start_counting();
-    let cases = [("fault-gfxtsmc", false, false), ("lumped-gfxtsmc", false, false), ("fault-nftsmc", false, false), ("fault-ctc", false, false), ("fault-gfxtsmc", true, false), ("fault-gfxtsmc", false, true)];
+    let cases = [("fault-gfxtsmc", false, false), ("lumped-gfxtsmc", false, false), ("fault-nftsmc", false, false), ("fault-ctc", false, false), ("fault-gfxtsmc", true, false), ("fault-gfxtsmc", false, true)]
+        .into_iter()
+        .chain(["fault-smc", "fault-stsmc", "fault-asmc", "fault-tde", "fault-adrc"].map(|id| (id, false, false)));
     for (id, limited, sensor) in cases {
         let short = allocations_for(id, 0.5, limited, sensor);
         let long = allocations_for(id, 5.0, limited, sensor);

@@ -5,7 +5,7 @@ use ftc_core::metrics;
 use ftc_core::observer::IdentifiedKind;
 use ftc_core::online::Status;
 use ftc_core::state::JointState;
-use ftc_core::scenario::{RunSpec, Scenario};
+use ftc_core::scenario::{RunSpec, Scenario, CONTROLLERS};
 use nalgebra::Vector3;
 use proptest::prelude::*;
 
@@ -36,27 +36,38 @@ fn paper_metrics_equal_the_golden_file() {
     ftc_test_support::golden::assert_golden(&std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden/paper_metrics.json"), &text);
 }
 
+/// A run of `paper-fault` with the law `controller`, driven by the FxTSOSMO when the law uses
+/// a compensation, the FxTSMO watching.
+fn law_run(controller: &str) -> RunSpec {
+    let s = Scenario::paper_fault();
+    let uses = BuiltRun::akb(&s, &RunSpec { controller: controller.into(), observer: None, ..spec("fault-gfxtsmc") }).unwrap().online.controller_uses_compensation();
+    RunSpec { id: format!("fault-{controller}"), controller: controller.into(), observer: uses.then(|| "fxtsosmo".into()), ..spec("fault-gfxtsmc") }
+}
+
 /// A loop written by hand against the online block (what a robot thread or the C example
-/// does) reproduces the simulator's trajectory bit for bit.
+/// does) reproduces the simulator's trajectory bit for bit, for every law by name (the
+/// stateful ones reset with the block).
 #[test]
 fn a_hand_written_loop_through_the_block_equals_the_simulator() {
     let s = Scenario::paper_fault();
-    let run = spec("fault-gfxtsmc");
-    let rec = BuiltRun::akb(&s, &run).unwrap().simulate().recording;
-    let mut p = BuiltRun::akb(&s, &run).unwrap();
-    let (h, sub) = (p.timing.sample_period, p.timing.plant_substeps);
-    let mut x = p.x0;
-    p.online.reset();
-    let cols: Vec<usize> = ["q1", "q2", "q3", "tau1", "tau2", "tau3"].iter().map(|c| rec.column_index(c).unwrap()).collect();
-    for k in 0..rec.rows() {
-        let t = k as f64 * h;
-        let tau = p.online.step(t, &x).expect("paper-fault runs without a stop");
-        let row = rec.row(k);
-        let got = [x.q[0], x.q[1], x.q[2], tau[0], tau[1], tau[2]];
-        for (c, g) in cols.iter().zip(got) {
-            assert_eq!(row[*c].to_bits(), g.to_bits(), "sample {k}, column {}", rec.columns()[*c].name);
+    for name in CONTROLLERS {
+        let run = law_run(name);
+        let rec = BuiltRun::akb(&s, &run).unwrap().simulate().recording;
+        let mut p = BuiltRun::akb(&s, &run).unwrap();
+        let (h, sub) = (p.timing.sample_period, p.timing.plant_substeps);
+        let mut x = p.x0;
+        p.online.reset();
+        let cols: Vec<usize> = ["q1", "q2", "q3", "tau1", "tau2", "tau3"].iter().map(|c| rec.column_index(c).unwrap()).collect();
+        for k in 0..rec.rows() {
+            let t = k as f64 * h;
+            let tau = p.online.step(t, &x).expect("paper-fault runs without a stop");
+            let row = rec.row(k);
+            let got = [x.q[0], x.q[1], x.q[2], tau[0], tau[1], tau[2]];
+            for (c, g) in cols.iter().zip(got) {
+                assert_eq!(row[*c].to_bits(), g.to_bits(), "{name}: sample {k}, column {}", rec.columns()[*c].name);
+            }
+            x = p.plant.integrate_sample(t, &x, &tau, h / sub as f64, sub).0;
         }
-        x = p.plant.integrate_sample(t, &x, &tau, h / sub as f64, sub).0;
     }
 }
 
@@ -172,8 +183,8 @@ proptest! {
 
     /// Whatever the measurements, the block never panics and never outputs a non-finite torque.
     #[test]
-    fn random_measurements_never_give_a_non_finite_torque(seq in prop::collection::vec(prop::array::uniform6(value()), 1..60), ctl in 0usize..3) {
-        let run = RunSpec { controller: ["ctc", "nftsmc", "gfxtsmc"][ctl].into(), observer: (ctl == 2).then(|| "fxtsosmo".into()), monitors: vec!["fxtsmo".into()], ..spec("fault-gfxtsmc") };
+    fn random_measurements_never_give_a_non_finite_torque(seq in prop::collection::vec(prop::array::uniform6(value()), 1..60), ctl in 0usize..CONTROLLERS.len()) {
+        let run = law_run(CONTROLLERS[ctl]);
         let mut c = BuiltRun::akb(&Scenario::paper_fault(), &run).unwrap().online;
         for (k, v) in seq.iter().enumerate() {
             let x = JointState { q: Vector3::new(v[0], v[1], v[2]), qd: Vector3::new(v[3], v[4], v[5]) };

@@ -2,7 +2,7 @@
 //! random or mutated files (property tests).
 
 use ftc_core::run::BuiltRun;
-use ftc_core::scenario::{RunSpec, Scenario, SCENARIOS};
+use ftc_core::scenario::{RunSpec, Scenario, CONTROLLERS, SCENARIOS};
 use proptest::prelude::*;
 
 /// Every number in the TOML text of a built-in, as (byte range) for mutation.
@@ -49,7 +49,7 @@ proptest! {
     /// Replace up to four numbers of a built-in file with extreme or odd values: loading never
     /// panics, and whatever validates runs without panicking, every controller.
     #[test]
-    fn mutated_numbers_never_panic(which in 0usize..3, edits in prop::collection::vec((any::<prop::sample::Index>(), 0usize..VALUES.len()), 1..5), ctl in 0usize..3) {
+    fn mutated_numbers_never_panic(which in 0usize..3, edits in prop::collection::vec((any::<prop::sample::Index>(), 0usize..VALUES.len()), 1..5), ctl in 0usize..CONTROLLERS.len()) {
         let text = Scenario::builtin(SCENARIOS[which]).unwrap().to_toml();
         let spans = number_spans(&text);
         let mut chosen: Vec<(usize, usize, &str)> = edits.iter().map(|(ix, v)| { let (a, b) = spans[ix.index(spans.len())]; (a, b, VALUES[*v]) }).collect();
@@ -61,7 +61,11 @@ proptest! {
         }
         if let Ok(s) = Scenario::from_toml(&t, "mutated.toml") {
             let s = short(s);
-            let run = RunSpec { controller: ["ctc", "nftsmc", "gfxtsmc"][ctl].into(), observer: (ctl == 2).then(|| "fxtsosmo".into()), ..RunSpec::of(&s) };
+            let mut run = RunSpec { controller: CONTROLLERS[ctl].into(), observer: None, ..RunSpec::of(&s) };
+            // A law that uses a compensation gets the FxTSOSMO driving it.
+            if BuiltRun::akb(&s, &run).is_ok_and(|p| p.online.controller_uses_compensation()) {
+                run.observer = Some("fxtsosmo".into());
+            }
             if let Ok(mut p) = BuiltRun::akb(&s, &run) {
                 let r = p.simulate();
                 for k in 0..r.recording.rows() {

@@ -210,17 +210,31 @@ fn loop_with_a_stuck_joint_2(text: &str, mut each: impl FnMut(usize, *mut FtcCon
     let scenario = Scenario::from_toml(&text, "x").unwrap();
     let rec = ftc_core::run::BuiltRun::akb(&scenario, &RunSpec::of(&scenario)).unwrap().simulate().recording;
     let mut sensors = SensorFaults::<3>::new(&[SensorFault { joint: 1, onset: 1.0, kind: SensorFaultKind::Stuck }]);
-    let c = new_controller(&text).unwrap();
-    let p = new_plant(&text);
+    c_loop(
+        &text,
+        |t, q, qd| {
+            let m = sensors.corrupt(t, &JointState { q: Vector3::from(*q), qd: Vector3::from(*qd) });
+            (m.q.into(), m.qd.into())
+        },
+        |k, c, tau| each(k, c, tau, &rec),
+    )
+}
+
+/// The caller's loop over the ABI with `text`'s controller and plant: `measure` turns the
+/// plant's (t, q, q') into what the controller is given, `each` sees the sample, the
+/// controller after its step and the torque; the controller is returned, the plant freed.
+fn c_loop(text: &str, mut measure: impl FnMut(f64, &[f64; 3], &[f64; 3]) -> ([f64; 3], [f64; 3]), mut each: impl FnMut(usize, *mut FtcController, &[f64; 3])) -> *mut FtcController {
+    let c = new_controller(text).unwrap();
+    let p = new_plant(text);
     let (mut q, mut qd, mut tau) = ([0.0; 3], [0.0; 3], [0.0; 3]);
     unsafe {
         let h = ftc_controller_sample_period(c);
         for k in 0..=ftc_plant_intervals(p) {
             let t = k as f64 * h;
             ftc_plant_state(p, q.as_mut_ptr(), qd.as_mut_ptr());
-            let m = sensors.corrupt(t, &JointState { q: Vector3::from(q), qd: Vector3::from(qd) });
-            assert_eq!(ftc_controller_step(c, t, m.q.as_ptr(), m.qd.as_ptr(), tau.as_mut_ptr()), FTC_OK);
-            each(k, c, &tau, &rec);
+            let (mq, mqd) = measure(t, &q, &qd);
+            assert_eq!(ftc_controller_step(c, t, mq.as_ptr(), mqd.as_ptr(), tau.as_mut_ptr()), FTC_OK, "sample {k}");
+            each(k, c, &tau);
             ftc_plant_step(p, tau.as_ptr(), null_mut(), null_mut());
         }
         ftc_plant_free(p);
@@ -392,5 +406,30 @@ fn the_momentum_residual_reads_through_the_abi() {
         assert!(after > 5.0 * before.max(0.1), "the joint-1 fault: |r1| up to {after} N m");
         ftc_controller_free(c);
         ftc_plant_free(p);
+    }
+}
+
+/// Every control law named in `[run]` (the baselines the paper does not run included):
+/// the torques a C loop over the ABI gets equal the simulator's bit for bit. A law that
+/// uses a compensation is driven by the FxTSOSMO, the others by none.
+#[test]
+fn every_law_by_name_gives_the_simulators_torques() {
+    for (law, observer) in [("ctc", None), ("nftsmc", None), ("smc", Some("fxtsosmo")), ("stsmc", Some("fxtsosmo")), ("asmc", Some("fxtsosmo")), ("tde", None), ("adrc", None)] {
+        let run = format!("[run]\ncontroller = \"{law}\"\n{}monitors = [\"fxtsmo\"]\n", observer.map_or(String::new(), |o| format!("observer = \"{o}\"\n")));
+        let text = paper_fault().replacen("duration = 40.0", "duration = 12.0", 1).replacen("[run]\ncontroller = \"gfxtsmc\"\nobserver = \"fxtsosmo\"\nmonitors = [\"fxtsmo\"]\n", &run, 1);
+        let scenario = Scenario::from_toml(&text, "x").unwrap();
+        assert_eq!(scenario.run.controller, law);
+        let rec = ftc_core::run::BuiltRun::akb(&scenario, &RunSpec::of(&scenario)).unwrap().simulate().recording;
+        let cols: Vec<usize> = (1..=3).map(|i| rec.column_index(&format!("tau{i}")).unwrap()).collect();
+        let c = c_loop(
+            &text,
+            |_, q, qd| (*q, *qd),
+            |k, _, tau| {
+                for i in 0..3 {
+                    assert_eq!(tau[i].to_bits(), rec.row(k)[cols[i]].to_bits(), "{law}: joint {} at sample {k}", i + 1);
+                }
+            },
+        );
+        unsafe { ftc_controller_free(c) };
     }
 }
