@@ -16,6 +16,7 @@ mod limits;
 mod metrics_stream;
 mod mismatch;
 mod momentum;
+mod ndo;
 mod observers;
 mod online;
 mod reference_akb;

@@ -8,6 +8,7 @@ pub mod fxtsosmo;
 pub mod healthy_bound;
 pub mod identification;
 pub mod momentum;
+pub mod ndo;
 pub mod nuisance;
 
 use nalgebra::SVector;
@@ -22,6 +23,7 @@ pub use fxtsosmo::{Compensation, FixedTimeSuperTwistingObserver, FxtsosmoParams}
 pub use healthy_bound::{HealthyResidualBound, UncertaintySpec};
 pub use identification::{FaultIdentifier, IdentificationParams, IdentifiedKind, JointIdentification};
 pub use momentum::{GeneralizedMomentumObserver, MomentumParams};
+pub use ndo::{NdoParams, NonlinearDisturbanceObserver};
 
 /// What an observer is given at a sample t_k, held over [t_k, t_k + h] (SPEC section 3).
 #[derive(Clone, Copy, Debug)]

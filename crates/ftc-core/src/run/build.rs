@@ -5,7 +5,7 @@ use nalgebra::SVector;
 use super::BuiltRun;
 use crate::control::{AdaptiveSmc, Adrc, BoundaryLayerSmc, ComputedTorque, Controller, NonsingularFastTerminalSmc, NonsingularFixedTimeSmc, SuperTwistingSmc, TimeDelayControl};
 use crate::fault::{Friction, FrictionTerm, JointFriction, SensorFault, SensorFaults, Uncertainty};
-use crate::observer::{ConsistencyParams, FaultDetector, FaultIdentifier, FixedTimeSlidingModeObserver, FixedTimeSuperTwistingObserver, GeneralizedMomentumObserver, HealthyResidualBound, Observer, SensorConsistencyMonitor};
+use crate::observer::{ConsistencyParams, FaultDetector, FaultIdentifier, FixedTimeSlidingModeObserver, FixedTimeSuperTwistingObserver, GeneralizedMomentumObserver, HealthyResidualBound, NonlinearDisturbanceObserver, Observer, SensorConsistencyMonitor};
 use crate::online::{AccommodationParams, FaultTolerantController, InputLimits, ObserverSlot, OnlineParts, Role, SensorAccommodation};
 use crate::plant::FaultyPlant;
 use crate::robot::{MismatchedModel, Puma560Akb, RobotModel};
@@ -27,6 +27,7 @@ fn observer<const M: usize>(scenario: &Scenario, name: &str) -> Result<Box<dyn O
         "fxtsmo" => Ok(Box::new(FixedTimeSlidingModeObserver::<M>::new(scenario.observers.fxtsmo))),
         "fxtsosmo" => Ok(Box::new(FixedTimeSuperTwistingObserver::<M>::new(scenario.observers.fxtsosmo))),
         "momentum" => Ok(Box::new(GeneralizedMomentumObserver::<M>::new(scenario.observers.momentum))),
+        "ndo" => Ok(Box::new(NonlinearDisturbanceObserver::<M>::new(scenario.observers.ndo))),
         _ => Err(unknown("observer", name, &OBSERVERS)),
     }
 }

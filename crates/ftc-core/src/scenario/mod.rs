@@ -12,7 +12,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::control::{AdaptiveSmcParams, AdrcParams, CtcParams, GfxtsmcParams, NftsmcParams, SmcBoundaryLayerParams, SuperTwistingParams, TdeParams};
 use crate::fault::{Fault, FrictionTerm, SensorFault, TrigSeries};
-use crate::observer::{FxtsmoParams, FxtsosmoParams, MomentumParams};
+use crate::observer::{FxtsmoParams, FxtsosmoParams, MomentumParams, NdoParams};
 use crate::online::{AntiWindup, ObserverTorque, SafeOutput, SensorAccommodationMode};
 use crate::state::{DivergenceGuard, Timing};
 use crate::trajectory::{AnyTrajectory, HarmonicJoint, HarmonicTrajectory, QuinticTrajectory, SineSumJoint, SineSumTrajectory};
@@ -27,7 +27,7 @@ pub const PAPER_JOINTS: usize = 3;
 /// Names accepted by `--controller`.
 pub const CONTROLLERS: [&str; 8] = ["ctc", "nftsmc", "gfxtsmc", "smc", "stsmc", "asmc", "tde", "adrc"];
 /// Names accepted by `--observer` / `--monitor`.
-pub const OBSERVERS: [&str; 3] = ["fxtsmo", "fxtsosmo", "momentum"];
+pub const OBSERVERS: [&str; 4] = ["fxtsmo", "fxtsosmo", "momentum", "ndo"];
 /// Built-in scenario names: the paper's three, then the same faults on the rigid-body engine.
 pub const SCENARIOS: [&str; 5] = ["paper-fault", "paper-lumped", "paper-fault-literal", "paper-fault-rtb", "puma560-6dof-fault"];
 
@@ -136,7 +136,7 @@ pub struct SensorNoise {
     pub velocity_std: Vec<f64>,
 }
 
-/// Both observers' gains (`[observers.fxtsmo]`, `[observers.fxtsosmo]`), whichever run.
+/// Every observer's gains (`[observers.*]`), whichever run.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, Default)]
 #[serde(deny_unknown_fields)]
 pub struct ObserverConfig {
@@ -147,6 +147,9 @@ pub struct ObserverConfig {
     /// The generalized-momentum observer (a detector beside the paper's, used on real arms).
     #[serde(default)]
     pub momentum: MomentumParams,
+    /// The nonlinear disturbance observer (Chen et al. 2000).
+    #[serde(default)]
+    pub ndo: NdoParams,
 }
 
 /// Every controller's gains (`[controllers.*]`), whichever runs.

@@ -324,6 +324,8 @@ impl Scenario {
         let k_o = self.observers.momentum.gain;
         let h = self.timing.sample_period;
         c.check(k_o.is_finite() && k_o > 0.0 && k_o * h < 1.0, "observers.momentum.gain", k_o, &format!("must be > 0 and below 1 / sample_period = {} 1/s (the sampled residual decays as (1 - gain h)^k)", 1.0 / h));
+        let l = self.observers.ndo.gain;
+        c.check(l.is_finite() && l > 0.0 && l * h < 1.0, "observers.ndo.gain", l, &format!("must be > 0 and below 1 / sample_period = {} 1/s (the sampled estimate converges as (1 - gain h)^k)", 1.0 / h));
         for (name, a) in [("fxtsmo", &o.adaptive), ("fxtsosmo", &s.adaptive)] {
             let p = format!("observers.{name}.adaptive");
             c.positive(&format!("{p}.nu0"), a.nu0);
