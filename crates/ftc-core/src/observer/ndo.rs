@@ -14,24 +14,13 @@
 //! z starts at `-L q'(0)`, so Omega_hat(0) = 0.
 
 use nalgebra::SVector;
-use serde::{Deserialize, Serialize};
 
-use super::{Observer, ObserverInput};
+use super::{MomentumParams, Observer, ObserverInput};
 
-/// The observer's one gain.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct NdoParams {
-    /// L, 1/s: the estimate's bandwidth. 50 1/s as the momentum observer's K_O, so the two
-    /// classical detectors are compared at a like speed.
-    pub gain: f64,
-}
-
-impl Default for NdoParams {
-    fn default() -> Self {
-        Self { gain: 50.0 }
-    }
-}
+/// The observer's one gain L, 1/s, the estimate's bandwidth, in the momentum observer's table
+/// shape: 50 1/s as its K_O by default, so the two classical detectors are compared at a like
+/// speed.
+pub type NdoParams = MomentumParams;
 
 /// The nonlinear disturbance observer and its auxiliary variable z.
 #[derive(Clone, Debug)]
