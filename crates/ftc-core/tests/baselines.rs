@@ -125,7 +125,7 @@ fn super_twisting_reaches_s_zero_in_finite_time_against_a_bounded_disturbance() 
     // The integral term has taken up the disturbance: z = -d on the surface, but for the
     // sampled z's step k2 h and the k1 |s|^(1/2) left in v.
     let z = ctl.integral()[0];
-    let d_end = 20.0 + 10.0 * (3.0 * 5.0f64).sin();
+    let d_end = 20.0 + 10.0 * (3.0 * samples[4999].t).sin();
     let z_tol = p.k2 * h + p.k1 * tol.sqrt();
     assert!((z + d_end).abs() < z_tol, "z = {z}, -d = {}, tolerance {z_tol}", -d_end);
 }
@@ -142,11 +142,12 @@ fn adaptive_gain_grows_only_above_eps_and_is_bounded() {
     let h = 1e-3;
     let d = |t: f64| if t < 10.0 { 10.0 } else if t < 14.0 { 0.0 } else { 100.0 };
     let mut ctl = AdaptiveSmc::<1>::new(p, h);
-    let mut k_before = p.k0;
+    let (mut k_before, mut s_before) = (p.k0, 0.0);
     let (mut rose, mut fell) = (0, 0);
     let mut gains = Vec::new();
+    // The gain a sample uses comes from the previous sample's |s|.
     let samples = run(&mut ctl, h, 20_000, 0.05, 0.0, &d, &mut |x, c| {
-        let (s, k) = ((x.ed + p.lam * x.e).abs(), c.gain()[0]);
+        let (s, k) = (std::mem::replace(&mut s_before, (x.ed + p.lam * x.e).abs()), c.gain()[0]);
         assert!((p.mu..=p.max_gain).contains(&k), "t = {}: K = {k}", x.t);
         if k > k_before && k_before > p.mu {
             assert!(s > p.eps, "t = {}: K rose with |s| = {s} <= eps", x.t);
@@ -162,7 +163,8 @@ fn adaptive_gain_grows_only_above_eps_and_is_bounded() {
     assert!(rose > 100 && fell > 100, "rose {rose}, fell {fell} samples");
     let steady = p.phi * 10.0 / p.eps;
     assert!((gains[9_999] - steady).abs() < 0.05 * steady, "K at 10 s = {}, phi |d| / eps = {steady}", gains[9_999]);
-    assert!(gains[10_000..14_000].windows(2).all(|w| w[1] <= w[0]) && gains[13_999] > p.mu, "K rose or reached mu with d = 0");
+    // (From a few samples after the removal: until then |s| may still stand above eps.)
+    assert!(gains[10_010..14_000].windows(2).all(|w| w[1] <= w[0]) && gains[13_999] > p.mu, "K rose or reached mu with d = 0");
     assert_eq!(gains[19_999], p.max_gain, "K at 20 s with d = 100");
     let s_end = (samples[19_999].ed + p.lam * samples[19_999].e).abs();
     assert!((s_end - p.phi * 100.0 / p.max_gain).abs() < 1e-3, "|s| = {s_end} at 20 s");
@@ -191,6 +193,42 @@ fn tde_gives_the_linear_error_dynamics_after_one_sample() {
     }
 }
 
+/// With samples missed (the torque held two or five periods) and the interval told, H_hat
+/// stays exact on the double integrator: tau = v - d at every sample after the first.
+#[test]
+fn tde_stays_exact_over_missed_samples_when_told_the_interval() {
+    let (h, d) = (1e-3, 7.0);
+    let p = TdeParams::default();
+    let mut ctl = TimeDelayControl::<1>::new(&p, h);
+    let r = Reference { q: Vector1::zeros(), qd: Vector1::zeros(), qdd: Vector1::zeros() };
+    let (mut q, mut qd, mut t) = (0.05, -0.2, 0.0);
+    for k in 0..600 {
+        let dt = match k % 100 {
+            37 => 2.0 * h,
+            71 => 5.0 * h,
+            _ => h,
+        };
+        if k > 0 {
+            ctl.set_interval(dt);
+        }
+        let tau = ctl.torque(&JointState { q: Vector1::new(q), qd: Vector1::new(qd) }, &r, &unit(), &Vector1::zeros())[0];
+        if k > 0 {
+            let v = -p.kd * qd - p.kp * q;
+            assert!((tau + d - v).abs() < 1e-9, "sample {k} (after {dt} s): tau {tau}, v - d {}", v - d);
+        }
+        // The next sample comes after the interval the match above gives it.
+        let next = match (k + 1) % 100 {
+            37 => 2.0 * h,
+            71 => 5.0 * h,
+            _ => h,
+        };
+        q += qd * next + 0.5 * (tau + d) * next * next;
+        qd += (tau + d) * next;
+        t += next;
+    }
+    assert!(t > 0.6);
+}
+
 /// The ESO's error from (q, q', 0) against a constant d obeys `(s + w_o)^3`:
 /// `x3_hat - d = -d exp(-w_o t) (1 + w_o t + (w_o t)^2 / 2)`; forward Euler over h errs by
 /// O(w_o h) relative (on one pole at -w_o at most w_o h / (2 e) of the mode), the tolerance
@@ -204,7 +242,7 @@ fn adrc_eso_and_loop_follow_their_characteristic_polynomials() {
         let mut ctl = Adrc::<1>::new(p, h);
         let mut worst_eso: f64 = 0.0;
         run(&mut ctl, h, (0.3 / h) as usize, 0.05, 0.1, &|_| d, &mut |x, c| {
-            let t = x.t + h; // the estimate after a sample is the next sample's
+            let t = x.t;
             let want = -d * (-wo * t).exp() * (1.0 + wo * t + 0.5 * (wo * t).powi(2));
             worst_eso = worst_eso.max((c.estimate().unwrap()[2][0] - d - want).abs());
         });

@@ -55,17 +55,19 @@ impl Default for AdaptiveSmcParams {
 #[derive(Clone, Debug)]
 pub struct AdaptiveSmc<const N: usize> {
     p: AdaptiveSmcParams,
-    h: f64,
+    dt: f64,
     k: SVector<f64, N>,
+    /// K' at the previous sample, rad/s^3 (zero before the first).
+    rate: SVector<f64, N>,
 }
 
 impl<const N: usize> AdaptiveSmc<N> {
-    /// The law at K = k0, adapting over the sample period `h`, s.
+    /// The law at K = k0, adapting over the sample period `h`, s, until told otherwise.
     pub fn new(p: AdaptiveSmcParams, h: f64) -> Self {
-        Self { p, h, k: SVector::repeat(p.k0) }
+        Self { p, dt: h, k: SVector::repeat(p.k0), rate: SVector::zeros() }
     }
 
-    /// Each joint's gain K, rad/s^2, the next sample will use.
+    /// Each joint's gain K, rad/s^2, the last sample used.
     pub fn gain(&self) -> &SVector<f64, N> {
         &self.k
     }
@@ -86,15 +88,19 @@ impl<const N: usize> Controller<N> for AdaptiveSmc<N> {
 
     fn reset(&mut self) {
         self.k = SVector::repeat(self.p.k0);
+        self.rate = SVector::zeros();
+    }
+
+    fn set_interval(&mut self, dt: f64) {
+        self.dt = dt;
     }
 
     fn torque(&mut self, x: &JointState<N>, r: &Reference<N>, d: &DynamicsTerms<N>, comp: &SVector<f64, N>) -> SVector<f64, N> {
-        let (p, h, k) = (self.p, self.h, &mut self.k);
+        let (p, dt, k, rate) = (self.p, self.dt, &mut self.k, &mut self.rate);
         linear_surface_torque(x, r, d, comp, p.lam, |i, s| {
-            let v = -k[i] * sat_layer(s, p.phi);
-            let rate = if k[i] > p.mu { p.k_bar * s.abs() * sign(s.abs() - p.eps) } else { p.mu };
-            k[i] = (k[i] + h * rate).clamp(p.mu, p.max_gain);
-            v
+            k[i] = (k[i] + dt * rate[i]).clamp(p.mu, p.max_gain);
+            rate[i] = if k[i] > p.mu { p.k_bar * s.abs() * sign(s.abs() - p.eps) } else { p.mu };
+            -k[i] * sat_layer(s, p.phi)
         })
     }
 }

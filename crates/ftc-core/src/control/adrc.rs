@@ -10,8 +10,9 @@
 //! `x1_hat' = x2_hat - beta1 e_o`, `x2_hat' = x3_hat + a - beta2 e_o`, `x3_hat' = -beta3 e_o`.
 //! Law: `a = q_d'' - 2 w_c (x2_hat - q_d') - w_c^2 (x1_hat - q_d) - x3_hat`,
 //! `tau = M a + C q' + G`: with the estimate converged the error obeys `(s + w_c)^2`.
-//! The ESO is integrated by the law, forward Euler over the sample period h, from
-//! `(q, q', 0)` at the first sample after a reset. No observer compensation: x3 is the
+//! The ESO is integrated by the law, forward Euler from the previous sample's derivatives over
+//! the interval since it (h on a regular clock), from `(q, q', 0)` at the first sample after
+//! a reset. No observer compensation: x3 is the
 //! law's own estimate.
 
 use nalgebra::SVector;
@@ -43,20 +44,22 @@ impl Default for AdrcParams {
 #[derive(Clone, Debug)]
 pub struct Adrc<const N: usize> {
     p: AdrcParams,
-    h: f64,
-    eso: Option<[SVector<f64, N>; 3]>,
+    dt: f64,
+    /// (x1_hat, x2_hat, x3_hat) and their derivatives at the previous sample.
+    eso: Option<([SVector<f64, N>; 3], [SVector<f64, N>; 3])>,
 }
 
 impl<const N: usize> Adrc<N> {
-    /// The law, its ESO started at the first sample, integrated over `h`, s.
+    /// The law, its ESO started at the first sample, integrated over `h`, s, until told
+    /// otherwise.
     pub fn new(p: AdrcParams, h: f64) -> Self {
-        Self { p, h, eso: None }
+        Self { p, dt: h, eso: None }
     }
 
-    /// The ESO's (x1_hat rad, x2_hat rad/s, x3_hat rad/s^2) for the next sample; None before
+    /// The ESO's (x1_hat rad, x2_hat rad/s, x3_hat rad/s^2) the last sample used; None before
     /// the first.
     pub fn estimate(&self) -> Option<&[SVector<f64, N>; 3]> {
-        self.eso.as_ref()
+        self.eso.as_ref().map(|(x, _)| x)
     }
 }
 
@@ -77,16 +80,20 @@ impl<const N: usize> Controller<N> for Adrc<N> {
         self.eso = None;
     }
 
+    fn set_interval(&mut self, dt: f64) {
+        self.dt = dt;
+    }
+
     fn torque(&mut self, x: &JointState<N>, r: &Reference<N>, d: &DynamicsTerms<N>, _c: &SVector<f64, N>) -> SVector<f64, N> {
-        let (wc, wo, h) = (self.p.omega_c, self.p.omega_o, self.h);
-        let [x1, x2, x3] = self.eso.get_or_insert_with(|| [x.q, x.qd, SVector::zeros()]);
-        let a = r.qdd - (*x2 - r.qd) * (2.0 * wc) - (*x1 - r.q) * (wc * wc) - *x3;
-        let eo = *x1 - x.q;
-        // Every derivative from the estimate at t before any of it moves (forward Euler).
-        let (d1, d2, d3) = (*x2 - eo * (3.0 * wo), *x3 + a - eo * (3.0 * wo * wo), -eo * (wo * wo * wo));
-        *x1 += d1 * h;
-        *x2 += d2 * h;
-        *x3 += d3 * h;
+        let (wc, wo, dt) = (self.p.omega_c, self.p.omega_o, self.dt);
+        let (xh, rate) = self.eso.get_or_insert_with(|| ([x.q, x.qd, SVector::zeros()], [SVector::zeros(); 3]));
+        for (xi, di) in xh.iter_mut().zip(rate.iter()) {
+            *xi += di * dt;
+        }
+        let [x1, x2, x3] = *xh;
+        let a = r.qdd - (x2 - r.qd) * (2.0 * wc) - (x1 - r.q) * (wc * wc) - x3;
+        let eo = x1 - x.q;
+        *rate = [x2 - eo * (3.0 * wo), x3 + a - eo * (3.0 * wo * wo), -eo * (wo * wo * wo)];
         d.m * a + d.bias
     }
 }

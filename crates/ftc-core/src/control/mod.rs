@@ -58,6 +58,13 @@ pub trait Controller<const N: usize>: Send {
     /// Back to the state before the first sample (integrators, adapted gains, delayed
     /// samples); nothing for a law without state.
     fn reset(&mut self) {}
+
+    /// The time since the previous sample, s, given before [`Controller::torque`]: the online
+    /// block's measured interval (exactly h on a regular clock). A law with state integrates
+    /// it over this interval; until told, over its construction's h.
+    fn set_interval(&mut self, dt: f64) {
+        let _ = dt;
+    }
 }
 
 /// The linear sliding variable `s = e' + Lambda e` (Slotine and Li 1991, (7.3) for n = 2),

@@ -4,7 +4,8 @@
 //! `tau = M (q_d'' - Lambda e' - Omega_c + v) + C q' + G`, e = q - q_d as in the CTC.
 //! With the exact model s' = v + d: s and s' reach zero in finite time when |d'| <= L and
 //! k2 > L, k1^2 >= 4 L (k2 + L) / (k2 - L) (Levant 1993's sufficient condition).
-//! z is integrated by the law itself, forward Euler over the sample period h.
+//! z is integrated by the law itself, forward Euler from the previous sample's sign(s) over
+//! the interval since it (h on a regular clock).
 
 use nalgebra::SVector;
 use serde::{Deserialize, Serialize};
@@ -40,17 +41,19 @@ impl Default for SuperTwistingParams {
 #[derive(Clone, Debug)]
 pub struct SuperTwistingSmc<const N: usize> {
     p: SuperTwistingParams,
-    h: f64,
+    dt: f64,
     z: SVector<f64, N>,
+    /// z' = -k2 sign(s) at the previous sample, rad/s^3 (zero before the first).
+    rate: SVector<f64, N>,
 }
 
 impl<const N: usize> SuperTwistingSmc<N> {
-    /// The law at z = 0, integrating z over the sample period `h`, s.
+    /// The law at z = 0, integrating z over the sample period `h`, s, until told otherwise.
     pub fn new(p: SuperTwistingParams, h: f64) -> Self {
-        Self { p, h, z: SVector::zeros() }
+        Self { p, dt: h, z: SVector::zeros(), rate: SVector::zeros() }
     }
 
-    /// The integral term z, rad/s^2, the next sample will use.
+    /// The integral term z, rad/s^2, the last sample used.
     pub fn integral(&self) -> &SVector<f64, N> {
         &self.z
     }
@@ -71,15 +74,19 @@ impl<const N: usize> Controller<N> for SuperTwistingSmc<N> {
 
     fn reset(&mut self) {
         self.z = SVector::zeros();
+        self.rate = SVector::zeros();
+    }
+
+    fn set_interval(&mut self, dt: f64) {
+        self.dt = dt;
     }
 
     fn torque(&mut self, x: &JointState<N>, r: &Reference<N>, d: &DynamicsTerms<N>, comp: &SVector<f64, N>) -> SVector<f64, N> {
-        let (p, h, z) = (self.p, self.h, &mut self.z);
+        let (p, dt, z, rate) = (self.p, self.dt, &mut self.z, &mut self.rate);
         linear_surface_torque(x, r, d, comp, p.lam, |i, s| {
-            let v = -p.k1 * s.abs().sqrt() * sign(s) + z[i];
-            // z(t + h) from sign(s(t)): the term v uses is the one integrated up to t.
-            z[i] -= h * p.k2 * sign(s);
-            v
+            z[i] += dt * rate[i];
+            rate[i] = -p.k2 * sign(s);
+            -p.k1 * s.abs().sqrt() * sign(s) + z[i]
         })
     }
 }

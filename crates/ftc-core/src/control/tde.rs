@@ -4,8 +4,9 @@
 //! from one sample ago: `tau = M_bar (q_d'' - Kd e' - Kp e) + H_hat`,
 //! `H_hat = tau(t - h) - M_bar q''(t - h)`, e = q - q_d as in the CTC.
 //!
-//! q''(t - h) is the backward difference `(q'(t) - q'(t - h)) / h` of the measured velocities:
-//! the mean acceleration over the period the held tau(t - h) drove, so on a unit-mass double
+//! q''(t - h) is the backward difference `(q'(t) - q'(t - h)) / h` of the measured velocities,
+//! h being the interval since the previous sample (the online block's measured one): the mean
+//! acceleration over the period the held tau(t - h) drove, so on a unit-mass double
 //! integrator with M_bar = 1 and a constant disturbance H_hat is exact from the second sample
 //! on and the error obeys `e'' + Kd e' + Kp e = 0` (sampled). Stable while
 //! `|| I - M^-1 M_bar || < 1` (the TDC condition, e.g. Jin et al.). At the first sample after a reset there is
@@ -23,8 +24,8 @@ use crate::state::JointState;
 
 /// The TDC's gains. Defaults: Kp = 200 1/s^2 and Kd = 10 1/s, the CTC's, so the error
 /// dynamics have the CTC's poles; M_bar empty: the diagonal of the nominal M at the first
-/// measured state after a reset (for the PUMA 560 the motor inertias dominate it, so
-/// `|| I - M^-1 M_bar ||` stays below 1 along the paper's trajectory).
+/// measured state after a reset (on `paper-fault`'s PUMA 560 run `|| I - M^-1 M_bar ||` then
+/// stays at most 0.48, Frobenius norm, checked in the tests).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct TdeParams {
@@ -47,17 +48,18 @@ impl Default for TdeParams {
 pub struct TimeDelayControl<const N: usize> {
     kp: f64,
     kd: f64,
-    h: f64,
+    dt: f64,
     given: Option<SVector<f64, N>>,
     m_bar: Option<SVector<f64, N>>,
     previous: Option<(SVector<f64, N>, SVector<f64, N>)>,
 }
 
 impl<const N: usize> TimeDelayControl<N> {
-    /// The law over the sample period `h`, s; `p.m_bar` has N entries or none.
+    /// The law over the sample period `h`, s, until told otherwise; `p.m_bar` has N entries
+    /// or none.
     pub fn new(p: &TdeParams, h: f64) -> Self {
         let given = (p.m_bar.len() == N).then(|| SVector::from_fn(|i, _| p.m_bar[i]));
-        Self { kp: p.kp, kd: p.kd, h, given, m_bar: given, previous: None }
+        Self { kp: p.kp, kd: p.kd, dt: h, given, m_bar: given, previous: None }
     }
 
     /// M_bar's diagonal, kg m^2; None before the first sample when taken from M.
@@ -84,11 +86,15 @@ impl<const N: usize> Controller<N> for TimeDelayControl<N> {
         self.previous = None;
     }
 
+    fn set_interval(&mut self, dt: f64) {
+        self.dt = dt;
+    }
+
     fn torque(&mut self, x: &JointState<N>, r: &Reference<N>, d: &DynamicsTerms<N>, _c: &SVector<f64, N>) -> SVector<f64, N> {
         let m_bar = *self.m_bar.get_or_insert_with(|| d.m.diagonal());
         let v = r.qdd - (x.qd - r.qd) * self.kd - (x.q - r.q) * self.kp;
         let h_hat = match &self.previous {
-            Some((qd, tau)) => tau - m_bar.component_mul(&((x.qd - qd) / self.h)),
+            Some((qd, tau)) => tau - m_bar.component_mul(&((x.qd - qd) / self.dt)),
             None => d.bias + (d.m - SMatrix::from_diagonal(&m_bar)) * v,
         };
         let tau = m_bar.component_mul(&v) + h_hat;

@@ -473,6 +473,7 @@ impl<M: RobotModel<N>, const N: usize> FaultTolerantController<M, N> {
             Some(j) => self.slots[j].observer.compensation(&x.qd),
             None => SVector::zeros(),
         };
+        self.controller.set_interval(interval);
         let commanded = self.controller.torque(x, r, &d, &comp);
         if let Some(i) = commanded.iter().position(|v| !v.is_finite()) {
             return Err(self.fail(Status::NonFiniteTorque, i, commanded[i]));
