@@ -14,7 +14,8 @@ use crate::state::JointState;
 /// The boundary-layer SMC's gains. Defaults: Lambda = 10 1/s, the CTC's Kd (the same weight
 /// of e' against e); K = 51 rad/s^2, the NFTSMC's reaching gain (= Gamma + a of the GFxTSMC,
 /// for a fair comparison); phi = 0.5 rad/s, so the layer's pole -K/phi = -102 1/s lies a
-/// decade above Lambda and ten samples of h = 1 ms away from the sampled loop's limit.
+/// decade above Lambda, with h K / phi = 0.1 at h = 1 ms, far inside the sampled layer's
+/// limit of 2.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SmcBoundaryLayerParams {

@@ -16,9 +16,9 @@ use crate::robot::DynamicsTerms;
 use crate::state::JointState;
 
 /// The super-twisting SMC's gains. Defaults: Lambda = 10 1/s as the boundary-layer SMC
-/// (the CTC's Kd); k1 = 1.5 L^(1/2) and k2 = 1.1 L, Levant's usual tuning, for
-/// L = 100 rad/s^3 (the faults of `paper-fault` change within tenths of a second by tens
-/// of rad/s^2).
+/// (the CTC's Kd); k1 = 1.5 L^(1/2) and k2 = 1.1 L, Levant's usual tuning, for an assumed
+/// L = 100 rad/s^3 (a choice: no bound on the rate of `paper-fault`'s lumped term is derived;
+/// these gains satisfy Levant's sufficient condition only up to L = 30 rad/s^3).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SuperTwistingParams {
