@@ -40,13 +40,16 @@ impl Default for AdrcParams {
     }
 }
 
+/// Per joint (x1_hat, x2_hat, x3_hat), or their derivatives.
+pub type EsoVector<const N: usize> = [SVector<f64, N>; 3];
+
 /// The ADRC with its ESO state (x1_hat, x2_hat, x3_hat) per joint.
 #[derive(Clone, Debug)]
 pub struct Adrc<const N: usize> {
     p: AdrcParams,
     dt: f64,
     /// (x1_hat, x2_hat, x3_hat) and their derivatives at the previous sample.
-    eso: Option<([SVector<f64, N>; 3], [SVector<f64, N>; 3])>,
+    eso: Option<(EsoVector<N>, EsoVector<N>)>,
 }
 
 impl<const N: usize> Adrc<N> {
@@ -58,7 +61,7 @@ impl<const N: usize> Adrc<N> {
 
     /// The ESO's (x1_hat rad, x2_hat rad/s, x3_hat rad/s^2) the last sample used; None before
     /// the first.
-    pub fn estimate(&self) -> Option<&[SVector<f64, N>; 3]> {
+    pub fn estimate(&self) -> Option<&EsoVector<N>> {
         self.eso.as_ref().map(|(x, _)| x)
     }
 }
