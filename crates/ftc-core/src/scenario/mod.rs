@@ -10,9 +10,9 @@ mod validate;
 
 use serde::{Deserialize, Serialize};
 
-use crate::control::{CtcParams, GfxtsmcParams, NftsmcParams};
+use crate::control::{AdaptiveSmcParams, AdrcParams, CtcParams, GfxtsmcParams, NftsmcParams, SmcBoundaryLayerParams, SuperTwistingParams, TdeParams};
 use crate::fault::{Fault, FrictionTerm, SensorFault, TrigSeries};
-use crate::observer::{FxtsmoParams, FxtsosmoParams, MomentumParams};
+use crate::observer::{FxtsmoParams, FxtsosmoParams, MomentumParams, NdoParams};
 use crate::online::{AntiWindup, ObserverTorque, SafeOutput, SensorAccommodationMode, TimeScalingMode};
 use crate::state::{DivergenceGuard, Timing};
 use crate::trajectory::{AnyTrajectory, HarmonicJoint, HarmonicTrajectory, QuinticTrajectory, SineSumJoint, SineSumTrajectory};
@@ -25,9 +25,9 @@ pub use crate::observer::healthy_bound::{default_uncertainty_hold, UncertaintySp
 pub const PAPER_JOINTS: usize = 3;
 
 /// Names accepted by `--controller`.
-pub const CONTROLLERS: [&str; 3] = ["ctc", "nftsmc", "gfxtsmc"];
+pub const CONTROLLERS: [&str; 8] = ["ctc", "nftsmc", "gfxtsmc", "smc", "stsmc", "asmc", "tde", "adrc"];
 /// Names accepted by `--observer` / `--monitor`.
-pub const OBSERVERS: [&str; 3] = ["fxtsmo", "fxtsosmo", "momentum"];
+pub const OBSERVERS: [&str; 4] = ["fxtsmo", "fxtsosmo", "momentum", "ndo"];
 /// Built-in scenario names: the paper's three, then the same faults on the rigid-body engine.
 pub const SCENARIOS: [&str; 5] = ["paper-fault", "paper-lumped", "paper-fault-literal", "paper-fault-rtb", "puma560-6dof-fault"];
 
@@ -140,7 +140,7 @@ pub struct SensorNoise {
     pub velocity_std: Vec<f64>,
 }
 
-/// Both observers' gains (`[observers.fxtsmo]`, `[observers.fxtsosmo]`), whichever run.
+/// Every observer's gains (`[observers.*]`), whichever run.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, Default)]
 #[serde(deny_unknown_fields)]
 pub struct ObserverConfig {
@@ -151,6 +151,9 @@ pub struct ObserverConfig {
     /// The generalized-momentum observer (a detector beside the paper's, used on real arms).
     #[serde(default)]
     pub momentum: MomentumParams,
+    /// The nonlinear disturbance observer (Chen et al. 2000).
+    #[serde(default)]
+    pub ndo: NdoParams,
 }
 
 /// Every controller's gains (`[controllers.*]`), whichever runs.
@@ -163,6 +166,21 @@ pub struct ControllerConfig {
     pub nftsmc: NftsmcParams,
     /// The paper's GFxTSMC (45)-(52), (58).
     pub gfxtsmc: GfxtsmcParams,
+    /// Boundary-layer SMC (Slotine and Li 1991).
+    #[serde(default)]
+    pub smc: SmcBoundaryLayerParams,
+    /// Super-twisting SMC (Levant 1993).
+    #[serde(default)]
+    pub stsmc: SuperTwistingParams,
+    /// Adaptive-gain SMC (Plestan et al. 2010).
+    #[serde(default)]
+    pub asmc: AdaptiveSmcParams,
+    /// Time-delay control (Hsia and Gao 1990; Youcef-Toumi and Ito 1990).
+    #[serde(default)]
+    pub tde: TdeParams,
+    /// ADRC with a linear ESO (Han 2009; Gao 2003).
+    #[serde(default)]
+    pub adrc: AdrcParams,
 }
 
 /// Fault detection of Remark 3 (SPEC section 4), identification and the sensor-consistency
