@@ -61,12 +61,7 @@ pub struct TimeScalingMetrics {
     pub hold_fits: bool,
 }
 
-/// The scaling's state as a sample records it: path time, speed, stopping, hold fits.
-pub(crate) fn scaling_row(s: &crate::online::ScalingState) -> [f64; 4] {
-    [s.path_time, s.speed, if s.stopping { 1.0 } else { 0.0 }, if s.hold_fits { 1.0 } else { 0.0 }]
-}
-
-/// Folds one sample's `scaling_row` into the run's metrics so far.
+/// Folds one sample's `ScalingState::row` into the run's metrics so far.
 pub(crate) fn fold_scaling(m: Option<TimeScalingMetrics>, t: f64, row: [f64; 4]) -> TimeScalingMetrics {
     let m = m.unwrap_or(TimeScalingMetrics { path_time: 0.0, slowest_speed: 1.0, stopped_at: None, hold_fits: true });
     TimeScalingMetrics { path_time: row[0], slowest_speed: m.slowest_speed.min(row[1]), stopped_at: m.stopped_at.or((row[2] != 0.0).then_some(t)), hold_fits: m.hold_fits && row[3] != 0.0 }

@@ -253,7 +253,7 @@ impl<const N: usize> Recorder<N> for MetricsAccumulator<N> {
             }
         }
         if let Some(ts) = s.time_scaling {
-            self.time_scaling = Some(fold_scaling(self.time_scaling, s.t, scaling_row(ts)));
+            self.time_scaling = Some(fold_scaling(self.time_scaling, s.t, ts.row()));
         }
         if let Some(joints) = s.reconstruction {
             let seen = self.reconstruction.get_or_insert([(None, None); N]);

@@ -76,6 +76,13 @@ pub struct ScalingState {
     pub hold_fits: bool,
 }
 
+impl ScalingState {
+    /// As a recording's row holds it: path time, speed, stopping (0/1), hold fits (0/1).
+    pub fn row(&self) -> [f64; 4] {
+        [self.path_time, self.speed, if self.stopping { 1.0 } else { 0.0 }, if self.hold_fits { 1.0 } else { 0.0 }]
+    }
+}
+
 impl Default for ScalingState {
     fn default() -> Self {
         Self { path_time: 0.0, speed: 1.0, acceleration: 0.0, target: 1.0, stopping: false, hold_fits: true }

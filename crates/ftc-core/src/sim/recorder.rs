@@ -59,7 +59,7 @@ const JOINT_GROUPS: [(&str, &str); 6] =
 /// Per observer: omega_hat, k, alarm, then the identification (kind code, loss, its std).
 const OBSERVER_GROUPS: usize = 6;
 
-/// The time scaling's columns, in the order of `metrics::scaling_row`.
+/// The time scaling's columns, in the order of `ScalingState::row`.
 const SCALING: [(&str, &str); 4] = [("scaling.path_time", "s"), ("scaling.speed", "1"), ("scaling.stopping", "1"), ("scaling.hold_fits", "1")];
 
 const CARTESIAN: [&str; 6] = ["x", "y", "z", "x_d", "y_d", "z_d"];
@@ -174,7 +174,7 @@ impl<const N: usize> Recorder<N> for RecordingSink {
             }
         }
         if let (Some(base), Some(ts)) = (self.scaling_base, s.time_scaling) {
-            row[base..base + 4].copy_from_slice(&crate::metrics::scaling_row(ts));
+            row[base..base + 4].copy_from_slice(&ts.row());
         }
     }
 }
