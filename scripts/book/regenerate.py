@@ -12,6 +12,7 @@ Generator            ftc commands                                               
 paper                ftc paper --out P --no-figures                              paper-rms paper-cartesian paper-chatter paper-estimation paper-detection identification paper-limit-violations
 claims               ftc paper, ftc observer-study, ftc run (paper-fault-literal: ctc, nftsmc)   paper-claims observer-study
 robustness           ftc robustness --out R --no-figures                         robustness-limits robustness-sensor robustness-accommodation robustness-degradation
+baselines            ftc run --scenario paper-fault --controller LAW (11 runs)   baselines-paper-fault
 bounds               ftc settle --out S; ftc bounds --scenario paper-fault --json  bounds-paper-fault settle-comparison settle-closed-loop
 limits               ftc scenario show paper-fault; ftc run FILE (13 cases)      limits-cases
 sensor               ftc scenario show paper-fault; ftc run FILE (7 cases)       sensor-kinds
@@ -41,6 +42,7 @@ GENERATORS: dict[str, list[str]] = {
     "paper": ["paper-rms", "paper-cartesian", "paper-chatter", "paper-estimation", "paper-detection", "identification", "paper-limit-violations"],
     "claims": ["paper-claims", "observer-study"],
     "robustness": ["robustness-limits", "robustness-sensor", "robustness-accommodation", "robustness-degradation"],
+    "baselines": ["baselines-paper-fault"],
     "bounds": ["bounds-paper-fault", "settle-comparison", "settle-closed-loop"],
     "limits": ["limits-cases"],
     "sensor": ["sensor-kinds"],
@@ -110,6 +112,10 @@ def run(group: str, o: Outputs, book: Path) -> None:
         import robustness_tables
 
         robustness_tables.main([str(o.get("robustness", "robustness", "--no-figures"))] + b)
+    elif group == "baselines":
+        import baselines_table
+
+        baselines_table.main([o.binary, str(o.tmp / "baselines")] + b)
     elif group == "bounds":
         import settle_tables
 
