@@ -25,6 +25,7 @@ pub mod run_files;
 pub mod scenario_file;
 pub mod settle;
 pub mod sweep;
+pub mod tune;
 
 pub use error::Error;
 pub use figures::{FigureFailure, Figures, NoFigures};

@@ -2,3 +2,4 @@
 //! the allocation-counting tests stay apart because they install their own global allocator.
 
 mod robustness;
+mod tune;

@@ -204,7 +204,7 @@ fn pick(l: &impl Plan, indices: &[usize]) -> Result<Vec<Case>, Error> {
 
 /// Cases per lockstep group when `n` cases share this machine's threads: LANES, unless that
 /// would leave threads without a group (4 cases on 2 threads run as 2 + 2, not 4 + 0).
-fn group_size(n: usize) -> usize {
+pub(crate) fn group_size(n: usize) -> usize {
     n.div_ceil(rayon::current_num_threads().max(1)).clamp(1, LANES)
 }
 
