@@ -43,6 +43,9 @@ enum Command {
     Robustness(robustness::Args),
     /// How the observer comparison (Fig. 2) moves with phi_f and the Euler sub-steps.
     ObserverStudy(observer_study::Args),
+    /// Tune a law's gains by CMA-ES against a stated cost over scenarios, the same budget of
+    /// runs for every law; tune.json and LAW-tuned.toml.
+    Tune(tune::Args),
     /// Fixed-time settling-time bounds (SPEC section 6) of a scenario's gains, with their conditions.
     Bounds(bounds::Args),
     /// Settling-time study: comparison systems and the closed loop from many initial errors vs the bounds.
@@ -64,6 +67,7 @@ fn main() -> ExitCode {
         Command::Evaluate(a) => evaluate::run(a),
         Command::Robustness(a) => robustness::run(a),
         Command::ObserverStudy(a) => observer_study::run(a),
+        Command::Tune(a) => tune::run(a),
         Command::Bounds(a) => bounds::run(a),
         Command::Settle(a) => settle::run(a),
         Command::Dynamics(a) => dynamics::run(a),

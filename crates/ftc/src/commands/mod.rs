@@ -13,3 +13,4 @@ pub mod scenario;
 pub mod settle;
 pub mod sweep;
 pub mod sweep_merge;
+pub mod tune;
