@@ -49,6 +49,7 @@ __all__ = [
     "bounds",
     "sweep",
     "evaluate",
+    "tune",
     "names",
     "STATUS_OK",
     "STATUS_NON_FINITE_MEASUREMENT",
@@ -292,6 +293,26 @@ def evaluate(campaign: Union[str, "os.PathLike[str]"], out: Union[str, "os.PathL
         return json.loads((Path(out) / "report.json").read_text())
     _, report = _native.evaluate_to_dir(os.fspath(p), os.fspath(out), resume)
     return json.loads(report)
+
+
+def tune(law: str, scenarios: Union[Any, Sequence[Any]] = "paper-fault", budget: int = 200, seed: int = 0, sigma0: float = 0.5, weights: Optional[Dict[str, float]] = None, out: Union[None, str, "os.PathLike[str]"] = None) -> Dict[str, Any]:
+    """``law``'s gains tuned by CMA-ES, as ``ftc tune``: the cost (``cost_definition`` in the
+    report) is the mean over ``scenarios`` (a Scenario, a built-in name or a scenario file's
+    path, or a list of them) and ``budget`` counts runs of one scenario, the start's included.
+    ``weights`` sets any of ``torque``, ``chatter``, ``limits``, ``incomplete`` (the rest keep
+    their defaults). Returns tune.json as a dict; with ``out``, also writes tune.json and
+    LAW-tuned.toml there. The same arguments give the same report on any number of threads."""
+    if isinstance(scenarios, (str, os.PathLike, Scenario)):
+        scenarios = [scenarios]
+    w = dict(weights or {})
+    known = ("torque", "chatter", "limits", "incomplete")
+    unknown = sorted(set(w) - set(known))
+    if unknown:
+        raise ValueError(f"tune: weights {unknown}: the weights are {', '.join(known)}")
+    if isinstance(budget, bool) or not isinstance(budget, int) or budget < 0:
+        raise ValueError(f"tune: budget = {budget!r}: a whole number of runs, at least the number of scenarios")
+    text = _native.tune_json(law, list(scenarios), budget, seed, sigma0, [w.get(k) for k in known], None if out is None else os.fspath(out))
+    return json.loads(text)
 
 
 def names() -> Dict[str, List[str]]:

@@ -151,5 +151,8 @@ def sweep_finish(spec_text: str, base_dir: Path, out: Path, cases_run: int, seco
 def evaluate_to_dir(file: Path, out: Path, resume: bool = False) -> Tuple[str, str]:
     """``ftc evaluate FILE --out OUT``: (summary line, report.json's text)."""
 
+def tune_json(law: str, scenarios: List[Any], budget: int, seed: int, sigma0: float, weights: List[Optional[float]], out: Optional[str] = None) -> str:
+    """``ftc tune``: tune.json's text (GIL released); with ``out``, the files too."""
+
 def campaign_lines_on(spec_text: str, base_dir: Path, indices: Sequence[int], make_plant: Any, plant_substeps: Optional[int] = None) -> List[Tuple[int, str]]:
     """These runs of a campaign, each on ``make_plant(mjcf)``; (index, runs.partial.csv line) each."""
