@@ -45,7 +45,10 @@ fn a_small_ctc_tune_lowers_the_cost_and_never_rises_above_the_start() {
 
 #[test]
 fn a_start_that_cannot_be_beaten_is_kept() {
-    // One candidate after the start: whatever it costs, the report's best is no worse.
+    let only_start = tune::tune(&Options::new("tde", vec![short_fault()], 1)).unwrap();
+    assert!(only_start.generations.is_empty() && only_start.evaluations == 1);
+    assert_eq!((only_start.best.gains, only_start.best.cost), (only_start.start.gains, only_start.start.cost));
+    // One wild candidate after the start: whatever it costs, the report's best is no worse.
     let r = tune::tune(&Options { sigma0: 3.0, ..Options::new("smc", vec![short_fault()], 2) }).unwrap();
     assert_eq!(r.generations.len(), 1);
     assert!(r.best.cost <= r.start.cost);

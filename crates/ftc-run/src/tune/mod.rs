@@ -143,14 +143,16 @@ pub struct Report {
     pub generations: Vec<Generation>,
 }
 
-fn gains_of(paths: &[String], gains: &[f64]) -> Vec<Axis> {
-    paths.iter().zip(gains).map(|(p, x)| Axis { path: p.clone(), values: Some(vec![*x]), range: None, steps: None }).collect()
+/// The gains as the sweep engine's axes and case, to set with `apply`.
+fn gains_case(paths: &[String], gains: &[f64], index: usize) -> (Vec<Axis>, Case) {
+    let axes = paths.iter().zip(gains).map(|(p, x)| Axis { path: p.clone(), values: Some(vec![*x]), range: None, steps: None }).collect();
+    (axes, Case { index, values: gains.to_vec() })
 }
 
 /// The first scenario with the gains set, renamed `NAME-LAW-tuned` and running the law.
 pub fn tuned_scenario(o: &Options, paths: &[String], gains: &[f64]) -> Result<Scenario, Error> {
-    let axes = gains_of(paths, gains);
-    let mut s = apply(&o.scenarios[0].scenario, &axes, &Case { index: 0, values: axes.iter().map(|a| a.values.as_ref().map_or(0.0, |v| v[0])).collect() })?;
+    let (axes, case) = gains_case(paths, gains, 0);
+    let mut s = apply(&o.scenarios[0].scenario, &axes, &case)?;
     s.name = format!("{}-{}-tuned", o.scenarios[0].scenario.name, o.law);
     if s.run.controller != o.law {
         s.run.controller = o.law.clone();
@@ -166,8 +168,7 @@ fn costs(o: &Options, paths: &[String], candidates: &[Vec<f64>]) -> Vec<f64> {
     let mut owner = Vec::new();
     let mut valid = vec![true; candidates.len()];
     for (c, gains) in candidates.iter().enumerate() {
-        let axes = gains_of(paths, gains);
-        let case = Case { index: c, values: axes.iter().map(|a| a.values.as_ref().map_or(0.0, |v| v[0])).collect() };
+        let (axes, case) = gains_case(paths, gains, c);
         let built: Option<Vec<Job>> = o
             .scenarios
             .iter()
