@@ -174,7 +174,7 @@ fn from_py(v: &Bound<'_, PyAny>, like: Option<&toml::Value>, key: &str) -> Resul
 
 #[pymethods]
 impl Scenario {
-    /// A built-in scenario: "paper-fault", "paper-lumped", "paper-fault-literal", "paper-fault-rtb", "puma560-6dof-fault".
+    /// A built-in scenario: "paper-fault", "paper-lumped", "paper-fault-literal", "paper-fault-rtb", "puma560-6dof-fault", "panda-fault", "puma560-ranged-fault".
     #[staticmethod]
     fn builtin(py: Python<'_>, name: &str) -> PyResult<Self> {
         Self::builtin_named(py, name)

@@ -19,6 +19,7 @@ mod momentum;
 mod ndo;
 mod observers;
 mod online;
+mod other_arms;
 mod reference_akb;
 mod scenario_fuzz;
 mod sensor;

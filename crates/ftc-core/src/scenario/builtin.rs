@@ -3,19 +3,16 @@
 use std::f64::consts::{FRAC_PI_2, PI};
 
 use super::*;
-use crate::fault::{FaultKind, TimeProfile, TrigTerm};
+use super::derive::{fault, paper_additive_terms};
+use crate::fault::{FaultKind, TrigTerm};
 
 fn trig(sin: f64, cos: f64, omega: f64) -> TrigTerm {
     TrigTerm { sin, cos, omega }
 }
 
-/// Every fault of the paper develops with the spec's default rate r = 10 1/s (abrupt).
-fn fault(joint: usize, onset: f64, kind: FaultKind) -> Fault {
-    Fault { joint, profile: TimeProfile::exponential(onset, 10.0), kind }
-}
 
 fn joint1_fault() -> Fault {
-    let signal = TrigSeries { offset: 0.0, terms: vec![trig(9.0, 0.0, 0.5), trig(0.0, 8.5, 0.5), trig(0.0, 12.0, 0.5)] };
+    let signal = TrigSeries { offset: 0.0, terms: paper_additive_terms() };
     fault(1, 10.0, FaultKind::Additive { signal })
 }
 
@@ -28,6 +25,8 @@ impl Scenario {
             "paper-fault-literal" => Some(Self::paper_fault_literal()),
             "paper-fault-rtb" => Some(Self::paper_fault_rtb()),
             "puma560-6dof-fault" => Some(Self::puma560_6dof_fault()),
+            "panda-fault" => Self::paper_fault_on_builtin("panda-fault", "paper-fault carried to the 7-joint Panda: reference in its joint ranges, additive fault in N m", "panda"),
+            "puma560-ranged-fault" => Self::paper_fault_on_builtin("puma560-ranged-fault", "paper-fault carried to the 6-joint Puma560 by panda-fault's rules: reference in its joint ranges", "puma560"),
             _ => None,
         }
     }

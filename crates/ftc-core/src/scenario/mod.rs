@@ -4,6 +4,7 @@
 //! blocks of a run.
 
 mod builtin;
+mod derive;
 mod file;
 mod joint_limits;
 mod validate;
@@ -17,6 +18,7 @@ use crate::online::{AntiWindup, ObserverTorque, SafeOutput, SensorAccommodationM
 use crate::state::{DivergenceGuard, Timing};
 use crate::trajectory::{AnyTrajectory, HarmonicJoint, HarmonicTrajectory, QuinticTrajectory, SineSumJoint, SineSumTrajectory};
 
+pub use derive::{derived_reference, home_and_amplitude, paper_additive_terms, peak_demand, same_frequency_peak, ADDITIVE_TORQUE_FRACTION, DEFAULT_VELOCITY_LIMIT, REFERENCE_RANGE_FRACTION, UNLIMITED_AMPLITUDE};
 pub use file::{parse_checked, ScenarioDiagnostic, ScenarioTextError};
 pub use validate::{FieldError, MAX_ACTUATION_DELAY};
 pub use crate::observer::healthy_bound::{default_uncertainty_hold, UncertaintySpec};
@@ -28,8 +30,9 @@ pub const PAPER_JOINTS: usize = 3;
 pub const CONTROLLERS: [&str; 8] = ["ctc", "nftsmc", "gfxtsmc", "smc", "stsmc", "asmc", "tde", "adrc"];
 /// Names accepted by `--observer` / `--monitor`.
 pub const OBSERVERS: [&str; 4] = ["fxtsmo", "fxtsosmo", "momentum", "ndo"];
-/// Built-in scenario names: the paper's three, then the same faults on the rigid-body engine.
-pub const SCENARIOS: [&str; 5] = ["paper-fault", "paper-lumped", "paper-fault-literal", "paper-fault-rtb", "puma560-6dof-fault"];
+/// Built-in scenario names: the paper's three, then the same faults on the rigid-body engine,
+/// then `paper-fault` carried to other arms by the rules of `Scenario::paper_fault_on`.
+pub const SCENARIOS: [&str; 7] = ["paper-fault", "paper-lumped", "paper-fault-literal", "paper-fault-rtb", "puma560-6dof-fault", "panda-fault", "puma560-ranged-fault"];
 
 /// Which arm: exactly one of a built-in model, a DH table, URDF or MJCF file (paths
 /// relative to the scenario file), with joints locked to make a reduced model.
@@ -589,14 +592,26 @@ impl RunSpec {
             observer: observer.map(Into::into),
             monitors: monitors.iter().map(|m| m.to_string()).collect(),
         };
-        vec![
-            r("fault-ctc", "paper-fault", "ctc", None, &[]),
-            r("fault-nftsmc", "paper-fault", "nftsmc", None, &[]),
-            r("fault-gfxtsmc", "paper-fault", "gfxtsmc", Some("fxtsosmo"), &["fxtsmo"]),
+        let mut runs = Self::fault_runs("fault", "paper-fault");
+        runs.extend([
             r("lumped-nftsmc", "paper-lumped", "nftsmc", None, &[]),
             r("lumped-gfxtsmc", "paper-lumped", "gfxtsmc", Some("fxtsosmo"), &["fxtsmo"]),
             r("fault-literal-gfxtsmc", "paper-fault-literal", "gfxtsmc", Some("fxtsosmo"), &["fxtsmo"]),
-        ]
+        ]);
+        runs
+    }
+
+    /// The paper's comparison on `scenario`: CTC, NFTSMC, GFxTSMC driven by the FxTSOSMO with
+    /// the FxTSMO watching; ids `PREFIX-LAW`.
+    pub fn fault_runs(prefix: &str, scenario: &str) -> Vec<RunSpec> {
+        let r = |controller: &str, observer: Option<&str>, monitors: &[&str]| RunSpec {
+            id: format!("{prefix}-{controller}"),
+            scenario: scenario.into(),
+            controller: controller.into(),
+            observer: observer.map(Into::into),
+            monitors: monitors.iter().map(|m| m.to_string()).collect(),
+        };
+        vec![r("ctc", None, &[]), r("nftsmc", None, &[]), r("gfxtsmc", Some("fxtsosmo"), &["fxtsmo"])]
     }
 }
 
