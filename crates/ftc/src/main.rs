@@ -28,7 +28,8 @@ enum Command {
     /// Robot models as files: `list`, or `show NAME [--urdf | --mjcf]` (DH table as TOML, URDF or
     /// MJCF) to copy and edit; `show --urdf-file F | --dh F | --mjcf-file F` converts files.
     Robot(robot::Args),
-    /// The built-in scenarios as files: `list`, or `show NAME` to print one to copy and edit.
+    /// The built-in scenarios as files: `list`, `show NAME` to print one to copy and edit, or
+    /// `derive --robot ARM` for paper-fault carried to another built-in arm.
     Scenario(scenario::Args),
     /// Every case of a sweep file (base scenario + axes), in parallel; CSV, Parquet, figure.
     Sweep(sweep::Args),

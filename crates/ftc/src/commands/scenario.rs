@@ -1,7 +1,8 @@
-//! `ftc scenario`: the built-in scenarios, listed or printed as TOML to copy and edit.
+//! `ftc scenario`: the built-in scenarios, listed or printed as TOML to copy and edit, and
+//! `paper-fault` derived for another built-in arm.
 
 use clap::Subcommand;
-use ftc_core::scenario::{Scenario, SCENARIOS};
+use ftc_core::scenario::{Scenario, ROBOTS, SCENARIOS};
 
 use crate::failure::Failure;
 
@@ -20,6 +21,16 @@ enum Action {
         #[arg(value_parser = clap::builder::PossibleValuesParser::new(SCENARIOS))]
         name: String,
     },
+    /// Print `paper-fault` carried to a built-in rigid-body arm as TOML (reference inside its
+    /// joint ranges, additive fault sized by its torque demand, the paper's losses and gains).
+    Derive {
+        /// The arm (the closed-form puma560-akb has no engine model to derive from).
+        #[arg(long, value_parser = clap::builder::PossibleValuesParser::new(&ROBOTS[1..]))]
+        robot: String,
+        /// The scenario's name (default: ROBOT-derived-fault).
+        #[arg(long)]
+        name: Option<String>,
+    },
 }
 
 pub fn run(a: Args) -> Result<(), Failure> {
@@ -31,6 +42,11 @@ pub fn run(a: Args) -> Result<(), Failure> {
             }
         }
         Action::Show { name } => print!("{}", builtin(&name)?.to_toml()),
+        Action::Derive { robot, name } => {
+            let name = name.unwrap_or_else(|| format!("{robot}-derived-fault"));
+            let s = Scenario::paper_fault_on_builtin(&name, &format!("paper-fault carried to {robot} (ftc scenario derive)"), &robot).ok_or_else(|| Failure::input(format!("--robot {robot}: no engine model; valid: {}", ROBOTS[1..].join(", "))))?;
+            print!("{}", s.to_toml());
+        }
     }
     Ok(())
 }
