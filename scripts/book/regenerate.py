@@ -13,6 +13,7 @@ paper                ftc paper --out P --no-figures                             
 claims               ftc paper, ftc observer-study, ftc run (paper-fault-literal: ctc, nftsmc)   paper-claims observer-study
 robustness           ftc robustness --out R --no-figures                         robustness-limits robustness-sensor robustness-accommodation robustness-degradation
 baselines            ftc run --scenario paper-fault --controller LAW (11 runs)   baselines-paper-fault
+other-arms           ftc run --scenario ARM --controller LAW (6 runs)            other-arms
 bounds               ftc settle --out S; ftc bounds --scenario paper-fault --json  bounds-paper-fault settle-comparison settle-closed-loop
 limits               ftc scenario show paper-fault; ftc run FILE (13 cases)      limits-cases
 sensor               ftc scenario show paper-fault; ftc run FILE (7 cases)       sensor-kinds
@@ -43,6 +44,7 @@ GENERATORS: dict[str, list[str]] = {
     "claims": ["paper-claims", "observer-study"],
     "robustness": ["robustness-limits", "robustness-sensor", "robustness-accommodation", "robustness-degradation"],
     "baselines": ["baselines-paper-fault"],
+    "other-arms": ["other-arms"],
     "bounds": ["bounds-paper-fault", "settle-comparison", "settle-closed-loop"],
     "limits": ["limits-cases"],
     "sensor": ["sensor-kinds"],
@@ -116,6 +118,10 @@ def run(group: str, o: Outputs, book: Path) -> None:
         import baselines_table
 
         baselines_table.main([o.binary, str(o.tmp / "baselines")] + b)
+    elif group == "other-arms":
+        import other_arms_table
+
+        other_arms_table.main([o.binary, str(o.tmp / "other-arms")] + b)
     elif group == "bounds":
         import settle_tables
 
