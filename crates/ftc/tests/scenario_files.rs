@@ -51,6 +51,21 @@ fn running_a_file_gives_the_builtins_metrics_byte_for_byte() {
     std::fs::remove_dir_all(&d).ok();
 }
 
+/// `ftc scenario derive` applies the built-ins' rules: with the built-in's name it prints the
+/// built-in, its description aside.
+#[test]
+fn derive_prints_the_derived_builtins() {
+    for (name, robot) in [("panda-fault", "panda"), ("puma560-ranged-fault", "puma560")] {
+        let o = ftc(&["scenario", "derive", "--robot", robot, "--name", name]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let derived = Scenario::from_toml(&String::from_utf8(o.stdout).unwrap(), name).unwrap_or_else(|e| panic!("{e}"));
+        let builtin = Scenario::builtin(name).unwrap();
+        assert_eq!(Scenario { description: builtin.description.clone(), ..derived }, builtin, "{name}");
+    }
+    let o = ftc(&["scenario", "derive", "--robot", "puma560-akb"]);
+    assert!(!o.status.success() && stderr(&o).contains("puma560-akb"), "the closed form has no engine model to derive from");
+}
+
 fn run_file(d: &std::path::Path, name: &str, contents: &[u8]) -> Output {
     let f = d.join(name);
     std::fs::write(&f, contents).unwrap();
