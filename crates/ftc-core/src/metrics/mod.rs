@@ -9,7 +9,7 @@ use crate::observer::{classify, AlarmKind, ConsistencyParams, DetectionSummary, 
 use crate::online::ReconstructedChannel;
 use crate::robot::range_excess;
 use crate::scenario::{RunSpec, Scenario};
-use crate::sim::{SimResult, StopReason};
+use crate::sim::{SimResult, StopReason, SCALING_COLUMNS};
 
 mod stream;
 mod threshold_grid;
@@ -226,13 +226,13 @@ struct Computed {
     time_scaling: Option<TimeScalingMetrics>,
 }
 
-/// How long after an observer alarm a sensor alarm still labels it `sensor`: the window W.
 /// The first time a joint's recorded channel code is not 0, and the last code that was not.
 fn reconstruction(t: &[f64], code: &[f64]) -> (Option<f64>, Option<ReconstructedChannel>) {
     let first = t.iter().zip(code).find(|(_, &c)| c != 0.0).map(|(&t, _)| t);
     (first, code.iter().rev().find(|&&c| c != 0.0).and_then(|&c| ReconstructedChannel::from_code(c)))
 }
 
+/// How long after an observer alarm a sensor alarm still labels it `sensor`: the window W.
 fn sensor_grace(scenario: &Scenario) -> f64 {
     let h = scenario.timing.sample_period;
     ConsistencyParams::<1>::intervals(scenario.detection.sensor_window, h) as f64 * h
@@ -322,11 +322,10 @@ pub fn compute<const N: usize>(run: &RunSpec, scenario: &Scenario, result: &SimR
         alarm_kind.push(joints(&format!("{name}.alarm")).iter().enumerate().map(|(i, a)| classify(i, first_alarm(&t, a), &sensor_alarm, grace, !scenario.online.sensor_accommodation.is_off())).collect());
     }
 
-    let time_scaling = result.recording.column_index("scaling.path_time").map(|_| {
-        let cols: Vec<Vec<f64>> = ["scaling.path_time", "scaling.speed", "scaling.stopping", "scaling.hold_fits"].iter().map(|c| col(result, c)).collect();
-        (0..t.len()).fold(None, |m, k| Some(fold_scaling(m, t[k], [cols[0][k], cols[1][k], cols[2][k], cols[3][k]])))
+    let time_scaling = result.recording.column_index(SCALING_COLUMNS[0].0).and_then(|_| {
+        let cols: Vec<Vec<f64>> = SCALING_COLUMNS.iter().map(|(c, _)| col(result, c)).collect();
+        (0..t.len()).fold(None, |m, k| Some(fold_scaling(m, t[k], std::array::from_fn(|c| cols[c][k]))))
     });
-    let time_scaling = time_scaling.flatten();
     let limit_violations = joints("q").iter().zip(result.joint_limits).map(|(q, lim)| limit_violations(q, lim)).collect();
     let tau = joints("tau");
     let torque_rms = tau.iter().map(|x| rms(x.iter().copied())).collect();

@@ -150,8 +150,8 @@ impl DynamicTimeScaling {
     }
 
     /// The reference at sample time t, `dt` s after the last accepted sample (0: the clock
-    /// refuses this one, the speed does not change), given each joint's torque limit, the identified effectiveness
-    /// (1 - loss) and the compensation of the identified additive faults, rad/s^2.
+    /// refuses this one, the speed does not change), given each joint's torque limit, the
+    /// identified effectiveness (1 - loss) and the compensation of what is not a loss, rad/s^2.
     #[allow(clippy::too_many_arguments)]
     pub fn reference<M: RobotModel<N>, const N: usize>(&mut self, t: f64, dt: f64, model: &M, trajectory: &AnyTrajectory<N>, limit: &SVector<f64, N>, effectiveness: &SVector<f64, N>, compensation: &SVector<f64, N>) -> Reference<N> {
         let p = self.p;

@@ -5,5 +5,5 @@ pub mod recorder;
 pub mod recording;
 
 pub use closed_loop::{advance, advance_lockstep, simulate, Checkpoint, LockstepRun, MeasurementNoise, Outcome, SimResult, StopReason};
-pub use recorder::{Recorder, RecordingSink, Sample};
+pub use recorder::{Recorder, RecordingSink, Sample, SCALING_COLUMNS};
 pub use recording::{ColumnSpec, Recording};

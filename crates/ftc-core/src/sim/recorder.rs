@@ -60,7 +60,7 @@ const JOINT_GROUPS: [(&str, &str); 6] =
 const OBSERVER_GROUPS: usize = 6;
 
 /// The time scaling's columns, in the order of `ScalingState::row`.
-const SCALING: [(&str, &str); 4] = [("scaling.path_time", "s"), ("scaling.speed", "1"), ("scaling.stopping", "1"), ("scaling.hold_fits", "1")];
+pub const SCALING_COLUMNS: [(&str, &str); 4] = [("scaling.path_time", "s"), ("scaling.speed", "1"), ("scaling.stopping", "1"), ("scaling.hold_fits", "1")];
 
 const CARTESIAN: [&str; 6] = ["x", "y", "z", "x_d", "y_d", "z_d"];
 
@@ -117,7 +117,7 @@ impl RecordingSink {
         }
         let scaling_base = scaled.then_some(cols.len());
         if scaled {
-            for (name, unit) in SCALING {
+            for (name, unit) in SCALING_COLUMNS {
                 cols.push(ColumnSpec { name: name.into(), unit });
             }
         }
