@@ -193,6 +193,27 @@ fn tde_gives_the_linear_error_dynamics_after_one_sample() {
     }
 }
 
+/// `m_bar_scale` s on the unit mass: the acceleration the law obtains, u = tau + d, obeys
+/// `u_k = s v_k + (1 - s) u_(k-1)` (H_hat is `(1 - s) tau_(k-1) - s d`), a pole at 1 - s, so
+/// the TDC condition `|1 - s| < 1` is the whole story: s in (0, 2) tracks, s > 2 diverges at
+/// the Nyquist frequency. M_bar is s times M's diagonal.
+#[test]
+fn tde_m_bar_scale_is_the_stability_condition_on_the_unit_mass() {
+    let h = 1e-3;
+    for (scale, stable) in [(0.5, true), (1.5, true), (2.2, false)] {
+        let p = TdeParams { m_bar_scale: scale, ..TdeParams::default() };
+        let mut ctl = TimeDelayControl::<1>::new(&p, h);
+        let samples = run(&mut ctl, h, 3_000, 0.05, 0.0, &|_| 7.0, &mut none);
+        assert_eq!(ctl.m_bar().map(|m| m[0]), Some(scale), "M_bar = s diag(M) = s");
+        let last = samples.last().map_or(f64::NAN, |x| x.e.abs());
+        if stable {
+            assert!(last < 1e-4, "s = {scale}: |e(3 s)| = {last:e}");
+        } else {
+            assert!(!(last < 1.0), "s = {scale}: |e(3 s)| = {last:e}, expected to diverge");
+        }
+    }
+}
+
 /// With samples missed (the torque held two or five periods) and the interval told, H_hat
 /// stays exact on the double integrator: tau = v - d at every sample after the first.
 #[test]

@@ -25,7 +25,9 @@ use crate::state::JointState;
 /// The TDC's gains. Defaults: Kp = 200 1/s^2 and Kd = 10 1/s, the CTC's, so the error
 /// dynamics have the CTC's poles; M_bar empty: the diagonal of the nominal M at the first
 /// measured state after a reset (on `paper-fault`'s PUMA 560 run `|| I - M^-1 M_bar ||` then
-/// stays at most 0.48, Frobenius norm, checked in the tests).
+/// stays at most 0.48, Frobenius norm, checked in the tests), times `m_bar_scale` (1). The
+/// scale is the TDC's stability knob: `I - s M^-1 D` has eigenvalues `1 - s lambda_i(M^-1 D)`,
+/// so an arm whose M is far from diagonal (no motor inertia, e.g. the Panda) needs s < 1.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct TdeParams {
@@ -35,11 +37,18 @@ pub struct TdeParams {
     pub kd: f64,
     /// Diagonal of M_bar per joint, kg m^2; empty: M's diagonal at the first sample.
     pub m_bar: Vec<f64>,
+    /// Factor on M_bar (given or taken from M), > 0.
+    #[serde(default = "default_m_bar_scale")]
+    pub m_bar_scale: f64,
+}
+
+fn default_m_bar_scale() -> f64 {
+    1.0
 }
 
 impl Default for TdeParams {
     fn default() -> Self {
-        Self { kp: 200.0, kd: 10.0, m_bar: Vec::new() }
+        Self { kp: 200.0, kd: 10.0, m_bar: Vec::new(), m_bar_scale: 1.0 }
     }
 }
 
@@ -50,6 +59,7 @@ pub struct TimeDelayControl<const N: usize> {
     kd: f64,
     dt: f64,
     given: Option<SVector<f64, N>>,
+    scale: f64,
     m_bar: Option<SVector<f64, N>>,
     previous: Option<(SVector<f64, N>, SVector<f64, N>)>,
 }
@@ -58,8 +68,8 @@ impl<const N: usize> TimeDelayControl<N> {
     /// The law over the sample period `h`, s, until told otherwise; `p.m_bar` has N entries
     /// or none.
     pub fn new(p: &TdeParams, h: f64) -> Self {
-        let given = (p.m_bar.len() == N).then(|| SVector::from_fn(|i, _| p.m_bar[i]));
-        Self { kp: p.kp, kd: p.kd, dt: h, given, m_bar: given, previous: None }
+        let given = (p.m_bar.len() == N).then(|| SVector::from_fn(|i, _| p.m_bar_scale * p.m_bar[i]));
+        Self { kp: p.kp, kd: p.kd, dt: h, given, scale: p.m_bar_scale, m_bar: given, previous: None }
     }
 
     /// M_bar's diagonal, kg m^2; None before the first sample when taken from M.
@@ -91,7 +101,8 @@ impl<const N: usize> Controller<N> for TimeDelayControl<N> {
     }
 
     fn torque(&mut self, x: &JointState<N>, r: &Reference<N>, d: &DynamicsTerms<N>, _c: &SVector<f64, N>) -> SVector<f64, N> {
-        let m_bar = *self.m_bar.get_or_insert_with(|| d.m.diagonal());
+        let scale = self.scale;
+        let m_bar = *self.m_bar.get_or_insert_with(|| d.m.diagonal() * scale);
         let v = r.qdd - (x.qd - r.qd) * self.kd - (x.q - r.q) * self.kp;
         let h_hat = match &self.previous {
             Some((qd, tau)) => tau - m_bar.component_mul(&((x.qd - qd) / self.dt)),

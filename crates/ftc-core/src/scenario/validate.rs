@@ -406,6 +406,7 @@ impl Scenario {
         let t = &self.controllers.tde;
         c.positive("controllers.tde.kp", t.kp);
         c.positive("controllers.tde.kd", t.kd);
+        c.positive("controllers.tde.m_bar_scale", t.m_bar_scale);
         if !t.m_bar.is_empty() && c.joints("controllers.tde.m_bar", t.m_bar.len()) {
             for (i, m) in t.m_bar.iter().enumerate() {
                 c.positive(&format!("controllers.tde.m_bar[{i}]"), *m);
