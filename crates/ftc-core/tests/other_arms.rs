@@ -116,3 +116,49 @@ fn the_three_laws_on_the_derived_scenarios_end_as_measured() {
         }
     }
 }
+
+/// The ideal fault-tolerant demand against a second computation: CRBA's M and the bias at each
+/// 10 ms of the trajectory's own evaluation, with an acceleration fault, a torque fault and a
+/// loss put on by hand: `(M (q_d'' - phi) + b - f) / (1 - c gamma)`. Without faults it is the
+/// fault-free demand exactly; a total loss is infinite.
+#[test]
+fn the_faulted_demand_is_the_faulted_plants_inverse_dynamics() {
+    use ftc_core::fault::{Fault, TimeProfile, TrigSeries, TrigTerm};
+    use ftc_core::scenario::{peak_demand, peak_faulted_demand};
+    let mut s = Scenario::builtin("panda-fault").unwrap();
+    let m = model("panda");
+    let mut healthy = s.clone();
+    healthy.faults.clear();
+    assert_eq!(peak_faulted_demand(&m, &healthy).unwrap(), peak_demand(&m, &s.trajectory, s.timing.duration));
+    let phi = TrigSeries { offset: 0.5, terms: vec![TrigTerm { sin: 2.0, cos: 0.0, omega: 0.7 }] };
+    s.faults.push(Fault { joint: 4, profile: TimeProfile::exponential(5.0, 3.0), kind: FaultKind::Additive { signal: phi.clone() } });
+    let got = peak_faulted_demand(&m, &s).unwrap();
+    let fixed = m.to_fixed::<7>().unwrap();
+    let traj = s.trajectory::<7>();
+    let mut want = [0.0f64; 7];
+    for k in 0..=4000 {
+        let t = k as f64 * 0.01;
+        let r = traj.at(t);
+        let mut qdd = r.qdd;
+        let mut f = SVector::<f64, 7>::zeros();
+        let mut kept = SVector::<f64, 7>::repeat(1.0);
+        for fault in &s.faults {
+            let (j, g) = (fault.joint - 1, fault.profile.gamma(t));
+            match &fault.kind {
+                FaultKind::Additive { signal } => qdd[j] -= g * signal.eval(t),
+                FaultKind::AdditiveTorque { signal } => f[j] += g * signal.eval(t),
+                FaultKind::LossOfEffectiveness { c } => kept[j] *= 1.0 - c * g,
+                FaultKind::LiteralTorqueProportional { .. } => unreachable!(),
+            }
+        }
+        let tau = fixed.mass_matrix(&r.q) * qdd + fixed.bias(&r.q, &r.qd) - f;
+        for i in 0..7 {
+            want[i] = want[i].max(tau[i].abs() / kept[i]);
+        }
+    }
+    for i in 0..7 {
+        assert!((got[i] - want[i]).abs() <= 1e-9 * want[i].max(1.0), "joint {}: {} against {}", i + 1, got[i], want[i]);
+    }
+    s.faults.push(Fault { joint: 6, profile: TimeProfile { onset: 1.0, rate: 1.0, ramp: Some(0.0) }, kind: FaultKind::LossOfEffectiveness { c: 1.0 } });
+    assert_eq!(peak_faulted_demand(&m, &s).unwrap()[5], f64::INFINITY);
+}

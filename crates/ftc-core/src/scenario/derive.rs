@@ -78,13 +78,10 @@ pub fn derived_reference(qlim: &[Option<[f64; 2]>]) -> TrajectorySpec {
     TrajectorySpec::Harmonic { omega, joints }
 }
 
-/// Peak |tau_i| of the inverse dynamics along the reference over `duration`, per joint, N m.
-pub fn peak_demand(model: &Model, reference: &TrajectorySpec, duration: f64) -> Vec<f64> {
-    let TrajectorySpec::Harmonic { omega, joints } = reference else { return vec![0.0; model.dof()] };
-    let n = model.dof();
-    let mut data = Data::new(model);
+/// q_d, q_d', q_d'' of a harmonic reference every [`DEMAND_STEP`] over `duration`, to `f`.
+fn walk_harmonic(omega: f64, joints: &[HarmonicJoint], duration: f64, mut f: impl FnMut(f64, &DVector<f64>, &DVector<f64>, &DVector<f64>)) {
+    let n = joints.len();
     let (mut q, mut qd, mut qdd) = (DVector::zeros(n), DVector::zeros(n), DVector::zeros(n));
-    let mut peak = vec![0.0f64; n];
     for k in 0..=(duration / DEMAND_STEP).round() as usize {
         let t = k as f64 * DEMAND_STEP;
         for (i, j) in joints.iter().enumerate() {
@@ -92,11 +89,64 @@ pub fn peak_demand(model: &Model, reference: &TrajectorySpec, duration: f64) -> 
             let base = j.cos_amp * c + j.sin_amp * s;
             (q[i], qd[i], qdd[i]) = (base + j.offset, omega * (j.sin_amp * c - j.cos_amp * s), -omega * omega * base);
         }
-        for (p, tau) in peak.iter_mut().zip(model.rnea(&mut data, &q, &qd, &qdd).iter()) {
+        f(t, &q, &qd, &qdd);
+    }
+}
+
+/// Peak |tau_i| of the inverse dynamics along the reference over `duration`, per joint, N m.
+pub fn peak_demand(model: &Model, reference: &TrajectorySpec, duration: f64) -> Vec<f64> {
+    let n = model.dof();
+    let TrajectorySpec::Harmonic { omega, joints } = reference else { return vec![0.0; n] };
+    if joints.len() != n {
+        return vec![0.0; n];
+    }
+    let mut data = Data::new(model);
+    let mut peak = vec![0.0f64; n];
+    walk_harmonic(*omega, joints, duration, |_, q, qd, qdd| {
+        for (p, tau) in peak.iter_mut().zip(model.rnea(&mut data, q, qd, qdd).iter()) {
             *p = p.max(tau.abs());
         }
-    }
+    });
     peak
+}
+
+/// Peak |tau_i| over the scenario's duration that a controller knowing the faults exactly would
+/// command to keep the arm on its (harmonic) reference, N m: with the acceleration faults phi,
+/// the torque faults f and the losses c of (1) at their profiles gamma,
+/// `tau_i = (ID(q_d, q_d', q_d'' - phi) - f)_i / (1 - c_i gamma_i)`, the inverse dynamics of
+/// the faulted plant. The ideal fault-tolerant demand, independent of any law. A total loss
+/// (c gamma = 1) and the literal (SPEC erratum) kind have no such torque: they count as
+/// infinite and as absent. None for a reference that is not harmonic or has not one joint per
+/// model joint.
+pub fn peak_faulted_demand(model: &Model, s: &Scenario) -> Option<Vec<f64>> {
+    let n = model.dof();
+    let TrajectorySpec::Harmonic { omega, joints } = &s.trajectory else { return None };
+    if joints.len() != n {
+        return None;
+    }
+    let mut data = Data::new(model);
+    let mut peak = vec![0.0f64; n];
+    let (mut acc, mut torque, mut kept) = (DVector::zeros(n), DVector::zeros(n), DVector::zeros(n));
+    walk_harmonic(*omega, joints, s.timing.duration, |t, q, qd, qdd| {
+        acc.copy_from(qdd);
+        torque.fill(0.0);
+        kept.fill(1.0);
+        for f in s.faults.iter().filter(|f| (1..=n).contains(&f.joint)) {
+            let (j, g) = (f.joint - 1, f.profile.gamma(t));
+            match &f.kind {
+                FaultKind::Additive { signal } => acc[j] -= g * signal.eval(t),
+                FaultKind::AdditiveTorque { signal } => torque[j] += g * signal.eval(t),
+                FaultKind::LossOfEffectiveness { c } => kept[j] *= 1.0 - c * g,
+                FaultKind::LiteralTorqueProportional { .. } => {}
+            }
+        }
+        let id = model.rnea(&mut data, q, qd, &acc);
+        for i in 0..n {
+            let need = (id[i] - torque[i]).abs();
+            peak[i] = peak[i].max(if kept[i] > 0.0 { need / kept[i] } else { f64::INFINITY });
+        }
+    });
+    Some(peak)
 }
 
 impl Scenario {

@@ -18,7 +18,7 @@ use crate::online::{AntiWindup, ObserverTorque, SafeOutput, SensorAccommodationM
 use crate::state::{DivergenceGuard, Timing};
 use crate::trajectory::{AnyTrajectory, HarmonicJoint, HarmonicTrajectory, QuinticTrajectory, SineSumJoint, SineSumTrajectory};
 
-pub use derive::{derived_reference, home_and_amplitude, paper_additive_terms, peak_demand, same_frequency_peak, ADDITIVE_TORQUE_FRACTION, DEFAULT_VELOCITY_LIMIT, REFERENCE_RANGE_FRACTION, UNLIMITED_AMPLITUDE};
+pub use derive::{derived_reference, home_and_amplitude, paper_additive_terms, peak_demand, peak_faulted_demand, same_frequency_peak, ADDITIVE_TORQUE_FRACTION, DEFAULT_VELOCITY_LIMIT, REFERENCE_RANGE_FRACTION, UNLIMITED_AMPLITUDE};
 pub use file::{parse_checked, ScenarioDiagnostic, ScenarioTextError};
 pub use validate::{FieldError, MAX_ACTUATION_DELAY};
 pub use crate::observer::healthy_bound::{default_uncertainty_hold, UncertaintySpec};
