@@ -50,6 +50,7 @@ __all__ = [
     "sweep",
     "evaluate",
     "tune",
+    "benchmark",
     "names",
     "STATUS_OK",
     "STATUS_NON_FINITE_MEASUREMENT",
@@ -304,14 +305,37 @@ def tune(law: str, scenarios: Union[Any, Sequence[Any]] = "paper-fault", budget:
     LAW-tuned.toml there. The same arguments give the same report on any number of threads."""
     if isinstance(scenarios, (str, os.PathLike, Scenario)):
         scenarios = [scenarios]
-    w = dict(weights or {})
-    known = ("torque", "chatter", "limits", "incomplete")
-    unknown = sorted(set(w) - set(known))
-    if unknown:
-        raise ValueError(f"tune: weights {unknown}: the weights are {', '.join(known)}")
     if isinstance(budget, bool) or not isinstance(budget, int) or budget < 0:
         raise ValueError(f"tune: budget = {budget!r}: a whole number of runs, at least the number of scenarios")
-    text = _native.tune_json(law, list(scenarios), budget, seed, sigma0, [w.get(k) for k in known], None if out is None else os.fspath(out))
+    text = _native.tune_json(law, list(scenarios), budget, seed, sigma0, _weights("tune", weights), None if out is None else os.fspath(out))
+    return json.loads(text)
+
+
+_WEIGHTS = ("torque", "chatter", "limits", "incomplete")
+
+
+def _weights(who: str, weights: Optional[Dict[str, float]]) -> List[Optional[float]]:
+    """The cost's weights in the native order, None for a default; unknown names refused."""
+    w = dict(weights or {})
+    unknown = sorted(set(w) - set(_WEIGHTS))
+    if unknown:
+        raise ValueError(f"{who}: weights {unknown}: the weights are {', '.join(_WEIGHTS)}")
+    return [w.get(k) for k in _WEIGHTS]
+
+
+def benchmark(arms: Union[None, Any, Sequence[Any]] = None, laws: Optional[Sequence[str]] = None, conditions: Optional[Sequence[str]] = None, budget: int = 60, seed: int = 0, weights: Optional[Dict[str, float]] = None, out: Union[None, str, "os.PathLike[str]"] = None) -> Dict[str, Any]:
+    """Every law on every arm under every condition, with the given and the tuned gains, as
+    ``ftc benchmark``: ``arms`` are fault scenarios (a Scenario, a built-in name or a file's
+    path, or a list; None: paper-fault, puma560-ranged-fault, panda-fault), ``laws`` and
+    ``conditions`` subsets (None: all), ``budget`` tuning runs per law and arm (0: no tuning),
+    ``weights`` as for :func:`tune`. Returns benchmark.json as a dict; with ``out``, also writes
+    benchmark.json, runs.csv, benchmark.md and tuned/ there. The same arguments give the same
+    report on any number of threads."""
+    if isinstance(arms, (str, os.PathLike, Scenario)):
+        arms = [arms]
+    if isinstance(budget, bool) or not isinstance(budget, int) or budget < 0:
+        raise ValueError(f"benchmark: budget = {budget!r}: a whole number of runs per law and arm (0: no tuning)")
+    text = _native.benchmark_json(list(arms or []), list(laws or []), list(conditions or []), budget, seed, _weights("benchmark", weights), None if out is None else os.fspath(out))
     return json.loads(text)
 
 

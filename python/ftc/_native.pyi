@@ -154,5 +154,8 @@ def evaluate_to_dir(file: Path, out: Path, resume: bool = False) -> Tuple[str, s
 def tune_json(law: str, scenarios: List[Any], budget: int, seed: int, sigma0: float, weights: List[Optional[float]], out: Optional[str] = None) -> str:
     """``ftc tune``: tune.json's text (GIL released); with ``out``, the files too."""
 
+def benchmark_json(arms: List[Any], laws: List[str], conditions: List[str], budget: int, seed: int, weights: List[Optional[float]], out: Optional[str] = None) -> str:
+    """``ftc benchmark``: benchmark.json's text (GIL released; empty lists: the defaults); with ``out``, the files too."""
+
 def campaign_lines_on(spec_text: str, base_dir: Path, indices: Sequence[int], make_plant: Any, plant_substeps: Optional[int] = None) -> List[Tuple[int, str]]:
     """These runs of a campaign, each on ``make_plant(mjcf)``; (index, runs.partial.csv line) each."""

@@ -14,6 +14,7 @@ claims               ftc paper, ftc observer-study, ftc run (paper-fault-literal
 robustness           ftc robustness --out R --no-figures                         robustness-limits robustness-sensor robustness-accommodation robustness-degradation
 baselines            ftc run --scenario paper-fault --controller LAW (11 runs)   baselines-paper-fault
 other-arms           ftc run --scenario ARM --controller LAW (6 runs)            other-arms
+benchmark            ftc benchmark --out B (about 10 minutes on 2 cores)          benchmark-conditions benchmark-tuning benchmark-tracking benchmark-rankings benchmark-wins benchmark-detection
 bounds               ftc settle --out S; ftc bounds --scenario paper-fault --json  bounds-paper-fault settle-comparison settle-closed-loop
 limits               ftc scenario show paper-fault; ftc run FILE (13 cases)      limits-cases
 sensor               ftc scenario show paper-fault; ftc run FILE (7 cases)       sensor-kinds
@@ -45,6 +46,7 @@ GENERATORS: dict[str, list[str]] = {
     "robustness": ["robustness-limits", "robustness-sensor", "robustness-accommodation", "robustness-degradation"],
     "baselines": ["baselines-paper-fault"],
     "other-arms": ["other-arms"],
+    "benchmark": ["benchmark-conditions", "benchmark-tuning", "benchmark-tracking", "benchmark-rankings", "benchmark-wins", "benchmark-detection"],
     "bounds": ["bounds-paper-fault", "settle-comparison", "settle-closed-loop"],
     "limits": ["limits-cases"],
     "sensor": ["sensor-kinds"],
@@ -122,6 +124,10 @@ def run(group: str, o: Outputs, book: Path) -> None:
         import other_arms_table
 
         other_arms_table.main([o.binary, str(o.tmp / "other-arms")] + b)
+    elif group == "benchmark":
+        import benchmark_tables
+
+        benchmark_tables.main([str(o.get("benchmark", "benchmark"))] + b)
     elif group == "bounds":
         import settle_tables
 

@@ -5,7 +5,7 @@
 //! The figures live in a crate of their own so that the computations (ftc-run) and anything
 //! built on them without figures do not pull in plotters and a font: ftc-run draws through the
 //! [`ftc_run::Figures`] trait, which [`Plotters`] implements here, and the studies' commands call
-//! [`settle::render`] and [`robustness::render`] directly. Text is set in the bundled DejaVu
+//! [`settle::render`], [`robustness::render`] and [`benchmark::render`] directly. Text is set in the bundled DejaVu
 //! Sans, because a fresh machine has no system fonts and the raster backend would otherwise
 //! draw no text at all.
 //!
@@ -17,6 +17,7 @@
 
 #[cfg(test)]
 mod check;
+pub mod benchmark;
 mod decimate;
 mod error;
 pub mod evaluation;

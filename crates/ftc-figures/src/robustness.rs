@@ -46,22 +46,23 @@ impl Metric {
 }
 
 /// A log axis around the points, a factor 2 of room each side.
-fn y_span(points: &[(f64, f64)]) -> (f64, f64) {
+pub(crate) fn y_span(points: &[(f64, f64)]) -> (f64, f64) {
     let (lo, hi) = points.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| (a.min(p.1), b.max(p.1)));
     if lo.is_finite() { (lo / 2.0, hi * 2.0) } else { (1e-6, 1.0) }
 }
 
 /// One series: legend text, colour, whether it is the main variant (filled points, a full
 /// line) or the other one (rings, a thin pale line), and its points.
-type Series = (String, RGBColor, bool, Vec<(f64, f64)>);
+pub(crate) type Series = (String, RGBColor, bool, Vec<(f64, f64)>);
 
 /// One figure: a metric per case over categories (torque limits, sensor fault kinds), a line
-/// per controller and variant.
-struct Chart<'a> {
-    title: &'a str,
-    y_desc: String,
-    labels: Vec<String>,
-    series: Vec<Series>,
+/// per controller and variant (points only without `lines`: categories with no order).
+pub(crate) struct Chart<'a> {
+    pub(crate) title: &'a str,
+    pub(crate) y_desc: String,
+    pub(crate) labels: Vec<String>,
+    pub(crate) series: Vec<Series>,
+    pub(crate) lines: bool,
 }
 
 impl Drawing for Chart<'_> {
@@ -91,7 +92,8 @@ impl Drawing for Chart<'_> {
             .draw()?;
         for (name, color, main, pts) in &self.series {
             let style = if *main { color.stroke_width(theme::LINE) } else { color.mix(0.6).stroke_width(theme::THIN) };
-            chart.draw_series(LineSeries::new(pts.clone(), style))?.label(name.as_str()).legend(swatch(style));
+            let drawn = chart.draw_series(LineSeries::new(if self.lines { pts.clone() } else { Vec::new() }, style))?;
+            drawn.label(name.as_str()).legend(swatch(style));
             let point = if *main { color.filled() } else { color.stroke_width(theme::LINE) };
             chart.draw_series(pts.iter().map(|&p| Circle::new(p, theme::POINT_LARGE, point)))?;
         }
@@ -213,7 +215,7 @@ pub fn render(s: &Study, dir: &Path) -> Result<Vec<PathBuf>, FigureError> {
     }
     let mut written = Vec::new();
     for (name, title, metric, (labels, series)) in figs {
-        written.extend(plot::write(&Chart { title, y_desc: metric.label(&s.windows), labels, series }, dir, name)?);
+        written.extend(plot::write(&Chart { title, y_desc: metric.label(&s.windows), labels, series, lines: true }, dir, name)?);
     }
     Ok(written)
 }
@@ -294,7 +296,7 @@ mod tests {
             // The unlimited run belongs to both variants' lines in the limits figures.
             let counts: Vec<usize> = series.iter().map(|s| s.3.len()).collect();
             assert_eq!(counts, points.repeat(3), "{name}: points per series");
-            let chart = Chart { title: "synthetic study", y_desc: metric.label(&s.windows), labels: labels.clone(), series };
+            let chart = Chart { title: "synthetic study", y_desc: metric.label(&s.windows), labels: labels.clone(), series, lines: true };
             let drawn = check::draw(&chart, name);
             // A circle per point (the lines have fewer than ten points, too few to count).
             let shapes = counts.iter().sum::<usize>();

@@ -9,6 +9,7 @@
 #![warn(missing_docs)]
 
 pub mod bench;
+pub mod benchmark;
 pub mod bounds_report;
 pub mod dynamics_query;
 mod error;

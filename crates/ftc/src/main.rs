@@ -47,6 +47,9 @@ enum Command {
     /// Tune a law's gains by CMA-ES against a stated cost over scenarios, the same budget of
     /// runs for every law; tune.json and LAW-tuned.toml.
     Tune(tune::Args),
+    /// Every law (paper's three and the baselines) x arms x conditions (faults, friction,
+    /// payload, noise, torque limits), with the given gains and tuned at one budget; who wins where.
+    Benchmark(benchmark::Args),
     /// Fixed-time settling-time bounds (SPEC section 6) of a scenario's gains, with their conditions.
     Bounds(bounds::Args),
     /// Settling-time study: comparison systems and the closed loop from many initial errors vs the bounds.
@@ -69,6 +72,7 @@ fn main() -> ExitCode {
         Command::Robustness(a) => robustness::run(a),
         Command::ObserverStudy(a) => observer_study::run(a),
         Command::Tune(a) => tune::run(a),
+        Command::Benchmark(a) => benchmark::run(a),
         Command::Bounds(a) => bounds::run(a),
         Command::Settle(a) => settle::run(a),
         Command::Dynamics(a) => dynamics::run(a),

@@ -128,3 +128,24 @@ fn dynamics_answers_json_lines_and_names_bad_ones() {
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("line 2") && stderr(&o).contains("\"q\" has 2 values"), "{}", stderr(&o));
 }
+
+#[test]
+fn benchmark_writes_its_files_and_refuses_bad_arms_and_weights_before_running() {
+    let out = tmp("benchmark");
+    let o = ftc(&["benchmark", "--arm", "paper-fault", "--law", "ctc", "--condition", "fault", "--condition", "noise", "--budget", "0", "--out", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let r: serde_json::Value = serde_json::from_slice(&std::fs::read(out.join("benchmark.json")).unwrap()).unwrap();
+    assert_eq!(r["runs"].as_array().unwrap().len(), 2);
+    assert_eq!(std::fs::read_to_string(out.join("runs.csv")).unwrap().lines().count(), 3);
+    assert!(String::from_utf8_lossy(&o.stdout).contains("## Rankings by cost"));
+    assert!(!out.join("tuned").exists(), "no tuning, no tuned files");
+    std::fs::remove_dir_all(&out).ok();
+    let bad = tmp("benchmark-bad");
+    let o = ftc(&["benchmark", "--arm", "panda-faults", "--out", bad.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("panda-faults") && stderr(&o).contains("panda-fault,"), "{}", stderr(&o));
+    let o = ftc(&["benchmark", "--arm", "paper-fault", "--w-torque=-1", "--budget", "0", "--out", bad.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("w-torque = -1"), "{}", stderr(&o));
+    assert!(!bad.exists(), "nothing may be written for bad input");
+}

@@ -26,6 +26,18 @@ impl Default for CostWeights {
     }
 }
 
+impl CostWeights {
+    /// Every weight finite and >= 0, or the first that is not, named by its flag.
+    pub fn check(&self) -> Result<(), crate::Error> {
+        for (flag, w) in [("w-torque", self.torque), ("w-chatter", self.chatter), ("w-limits", self.limits), ("w-incomplete", self.incomplete)] {
+            if !(w.is_finite() && w >= 0.0) {
+                return Err(crate::Error::Option { flag, value: w.to_string(), allowed: "a finite weight >= 0".into() });
+            }
+        }
+        Ok(())
+    }
+}
+
 /// One line saying what the cost is, for tune.json and the printed table.
 pub const DEFINITION: &str = "mean over joints of the tracking RMS (rad) over the scenario's last window + torque * mean torque RMS (N m) + chatter * mean torque-rate RMS (N m per sample) + limits * mean fraction of samples outside the joint ranges + incomplete * (1 + fraction of the duration not run) if the run stops; the mean over the scenarios";
 

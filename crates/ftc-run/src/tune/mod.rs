@@ -20,7 +20,8 @@ use cost::CostWeights;
 
 /// The gains CMA-ES varies per law (positive, searched in log space), as the scenario key
 /// paths `controllers.LAW.KEY`. Exponents and bounds with interval constraints (alpha, gam,
-/// m1, m2, lam and p/q of nftsmc, asmc's mu and max_gain) and tde's m_bar stay as given.
+/// m1, m2, lam and p/q of nftsmc, asmc's mu and max_gain) and tde's m_bar stay as given (its
+/// scale `m_bar_scale` is tuned).
 pub const TUNABLE: [(&str, &[&str]); 8] = [
     ("ctc", &["kp", "kd"]),
     ("nftsmc", &["k1", "k2", "k", "c_s"]),
@@ -28,7 +29,7 @@ pub const TUNABLE: [(&str, &[&str]); 8] = [
     ("smc", &["lam", "k", "phi"]),
     ("stsmc", &["lam", "k1", "k2"]),
     ("asmc", &["lam", "phi", "k0", "k_bar", "eps"]),
-    ("tde", &["kp", "kd"]),
+    ("tde", &["kp", "kd", "m_bar_scale"]),
     ("adrc", &["omega_c", "omega_o"]),
 ];
 
@@ -149,6 +150,15 @@ fn gains_case(paths: &[String], gains: &[f64], index: usize) -> (Vec<Axis>, Case
     (axes, Case { index, values: gains.to_vec() })
 }
 
+/// `scenario` with the gains of a report's [`Point`] set (its name kept).
+pub fn with_gains(scenario: &Scenario, gains: &BTreeMap<String, f64>) -> Result<Scenario, Error> {
+    let (paths, values): (Vec<String>, Vec<f64>) = gains.iter().map(|(p, x)| (p.clone(), *x)).unzip();
+    let (axes, case) = gains_case(&paths, &values, 0);
+    let mut s = apply(scenario, &axes, &case)?;
+    s.name = scenario.name.clone();
+    Ok(s)
+}
+
 /// The first scenario with the gains set, renamed `NAME-LAW-tuned` and running the law.
 pub fn tuned_scenario(o: &Options, paths: &[String], gains: &[f64]) -> Result<Scenario, Error> {
     let (axes, case) = gains_case(paths, gains, 0);
@@ -215,6 +225,7 @@ fn check(o: &Options, paths: &[String]) -> Result<Vec<f64>, Error> {
         let allowed = format!("at least {} (one run of each scenario at the start gains), in runs of one scenario", o.scenarios.len());
         return Err(Error::Option { flag: "budget", value: o.budget.to_string(), allowed });
     }
+    o.weights.check()?;
     if !(o.sigma0.is_finite() && o.sigma0 > 0.0) {
         return Err(Error::Option { flag: "sigma0", value: o.sigma0.to_string(), allowed: "a finite number > 0".into() });
     }

@@ -1,6 +1,7 @@
 //! One module per command: its arguments (clap) and what it does and prints.
 
 pub mod bench;
+pub mod benchmark;
 pub mod bounds;
 pub mod dynamics;
 pub mod evaluate;

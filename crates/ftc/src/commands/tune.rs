@@ -24,6 +24,15 @@ pub struct Args {
     /// Initial CMA-ES step size in log space.
     #[arg(long, default_value_t = 0.5)]
     sigma0: f64,
+    #[command(flatten)]
+    cost: CostArgs,
+    #[arg(long)]
+    out: PathBuf,
+}
+
+/// The cost's weights as flags, shared by `ftc tune` and `ftc benchmark`.
+#[derive(clap::Args)]
+pub struct CostArgs {
     /// Cost weight per N m of mean torque RMS.
     #[arg(long, default_value_t = CostWeights::default().torque)]
     w_torque: f64,
@@ -36,13 +45,18 @@ pub struct Args {
     /// Cost of a run that stops early (plus as much times the fraction not run).
     #[arg(long, default_value_t = CostWeights::default().incomplete)]
     w_incomplete: f64,
-    #[arg(long)]
-    out: PathBuf,
+}
+
+impl CostArgs {
+    /// The weights the flags give.
+    pub fn weights(&self) -> CostWeights {
+        CostWeights { torque: self.w_torque, chatter: self.w_chatter, limits: self.w_limits, incomplete: self.w_incomplete }
+    }
 }
 
 pub fn run(a: Args) -> Result<(), Failure> {
     let scenarios = a.scenario.iter().map(|s| TuneScenario::named(s)).collect::<Result<Vec<_>, _>>().map_err(Failure::of)?;
-    let weights = CostWeights { torque: a.w_torque, chatter: a.w_chatter, limits: a.w_limits, incomplete: a.w_incomplete };
+    let weights = a.cost.weights();
     let o = Options { seed: a.seed, weights, sigma0: a.sigma0, ..Options::new(&a.law, scenarios, a.budget) };
     let report = tune::run(&o, &a.out).map_err(Failure::of)?;
     print!("{}", tune::table(&report));
