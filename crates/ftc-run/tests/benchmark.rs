@@ -6,7 +6,8 @@ use std::collections::BTreeMap;
 
 use ftc_core::scenario::{peak_demand, peak_faulted_demand, Scenario};
 use ftc_run::benchmark::conditions::{DRY_FRICTION_FRACTION, LIMIT_HEADROOM, NOISE, PAYLOAD, TUNE_TIME_SCALE, VISCOUS_REFERENCE_SPEED};
-use ftc_run::benchmark::{self, Arm, DetectorRecord, Options, RunRecord, CONDITIONS};
+use ftc_core::observer::IdentifiedKind;
+use ftc_run::benchmark::{self, Arm, DetectorRecord, Identified, Options, RunRecord, CONDITIONS};
 use ftc_run::tune::{cost::CostWeights, TuneScenario};
 use ftc_run::NoProgress;
 
@@ -64,6 +65,11 @@ fn tuned_gains_are_never_worse_on_the_tuning_scenario_and_every_case_runs_both_s
     // The given run is the scenario's own run: the same cost as a plain run of it.
     let plain = ftc_run::jobs::Job::builtin(ftc_run::jobs::run_spec(&short_fault().scenario, Some("ctc".into()), None, vec!["fxtsosmo".into(), "momentum".into()]), short_fault().scenario).metrics().unwrap();
     assert_eq!(r.runs[0].tracking_rms, plain.tracking_rms.iter().map(|j| j[2]).collect::<Vec<_>>());
+    // Identification against the truth of paper-fault's faults, as the run's metrics say it.
+    let id = &r.runs[0].detection["fxtsosmo"].identification;
+    assert_eq!(id.iter().map(|i| (i.joint, i.true_kind, i.true_loss)).collect::<Vec<_>>(), [(1, IdentifiedKind::Additive, None), (2, IdentifiedKind::Loss, Some(0.5)), (3, IdentifiedKind::Loss, Some(0.35))]);
+    let m = &plain.identification["fxtsosmo"];
+    assert_eq!(id.iter().map(|i| (i.kind, i.loss)).collect::<Vec<_>>(), (0..3).map(|j| (m.kind[j], m.loss[j])).collect::<Vec<_>>());
 }
 
 #[test]
@@ -114,8 +120,12 @@ fn each_condition_is_the_fault_scenario_changed_by_its_rule_and_in_nothing_else(
     }
 }
 
-fn run(law: &str, cost: f64, completed: bool, delays: Vec<Option<f64>>, alarms: u32) -> RunRecord {
-    let detection: BTreeMap<String, DetectorRecord> = [("fxtsosmo".to_string(), DetectorRecord { delay: delays.into_iter().enumerate().map(|(j, d)| (j + 1, d)).collect(), false_alarms: vec![alarms, 0], healthy_seconds: vec![1800.0, 1800.0] })].into();
+/// Joint 1 has an additive fault, joint 2 a loss of 0.5; the identification says `kinds` and,
+/// for a loss, 0.5 + `loss_error`.
+fn run(law: &str, cost: f64, completed: bool, delays: Vec<Option<f64>>, alarms: u32, kinds: [Option<IdentifiedKind>; 2], loss_error: f64) -> RunRecord {
+    let truth = [(IdentifiedKind::Additive, None), (IdentifiedKind::Loss, Some(0.5))];
+    let identification = kinds.iter().zip(truth).enumerate().map(|(j, (kind, (true_kind, true_loss)))| Identified { joint: j + 1, true_kind, true_loss, kind: *kind, loss: (*kind == Some(IdentifiedKind::Loss)).then_some(0.5 + loss_error) }).collect();
+    let detection: BTreeMap<String, DetectorRecord> = [("fxtsosmo".to_string(), DetectorRecord { delay: delays.into_iter().enumerate().map(|(j, d)| (j + 1, d)).collect(), false_alarms: vec![alarms, 0], healthy_seconds: vec![1800.0, 1800.0], identification })].into();
     RunRecord { arm: "a".into(), condition: "fault".into(), law: law.into(), gains: "given", completed, t_end: 1.0, stop: None, cost, tracking_rms: vec![Some(cost)], torque_rms: vec![1.0], torque_max: vec![1.0], chatter: vec![0.0], detection }
 }
 
@@ -124,7 +134,8 @@ fn run(law: &str, cost: f64, completed: bool, delays: Vec<Option<f64>>, alarms: 
 #[test]
 fn the_summary_ranks_by_cost_and_pools_detection_exactly() {
     let laws: Vec<String> = ["ctc", "gfxtsmc", "tde"].map(String::from).to_vec();
-    let runs = vec![run("ctc", 0.5, true, vec![Some(0.1), None], 1), run("gfxtsmc", 0.2, true, vec![Some(0.3), Some(0.2)], 0), run("tde", 101.0, false, vec![None, None], 2)];
+    let (a, l) = (Some(IdentifiedKind::Additive), Some(IdentifiedKind::Loss));
+    let runs = vec![run("ctc", 0.5, true, vec![Some(0.1), None], 1, [a, l], 0.25), run("gfxtsmc", 0.2, true, vec![Some(0.3), Some(0.2)], 0, [l, l], -0.125), run("tde", 101.0, false, vec![None, None], 2, [None, a], 0.0)];
     let s = benchmark::summarise(&runs, &laws);
     let k = &s.rankings[0];
     assert_eq!(k.order.iter().map(|p| p.law.as_str()).collect::<Vec<_>>(), ["gfxtsmc", "ctc", "tde"]);
@@ -141,6 +152,11 @@ fn the_summary_ranks_by_cost_and_pools_detection_exactly() {
     // 3 of 6: the exact interval is (0.1181, 0.8819), symmetric about 1/2.
     assert!((cp.lower - 0.118_117).abs() < 1e-5 && (cp.upper + cp.lower - 1.0).abs() < 1e-9, "{cp:?}");
     assert_eq!(d.false_alarm_rate.unwrap().estimate, 1.0);
+    // Kinds right: ctc 2, gfxtsmc 1 (joint 2), tde 0; loss errors 0.25 and 0.125 (joint 2 of ctc
+    // and gfxtsmc; gfxtsmc's joint 1 is no loss).
+    assert_eq!(d.kind_right, ftc_run::evaluate::clopper_pearson(3, 6, 0.95));
+    let e = d.loss_error.unwrap();
+    assert_eq!((e.count, e.max), (2, 0.25));
 }
 
 #[test]

@@ -9,7 +9,9 @@ mod summary;
 use std::collections::BTreeMap;
 use std::path::Path;
 
+use ftc_core::fault::FaultKind;
 use ftc_core::metrics::RunMetrics;
+use ftc_core::observer::IdentifiedKind;
 use ftc_core::scenario::{RunSpec, Scenario};
 use rayon::prelude::*;
 use serde::Serialize;
@@ -115,6 +117,23 @@ pub struct DetectorRecord {
     pub false_alarms: Vec<u32>,
     /// Per joint: the time it was healthy within the run, s.
     pub healthy_seconds: Vec<f64>,
+    /// Per faulty joint, in `delay`'s order: what the identification said at the end.
+    pub identification: Vec<Identified>,
+}
+
+/// One faulty joint's identification at the end of a run against the truth.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Identified {
+    /// 1-based.
+    pub joint: usize,
+    /// The kind of the joint's first fault.
+    pub true_kind: IdentifiedKind,
+    /// Its loss c, for a loss of effectiveness.
+    pub true_loss: Option<f64>,
+    /// The kind identified (None: nothing).
+    pub kind: Option<IdentifiedKind>,
+    /// The loss identified, for a joint identified as a loss.
+    pub loss: Option<f64>,
 }
 
 /// One run of the benchmark.
@@ -197,7 +216,21 @@ fn detector_record(m: &RunMetrics, s: &Scenario, detector: &str) -> Option<Detec
         onset[f.joint - 1] = onset[f.joint - 1].min(f.profile.onset);
     }
     let delay = faulty.iter().map(|&j| (j, d.time[j - 1].map(|t| t - onset[j - 1]))).collect();
-    Some(DetectorRecord { delay, false_alarms: d.false_alarms.clone(), healthy_seconds: onset.iter().map(|o| o.min(m.t_end)).collect() })
+    let id = m.identification.get(detector);
+    let identification = faulty
+        .iter()
+        .filter_map(|&j| {
+            let first = s.faults.iter().find(|f| f.joint == j)?;
+            let (true_kind, true_loss) = match first.kind {
+                FaultKind::LossOfEffectiveness { c } => (IdentifiedKind::Loss, Some(c)),
+                _ => (IdentifiedKind::Additive, None),
+            };
+            let kind = id.and_then(|i| i.kind.get(j - 1).copied().flatten());
+            let loss = id.and_then(|i| i.loss.get(j - 1).copied().flatten());
+            Some(Identified { joint: j, true_kind, true_loss, kind, loss })
+        })
+        .collect();
+    Some(DetectorRecord { delay, false_alarms: d.false_alarms.clone(), healthy_seconds: onset.iter().map(|o| o.min(m.t_end)).collect(), identification })
 }
 
 fn record(arm: &str, condition: &str, law: &str, gains: &'static str, s: &Scenario, m: &RunMetrics, w: &CostWeights) -> RunRecord {

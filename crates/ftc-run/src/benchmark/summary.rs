@@ -6,6 +6,8 @@ use std::fmt::Write;
 
 use serde::Serialize;
 
+use ftc_core::observer::IdentifiedKind;
+
 use super::{Report, RunRecord};
 use crate::evaluate::{clopper_pearson, poisson_rate, spread, Interval, Spread};
 
@@ -80,6 +82,11 @@ pub struct DetectionRow {
     pub healthy_joint_hours: f64,
     /// false_alarms / healthy_joint_hours, exact Poisson interval.
     pub false_alarm_rate: Option<Interval>,
+    /// Faulty joints whose identified kind at the end is the true one, Clopper-Pearson over
+    /// `faults`.
+    pub kind_right: Interval,
+    /// |identified - true| of the losses identified as losses.
+    pub loss_error: Option<Spread>,
 }
 
 /// benchmark.json's `summary`.
@@ -143,12 +150,19 @@ pub fn summarise(runs: &[RunRecord], laws: &[String]) -> Summary {
         for arm in keys(runs, |r| &r.arm) {
             for condition in keys(runs, |r| &r.condition) {
                 let (mut faults, mut detected, mut alarms, mut seconds, mut delays) = (0u64, 0u64, 0u64, 0.0f64, Vec::new());
+                let (mut right, mut loss_errors) = (0u64, Vec::new());
                 for d in runs.iter().filter(|r| r.arm == arm && r.condition == condition).filter_map(|r| r.detection.get(detector)) {
                     for (_, delay) in &d.delay {
                         faults += 1;
                         if let Some(x) = delay {
                             detected += 1;
                             delays.push(*x);
+                        }
+                    }
+                    for i in &d.identification {
+                        right += u64::from(i.kind == Some(i.true_kind));
+                        if let (Some(c), Some(got), Some(IdentifiedKind::Loss)) = (i.true_loss, i.loss, i.kind) {
+                            loss_errors.push((got - c).abs());
                         }
                     }
                     alarms += d.false_alarms.iter().map(|a| u64::from(*a)).sum::<u64>();
@@ -169,6 +183,8 @@ pub fn summarise(runs: &[RunRecord], laws: &[String]) -> Summary {
                     false_alarms: alarms,
                     healthy_joint_hours: hours,
                     false_alarm_rate: poisson_rate(alarms, hours, CONFIDENCE),
+                    kind_right: clopper_pearson(right, faults, CONFIDENCE),
+                    loss_error: spread(&mut loss_errors),
                 });
             }
         }
@@ -198,7 +214,7 @@ fn opt(v: Option<f64>) -> String {
 pub fn runs_csv(r: &Report) -> String {
     let mut head: Vec<String> = ["arm", "condition", "law", "gains", "completed", "t_end", "cost", "tracking_rms_mean", "tracking_rms_worst", "torque_rms_mean", "torque_max_worst", "chatter_mean", "stop"].map(String::from).to_vec();
     for d in &r.detectors {
-        head.extend(["faults", "detected", "delay_max", "false_alarms"].map(|f| format!("{d}_{f}")));
+        head.extend(["faults", "detected", "delay_max", "false_alarms", "kinds_right"].map(|f| format!("{d}_{f}")));
     }
     let mut out = head.join(",") + "\n";
     for run in &r.runs {
@@ -225,8 +241,9 @@ pub fn runs_csv(r: &Report) -> String {
                     row.push(delays.len().to_string());
                     row.push(if delays.len() == x.delay.len() && !delays.is_empty() { format!("{:e}", delays.iter().copied().fold(0.0, f64::max)) } else { String::new() });
                     row.push(x.false_alarms.iter().sum::<u32>().to_string());
+                    row.push(x.identification.iter().filter(|i| i.kind == Some(i.true_kind)).count().to_string());
                 }
-                None => row.extend([String::new(), String::new(), String::new(), String::new()]),
+                None => row.extend(std::iter::repeat_n(String::new(), 5)),
             }
         }
         out += &(row.join(",") + "\n");
@@ -314,11 +331,12 @@ pub fn tuning_table(r: &Report) -> String {
 
 /// The detectors' rates per arm and condition.
 pub fn detection_table(r: &Report) -> String {
-    let mut s = String::from("| detector | arm | condition | detected / faults | P(detect) [95 % CI] | delay median / max (ms) | alarms on healthy joints | per healthy joint-hour [95 % CI] |\n|---|---|---|---|---|---|---|---|\n");
+    let mut s = String::from("| detector | arm | condition | detected / faults | P(detect) [95 % CI] | delay median / max (ms) | alarms on healthy joints | per healthy joint-hour [95 % CI] | kind right [95 % CI] | loss error median / max |\n|---|---|---|---|---|---|---|---|---|---|\n");
     for d in &r.summary.detection {
         let delay = d.delay.map_or("-".to_string(), |x| format!("{} / {}", g3(Some(1e3 * x.median)), g3(Some(1e3 * x.max))));
         let rate = d.false_alarm_rate.as_ref().map_or("-".to_string(), |i| interval(i, 1.0));
-        let _ = writeln!(s, "| {} | {} | {} | {} / {} | {} | {delay} | {} | {rate} |", d.detector, d.arm, d.condition, d.detected, d.faults, interval(&d.detection_probability, 1.0), d.false_alarms);
+        let loss = d.loss_error.map_or("-".to_string(), |x| format!("{} / {}", g3(Some(x.median)), g3(Some(x.max))));
+        let _ = writeln!(s, "| {} | {} | {} | {} / {} | {} | {delay} | {} | {rate} | {} | {loss} |", d.detector, d.arm, d.condition, d.detected, d.faults, interval(&d.detection_probability, 1.0), d.false_alarms, interval(&d.kind_right, 1.0));
     }
     s
 }
