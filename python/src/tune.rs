@@ -24,17 +24,8 @@ pub fn weights_arg(weights: [Option<f64>; 4]) -> CostWeights {
 #[allow(clippy::too_many_arguments)]
 pub fn benchmark_json(py: Python<'_>, arms: Vec<Bound<'_, PyAny>>, laws: Vec<String>, conditions: Vec<String>, budget: usize, seed: u64, weights: [Option<f64>; 4], out: Option<PathBuf>) -> PyResult<String> {
     let err = |e: ftc_run::Error| PyValueError::new_err(e.to_string());
-    let mut o = benchmark::Options::default_set().map_err(err)?;
-    if !arms.is_empty() {
-        o.arms = arms.iter().map(|s| scenario_arg(py, s).map(|s| TuneScenario { scenario: s.inner.clone(), base_dir: s.base_dir.clone() })).collect::<PyResult<Vec<_>>>()?;
-    }
-    if !laws.is_empty() {
-        o.laws = laws;
-    }
-    if !conditions.is_empty() {
-        o.conditions = conditions;
-    }
-    (o.budget, o.seed, o.weights) = (budget, seed, weights_arg(weights));
+    let arms = arms.iter().map(|s| scenario_arg(py, s).map(|s| TuneScenario { scenario: s.inner.clone(), base_dir: s.base_dir.clone() })).collect::<PyResult<Vec<_>>>()?;
+    let o = benchmark::Options { budget, seed, weights: weights_arg(weights), ..benchmark::Options::default_set().map_err(err)?.restricted(arms, laws, conditions) };
     o.check().map_err(err)?;
     let report = py.detach(|| {
         if let Some(dir) = &out {

@@ -4,17 +4,16 @@
 
 use std::path::{Path, PathBuf};
 
-use ftc_run::benchmark::{Report, RunRecord};
+use ftc_run::benchmark::{file_stem, Report, RunRecord};
 
 use crate::plot;
 use crate::robustness::{Chart, Series};
 use crate::theme::{self, SERIES};
 use crate::FigureError;
 
-/// Mean over joints of the last window's tracking RMS, rad, of a run that completed.
+/// The run's mean tracking after the faults where a log axis can show it.
 fn tracking(r: &RunRecord) -> Option<f64> {
-    let v: Option<Vec<f64>> = r.tracking_rms.iter().copied().collect();
-    v.filter(|v| r.completed && !v.is_empty()).map(|v| v.iter().sum::<f64>() / v.len() as f64).filter(|x| x.is_finite() && *x > 0.0)
+    r.mean_tracking().filter(|x| x.is_finite() && *x > 0.0)
 }
 
 /// The series of one arm: a colour per condition, filled for the given gains, rings for the
@@ -46,8 +45,7 @@ pub fn render(r: &Report, dir: &Path) -> Result<Vec<PathBuf>, FigureError> {
     for arm in &r.arms {
         let title = format!("{} ({} joints): tracking after the faults; no point: the run stopped", arm.name, arm.joints);
         let chart = Chart { title: &title, y_desc: "tracking RMS of the last window, mean over joints (rad)".into(), labels: r.laws.clone(), series: arm_series(r, &arm.name), lines: false };
-        let name: String = format!("benchmark_{}", arm.name.chars().map(|c| if c.is_ascii_alphanumeric() || c == '-' { c } else { '_' }).collect::<String>());
-        written.extend(plot::write(&chart, dir, &name)?);
+        written.extend(plot::write(&chart, dir, &format!("benchmark_{}", file_stem(&arm.name)))?);
     }
     Ok(written)
 }

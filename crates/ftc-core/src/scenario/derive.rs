@@ -95,19 +95,7 @@ fn walk_harmonic(omega: f64, joints: &[HarmonicJoint], duration: f64, mut f: imp
 
 /// Peak |tau_i| of the inverse dynamics along the reference over `duration`, per joint, N m.
 pub fn peak_demand(model: &Model, reference: &TrajectorySpec, duration: f64) -> Vec<f64> {
-    let n = model.dof();
-    let TrajectorySpec::Harmonic { omega, joints } = reference else { return vec![0.0; n] };
-    if joints.len() != n {
-        return vec![0.0; n];
-    }
-    let mut data = Data::new(model);
-    let mut peak = vec![0.0f64; n];
-    walk_harmonic(*omega, joints, duration, |_, q, qd, qdd| {
-        for (p, tau) in peak.iter_mut().zip(model.rnea(&mut data, q, qd, qdd).iter()) {
-            *p = p.max(tau.abs());
-        }
-    });
-    peak
+    peak_of_faulted(model, reference, duration, &[]).unwrap_or_else(|| vec![0.0; model.dof()])
 }
 
 /// Peak |tau_i| over the scenario's duration that a controller knowing the faults exactly would
@@ -119,19 +107,25 @@ pub fn peak_demand(model: &Model, reference: &TrajectorySpec, duration: f64) -> 
 /// infinite and as absent. None for a reference that is not harmonic or has not one joint per
 /// model joint.
 pub fn peak_faulted_demand(model: &Model, s: &Scenario) -> Option<Vec<f64>> {
+    peak_of_faulted(model, &s.trajectory, s.timing.duration, &s.faults)
+}
+
+/// [`peak_faulted_demand`] of `faults` along `reference` (none: the fault-free demand, bit for
+/// bit, since the faults' terms are then exactly 0 and 1).
+fn peak_of_faulted(model: &Model, reference: &TrajectorySpec, duration: f64, faults: &[Fault]) -> Option<Vec<f64>> {
     let n = model.dof();
-    let TrajectorySpec::Harmonic { omega, joints } = &s.trajectory else { return None };
+    let TrajectorySpec::Harmonic { omega, joints } = reference else { return None };
     if joints.len() != n {
         return None;
     }
     let mut data = Data::new(model);
     let mut peak = vec![0.0f64; n];
     let (mut acc, mut torque, mut kept) = (DVector::zeros(n), DVector::zeros(n), DVector::zeros(n));
-    walk_harmonic(*omega, joints, s.timing.duration, |t, q, qd, qdd| {
+    walk_harmonic(*omega, joints, duration, |t, q, qd, qdd| {
         acc.copy_from(qdd);
         torque.fill(0.0);
         kept.fill(1.0);
-        for f in s.faults.iter().filter(|f| (1..=n).contains(&f.joint)) {
+        for f in faults.iter().filter(|f| (1..=n).contains(&f.joint)) {
             let (j, g) = (f.joint - 1, f.profile.gamma(t));
             match &f.kind {
                 FaultKind::Additive { signal } => acc[j] -= g * signal.eval(t),
@@ -163,7 +157,7 @@ impl Scenario {
         // The paper's +-0.1 rad start error, alternating, kept inside the margin the range leaves.
         let offset = |i: usize| {
             let size = qlim[i].map_or(0.1, |[lo, hi]| 0.1f64.min(0.25 * (hi - lo) * (1.0 - REFERENCE_RANGE_FRACTION)));
-            if i % 2 == 0 { size } else { -size }
+            if i.is_multiple_of(2) { size } else { -size }
         };
         s.initial = InitialState { position_offset: (0..n).map(offset).collect(), velocity: vec![0.0; n] };
         let scale = ADDITIVE_TORQUE_FRACTION * peak_demand(model, &s.trajectory, s.timing.duration)[0] / same_frequency_peak(&paper_additive_terms());

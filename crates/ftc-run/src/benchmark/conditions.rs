@@ -51,6 +51,9 @@ pub struct Arm {
     pub base: TuneScenario,
 }
 
+/// The closed form's 3 arm joints on AKB's 6-joint link table: the wrist locked at 0.
+const AKB_WRIST_LOCKED: [(usize, f64); 3] = [(4, 0.0), (5, 0.0), (6, 0.0)];
+
 /// The rigid-body model of the scenario's robot, for the demand: for the AKB closed form (the
 /// paper's 3 arm joints) its link table with the wrist locked at 0.
 fn model(t: &TuneScenario) -> Result<Model, Error> {
@@ -58,7 +61,7 @@ fn model(t: &TuneScenario) -> Result<Model, Error> {
         Robot::RigidBody(m) => Ok(m),
         Robot::ClosedFormAkb => {
             let links = ftc_dynamics::builtin("puma560-akb").ok_or_else(|| Error::Input("internal: the engine has no puma560-akb link table".into()))?;
-            Ok(ftc_core::run::lock(&links, &[(4, 0.0), (5, 0.0), (6, 0.0)])?)
+            Ok(ftc_core::run::lock(&links, &AKB_WRIST_LOCKED)?)
         }
     }
 }
@@ -94,7 +97,7 @@ impl Arm {
                 // from AKB's link table, the wrist locked, as the model and the plant.
                 if s.robot.builtin.as_deref() == Some("puma560-akb") {
                     s.robot.builtin = Some("puma560-akb-links".into());
-                    s.robot.lock = vec![(4, 0.0), (5, 0.0), (6, 0.0)];
+                    s.robot.lock = AKB_WRIST_LOCKED.to_vec();
                 }
                 s.plant.get_or_insert_with(PlantMismatch::default).payload = PAYLOAD;
             }

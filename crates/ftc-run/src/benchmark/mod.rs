@@ -22,8 +22,8 @@ use crate::{output, Error, Progress};
 pub use conditions::{Arm, CONDITIONS};
 pub use summary::{markdown, runs_csv, summarise, DetectionRow, Place, Ranking, Summary, Wins};
 
-/// The laws, in the benchmark's order: the paper's three, then the baselines.
-pub const LAWS: [&str; 8] = ["ctc", "nftsmc", "gfxtsmc", "smc", "stsmc", "asmc", "tde", "adrc"];
+/// The laws, in the benchmark's order: the paper's three, then the baselines (every law ftc has).
+pub const LAWS: [&str; 8] = ftc_core::scenario::CONTROLLERS;
 
 /// The arms of the default benchmark: the paper's PUMA 560 and `paper-fault` carried to the
 /// 6-joint Puma560 and the 7-joint Panda.
@@ -64,6 +64,20 @@ impl Options {
             seed: 0,
             weights: CostWeights::default(),
         })
+    }
+
+    /// The default set with the arms, laws and conditions given (each empty: the default's).
+    pub fn restricted(mut self, arms: Vec<TuneScenario>, laws: Vec<String>, conditions: Vec<String>) -> Self {
+        if !arms.is_empty() {
+            self.arms = arms;
+        }
+        if !laws.is_empty() {
+            self.laws = laws;
+        }
+        if !conditions.is_empty() {
+            self.conditions = conditions;
+        }
+        self
     }
 
     /// The laws, conditions, arms, budget and weights, before anything runs or is written.
@@ -268,12 +282,13 @@ fn tune_all(o: &Options, arms: &[Arm], progress: &dyn Progress) -> Result<Vec<Tu
         .collect()
 }
 
-/// One evaluation run: arm, condition, law, gain set and the job.
-type Evaluation = (String, String, String, &'static str, Job);
+/// What an evaluation run is: arm, condition, law and gain set.
+type Label = (String, String, String, &'static str);
 
-/// The evaluation runs: per arm, condition, law, the given gains then the tuned ones.
-fn evaluation_jobs(o: &Options, arms: &[Arm], tuning: &[Tuning]) -> Result<Vec<Evaluation>, Error> {
-    let mut out = Vec::new();
+/// The evaluation runs and their labels: per arm, condition, law, the given gains then the
+/// tuned ones.
+fn evaluation_jobs(o: &Options, arms: &[Arm], tuning: &[Tuning]) -> Result<(Vec<Label>, Vec<Job>), Error> {
+    let (mut labels, mut jobs) = (Vec::new(), Vec::new());
     for arm in arms {
         for condition in &o.conditions {
             let base = arm.scenario(condition)?;
@@ -284,13 +299,13 @@ fn evaluation_jobs(o: &Options, arms: &[Arm], tuning: &[Tuning]) -> Result<Vec<E
                 }
                 for (gains, s) in variants {
                     s.validate().map_err(|e| Error::Input(format!("{} with {law}'s {gains} gains: {e}", s.name)))?;
-                    let job = Job { spec: spec(&s, law), scenario: s, base_dir: arm.base.base_dir.clone() };
-                    out.push((arm.name.clone(), condition.clone(), law.clone(), gains, job));
+                    jobs.push(Job { spec: spec(&s, law), scenario: s, base_dir: arm.base.base_dir.clone() });
+                    labels.push((arm.name.clone(), condition.clone(), law.clone(), gains));
                 }
             }
         }
     }
-    Ok(out)
+    Ok((labels, jobs))
 }
 
 /// Runs the benchmark; the report is the same for the same options whatever the thread count.
@@ -302,10 +317,9 @@ pub fn benchmark(o: &Options, progress: &dyn Progress) -> Result<Report, Error> 
     let evaluations = arms.len() * o.conditions.len() * o.laws.len() * if o.budget > 0 { 2 } else { 1 };
     progress.start(pairs + evaluations, 0);
     let tuning = if o.budget > 0 { tune_all(o, &arms, progress)? } else { Vec::new() };
-    let jobs = evaluation_jobs(o, &arms, &tuning)?;
-    let list: Vec<Job> = jobs.iter().map(|j| j.4.clone()).collect();
-    let metrics: Vec<Result<RunMetrics, Error>> = list
-        .par_chunks(crate::sweep::group_size(list.len()))
+    let (labels, jobs) = evaluation_jobs(o, &arms, &tuning)?;
+    let metrics: Vec<Result<RunMetrics, Error>> = jobs
+        .par_chunks(crate::sweep::group_size(jobs.len()))
         .flat_map_iter(|g| {
             let m = jobs::metrics_lockstep(g, None);
             progress.advance(g.len());
@@ -314,7 +328,7 @@ pub fn benchmark(o: &Options, progress: &dyn Progress) -> Result<Report, Error> 
         .collect();
     progress.finish();
     let mut runs = Vec::with_capacity(jobs.len());
-    for ((arm, condition, law, gains, job), m) in jobs.iter().zip(metrics) {
+    for (((arm, condition, law, gains), job), m) in labels.iter().zip(&jobs).zip(metrics) {
         let m = m.map_err(|e| Error::Input(format!("{} with {law}'s {gains} gains: {e}", job.scenario.name)))?;
         runs.push(record(arm, condition, law, gains, &job.scenario, &m, &o.weights));
     }
@@ -352,16 +366,14 @@ pub fn write(r: &Report, out: &Path) -> Result<(), Error> {
     std::fs::create_dir_all(&dir).map_err(Error::io("create", &dir))?;
     for t in &r.tuning {
         let Some(arm) = r.arms.iter().find(|a| a.name == t.arm) else { continue };
-        let mut s = tune::with_gains(&arm.base.scenario, &t.best.gains)?;
-        s.name = format!("{}-{}-tuned", arm.name, t.law);
-        s.run = ftc_core::scenario::RunChoice { controller: t.law.clone(), observer: (t.law == "gfxtsmc").then(|| "fxtsosmo".into()), monitors: Vec::new() };
+        let s = tune::tuned_scenario(&arm.base.scenario, &t.law, &t.best.gains)?;
         text(&format!("tuned/{}-{}.toml", file_stem(&arm.name), t.law), s.to_toml())?;
     }
     Ok(())
 }
 
-/// A scenario name as a file name.
-fn file_stem(name: &str) -> String {
+/// A scenario name as a file name (`/` and anything but ASCII letters, digits, `-`, `_` as `_`).
+pub fn file_stem(name: &str) -> String {
     name.chars().map(|c| if c.is_ascii_alphanumeric() || c == '-' || c == '_' { c } else { '_' }).collect()
 }
 

@@ -123,8 +123,8 @@ pub fn summarise(runs: &[RunRecord], laws: &[String]) -> Summary {
                 // Stable: equal costs keep the laws' order.
                 order.sort_by(|a, b| a.cost.total_cmp(&b.cost));
                 let gfxtsmc_place = order.iter().position(|p| p.law == "gfxtsmc").map(|i| i + 1);
-                let tracked = runs.iter().filter(|r| r.arm == arm && r.condition == condition && r.gains == gains && r.completed);
-                let best_tracking = tracked.filter_map(|r| Some((r.law.clone(), mean_opt(&r.tracking_rms)?))).fold(None, |best: Option<(String, f64)>, (l, e)| match best {
+                let tracked = runs.iter().filter(|r| r.arm == arm && r.condition == condition && r.gains == gains);
+                let best_tracking = tracked.filter_map(|r| Some((r.law.clone(), r.mean_tracking()?))).fold(None, |best: Option<(String, f64)>, (l, e)| match best {
                     Some((_, b)) if b <= e => best,
                     _ => Some((l, e)),
                 });
@@ -201,6 +201,13 @@ fn mean_opt(v: &[Option<f64>]) -> Option<f64> {
     (got.len() == v.len() && !v.is_empty()).then(|| mean(&got))
 }
 
+impl RunRecord {
+    /// The mean over joints of the last window's tracking RMS, rad, of a run that completed.
+    pub fn mean_tracking(&self) -> Option<f64> {
+        mean_opt(&self.tracking_rms).filter(|_| self.completed)
+    }
+}
+
 fn worst(v: &[Option<f64>]) -> Option<f64> {
     let got: Vec<f64> = v.iter().flatten().copied().collect();
     (got.len() == v.len() && !v.is_empty()).then(|| got.iter().copied().fold(0.0, f64::max))
@@ -267,7 +274,7 @@ fn g3(v: Option<f64>) -> String {
 /// One run's cell: mean tracking RMS after the faults in mrad, or where it stopped.
 fn cell(run: &RunRecord) -> String {
     if run.completed {
-        g3(mean_opt(&run.tracking_rms).map(|x| 1e3 * x))
+        g3(run.mean_tracking().map(|x| 1e3 * x))
     } else {
         format!("stops {:.2} s", run.t_end)
     }

@@ -159,14 +159,14 @@ pub fn with_gains(scenario: &Scenario, gains: &BTreeMap<String, f64>) -> Result<
     Ok(s)
 }
 
-/// The first scenario with the gains set, renamed `NAME-LAW-tuned` and running the law.
-pub fn tuned_scenario(o: &Options, paths: &[String], gains: &[f64]) -> Result<Scenario, Error> {
-    let (axes, case) = gains_case(paths, gains, 0);
-    let mut s = apply(&o.scenarios[0].scenario, &axes, &case)?;
-    s.name = format!("{}-{}-tuned", o.scenarios[0].scenario.name, o.law);
-    if s.run.controller != o.law {
-        s.run.controller = o.law.clone();
-        s.run.observer = if o.law == "gfxtsmc" { s.run.observer.or(Some("fxtsosmo".into())) } else { None };
+/// `base` with the gains set, renamed `NAME-LAW-tuned` and running the law (GFxTSMC keeps the
+/// scenario's observer or gets the FxTSOSMO; another law drops it).
+pub fn tuned_scenario(base: &Scenario, law: &str, gains: &BTreeMap<String, f64>) -> Result<Scenario, Error> {
+    let mut s = with_gains(base, gains)?;
+    s.name = format!("{}-{law}-tuned", base.name);
+    if s.run.controller != law {
+        s.run.controller = law.into();
+        s.run.observer = if law == "gfxtsmc" { s.run.observer.or(Some("fxtsosmo".into())) } else { None };
     }
     Ok(s)
 }
@@ -289,9 +289,7 @@ pub fn tune(o: &Options) -> Result<Report, Error> {
 /// best gains).
 pub fn run(o: &Options, out: &Path) -> Result<Report, Error> {
     let report = tune(o)?;
-    let paths = tunable_paths(&o.law)?;
-    let gains: Vec<f64> = paths.iter().map(|p| report.best.gains[p]).collect();
-    let tuned = tuned_scenario(o, &paths, &gains)?;
+    let tuned = tuned_scenario(&o.scenarios[0].scenario, &o.law, &report.best.gains)?;
     std::fs::create_dir_all(out).map_err(Error::io("create", out))?;
     crate::output::write_json(&report, &out.join("tune.json"))?;
     let toml_path = out.join(format!("{}-tuned.toml", o.law));

@@ -3,7 +3,7 @@
 
 use std::path::PathBuf;
 
-use ftc_run::benchmark::{self, Options, ARMS, CONDITIONS, DEFAULT_BUDGET, LAWS};
+use ftc_run::benchmark::{self, Options, CONDITIONS, DEFAULT_BUDGET, LAWS};
 use ftc_run::tune::TuneScenario;
 
 use crate::failure::Failure;
@@ -37,9 +37,8 @@ pub struct Args {
 }
 
 pub fn run(a: Args) -> Result<(), Failure> {
-    let pick = |given: Vec<String>, all: &[&str]| if given.is_empty() { all.iter().map(|s| s.to_string()).collect() } else { given };
-    let arms = pick(a.arm, &ARMS).iter().map(|s| TuneScenario::named(s)).collect::<Result<Vec<_>, _>>().map_err(Failure::of)?;
-    let o = Options { arms, laws: pick(a.law, &LAWS), conditions: pick(a.condition, &CONDITIONS), budget: a.budget, seed: a.seed, weights: a.cost.weights() };
+    let arms = a.arm.iter().map(|s| TuneScenario::named(s)).collect::<Result<Vec<_>, _>>().map_err(Failure::of)?;
+    let o = Options { budget: a.budget, seed: a.seed, weights: a.cost.weights(), ..Options::default_set().map_err(Failure::of)?.restricted(arms, a.law, a.condition) };
     o.check().map_err(Failure::of)?;
     benchmark::prepare(&a.out).map_err(Failure::io)?;
     let bar = Bar::new("{elapsed_precise} [{bar:40}] {pos}/{len} tunes and runs ({eta} left)");
