@@ -11,6 +11,7 @@ use ftc_core::robot::{Arm, ArmVisitorMut, RobotModel};
 use ftc_core::run::{AnyRun, Built, BuiltRun, GridRun, MetricsWithThresholdGrid, RecordedRun, resolve_robot};
 use ftc_core::scenario::{RunSpec, Scenario as CoreScenario};
 use ftc_core::state::JointState;
+use ftc_core::trajectory::Trajectory;
 use ftc_run::external_plant;
 use ftc_run::jobs::{self, RunOutput};
 use ftc_run::run_files;
@@ -250,6 +251,60 @@ pub fn plant_terms<'py>(py: Python<'py>, scenario: &Bound<'py, PyAny>, q: Vec<f6
     let d = PyDict::new(py);
     d.set_item("M", m)?;
     d.set_item("bias", bias)?;
+    Ok(d)
+}
+
+struct PathTerms {
+    s: Vec<f64>,
+    fault_time: Vec<f64>,
+}
+
+/// Per path point: q, q_s, q_ss and the canonical a, b, c, row by row.
+type PathRows = [Vec<Vec<f64>>; 6];
+
+impl ArmVisitorMut<Built> for PathTerms {
+    type Output = Result<PathRows, String>;
+    fn visit<R: Arm<N>, const N: usize>(self, run: &mut BuiltRun<R, N>) -> Self::Output {
+        if run.plant.uncertainty().has_friction() {
+            return Err("scenario: the plant has friction ([friction] or [plant] damping/frictionloss): its torque is not affine in the path's squared speed, which TOPP-RA's form needs".into());
+        }
+        let mut rows: PathRows = Default::default();
+        for (&s, &t) in self.s.iter().zip(&self.fault_time) {
+            let point = run.online.trajectory().at(s);
+            let [a, b, c] = run.plant.path_torque_terms(t, &point).ok_or_else(|| format!("s = {s}: no torque moves the plant there at t = {t} (a total loss of effectiveness)"))?;
+            for (row, v) in rows.iter_mut().zip([point.q, point.qd, point.qdd, a, b, c]) {
+                row.push(v.as_slice().to_vec());
+            }
+        }
+        Ok(rows)
+    }
+}
+
+/// The scenario's path q_d(s) (s in the reference's own seconds) as a faulted plant's
+/// commanded torque sees it: `tau = a s'' + b s'^2 + c` at each point, the faults valued at
+/// `fault_time` (None: at s, the path's own timing). `{"q", "qs", "qss", "a", "b", "c"}`, each
+/// (n, dof). What `ftc.topp` hands TOPP-RA; computed by ftc's plant, not a copy of it.
+#[pyfunction]
+#[pyo3(signature = (scenario, s, fault_time=None))]
+pub fn path_torque_terms<'py>(py: Python<'py>, scenario: &Bound<'py, PyAny>, s: Vec<f64>, fault_time: Option<Vec<f64>>) -> PyResult<Bound<'py, PyDict>> {
+    let fault_time = fault_time.unwrap_or_else(|| s.clone());
+    if fault_time.len() != s.len() {
+        return Err(PyValueError::new_err(format!("fault_time: {} values for {} path points; give one per point, or None", fault_time.len(), s.len())));
+    }
+    if let Some(bad) = s.iter().chain(&fault_time).find(|v| !v.is_finite()) {
+        return Err(PyValueError::new_err(format!("s, fault_time: {bad}: every value must be finite")));
+    }
+    let sc = scenario_arg(py, scenario)?;
+    let spec = RunSpec::of(&sc.inner);
+    let mut built = build_run(py, &sc, &spec)?;
+    let rows = built.visit_mut(PathTerms { s, fault_time }).map_err(PyValueError::new_err)?;
+    let d = PyDict::new(py);
+    for (key, row) in ["q", "qs", "qss", "a", "b", "c"].into_iter().zip(rows) {
+        let dof = row.first().map_or(0, Vec::len);
+        let flat: Vec<f64> = row.concat();
+        let array = Array2::from_shape_vec((flat.len() / dof.max(1), dof), flat).map_err(|e| PyValueError::new_err(e.to_string()))?;
+        d.set_item(key, array.into_pyarray(py))?;
+    }
     Ok(d)
 }
 

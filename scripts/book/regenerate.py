@@ -6,12 +6,13 @@
 Runs the ftc commands each generator needs into a temporary folder (or DIR with --keep) and
 rewrites the blocks between `<!-- generated: BLOCK (COMMAND) -->` and `<!-- end generated -->`
 in docs/src. NAME is a generator (below) or one of its blocks. `cosim` needs a Python with the
-`ftc` package and `mujoco` (--python; skipped without it). Standard library only.
+`ftc` package and `mujoco` (--python; skipped without it), `topp` one with `toppra`. Standard library only.
 
 Generator            ftc commands                                                blocks
 paper                ftc paper --out P --no-figures                              paper-rms paper-cartesian paper-chatter paper-estimation paper-detection identification paper-limit-violations
 claims               ftc paper, ftc observer-study, ftc run (paper-fault-literal: ctc, nftsmc)   paper-claims observer-study
 robustness           ftc robustness --out R --no-figures                         robustness-limits robustness-sensor robustness-accommodation robustness-degradation
+topp                 ftc robustness --group degradation; python -m ftc.topp       robustness-topp
 baselines            ftc run --scenario paper-fault --controller LAW (11 runs)   baselines-paper-fault
 other-arms           ftc run --scenario ARM --controller LAW (6 runs)            other-arms
 benchmark            ftc benchmark --out B (about 10 minutes on 2 cores)          benchmark-conditions benchmark-tuning benchmark-tracking benchmark-rankings benchmark-wins benchmark-detection
@@ -44,6 +45,7 @@ GENERATORS: dict[str, list[str]] = {
     "paper": ["paper-rms", "paper-cartesian", "paper-chatter", "paper-estimation", "paper-detection", "identification", "paper-limit-violations"],
     "claims": ["paper-claims", "observer-study"],
     "robustness": ["robustness-limits", "robustness-sensor", "robustness-accommodation", "robustness-degradation"],
+    "topp": ["robustness-topp"],
     "baselines": ["baselines-paper-fault"],
     "other-arms": ["other-arms"],
     "benchmark": ["benchmark-conditions", "benchmark-tuning", "benchmark-tracking", "benchmark-rankings", "benchmark-wins", "benchmark-detection"],
@@ -116,6 +118,17 @@ def run(group: str, o: Outputs, book: Path) -> None:
         import robustness_tables
 
         robustness_tables.main([str(o.get("robustness", "robustness", "--no-figures"))] + b)
+    elif group == "topp":
+        if not o.python:
+            print("skipped: topp (give --python PY, a Python with the ftc package and toppra)")
+            return
+        import topp_table
+
+        study = o.get("robustness-degradation", "robustness", "--group", "degradation", "--no-figures")
+        anchor = o.tmp / "topp.json"
+        print(f"running: {o.python} -m ftc.topp {study / 'study.json'} --out {anchor}", flush=True)
+        subprocess.run([o.python, "-m", "ftc.topp", str(study / "study.json"), "--out", str(anchor)], check=True, stdout=subprocess.DEVNULL)
+        topp_table.main([str(anchor)] + b)
     elif group == "baselines":
         import baselines_table
 

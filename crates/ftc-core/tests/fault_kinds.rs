@@ -72,3 +72,50 @@ fn scenario_files_take_a_ramp_or_a_rate_and_say_when_neither_or_both() {
     let negative = with_fault("[[faults]]\nkind = \"loss_of_effectiveness\"\njoint = 2\nonset = 5.0\nramp = -1.0\nc = 0.5\n").unwrap_err();
     assert!(negative.contains("faults[0].ramp = -1"), "{negative}");
 }
+
+#[test]
+fn the_commanded_torque_is_the_plants_own_inverse() {
+    let x = JointState { q: Vector3::new(0.3, -0.8, 1.1), qd: Vector3::new(0.4, -0.2, 0.7) };
+    let qdd = Vector3::new(1.5, -2.0, 0.25);
+    let profile = TimeProfile { onset: 1.0, rate: 3.0, ramp: None };
+    let signal = TrigSeries { offset: 2.0, terms: vec![] };
+    let kinds = [
+        FaultKind::Additive { signal: signal.clone() },
+        FaultKind::AdditiveTorque { signal: signal.clone() },
+        FaultKind::LossOfEffectiveness { c: 0.6 },
+        FaultKind::LiteralTorqueProportional { c: 0.01 },
+    ];
+    for (joint, kind) in kinds.into_iter().enumerate().map(|(i, k)| (i % 3, k)) {
+        let p = plant(vec![Fault { joint, profile, kind: kind.clone() }, Fault { joint: (joint + 1) % 3, profile, kind: FaultKind::LossOfEffectiveness { c: 0.3 } }]);
+        for t in [0.5, 1.2, 4.0] {
+            let tau = p.commanded_torque(t, &x, &qdd).unwrap_or_else(|| panic!("{kind:?} at {t}: no torque"));
+            let back = p.acceleration(t, &x, &tau);
+            assert!((back - qdd).amax() < 1e-11, "{kind:?} at {t}: {back} for {qdd}");
+        }
+    }
+    // Without faults it is the inverse dynamics, M q'' + C q' + G.
+    let d = Puma560Akb::new().dynamics(&x.q, &x.qd);
+    assert!((plant(vec![]).commanded_torque(0.0, &x, &qdd).unwrap() - (d.m * qdd + d.bias)).amax() < 1e-12);
+    // A total loss has no torque that moves the joint.
+    let total = Fault { joint: 1, profile: TimeProfile { onset: 0.0, rate: 0.0, ramp: Some(0.0) }, kind: FaultKind::LossOfEffectiveness { c: 1.0 } };
+    assert_eq!(plant(vec![total]).commanded_torque(1.0, &x, &qdd), None);
+}
+
+#[test]
+fn a_path_points_torque_is_affine_in_the_path_acceleration_and_squared_speed() {
+    use ftc_core::control::Reference;
+    let point = Reference { q: Vector3::new(0.3, -0.8, 1.1), qd: Vector3::new(0.4, -0.2, 0.7), qdd: Vector3::new(-1.0, 0.5, 2.0) };
+    let profile = TimeProfile { onset: 1.0, rate: 3.0, ramp: None };
+    let p = plant(vec![
+        Fault { joint: 0, profile, kind: FaultKind::Additive { signal: TrigSeries { offset: 4.0, terms: vec![] } } },
+        Fault { joint: 2, profile, kind: FaultKind::LossOfEffectiveness { c: 0.35 } },
+    ]);
+    let t = 2.0;
+    let [a, b, c] = p.path_torque_terms(t, &point).unwrap();
+    for (sdd, sd) in [(0.0, 0.0), (1.0, 1.0), (-0.7, 0.4), (2.5, 1.7)] {
+        let x = JointState { q: point.q, qd: point.qd * sd };
+        let direct = p.commanded_torque(t, &x, &(point.qd * sdd + point.qdd * (sd * sd))).unwrap();
+        let canonical = a * sdd + b * (sd * sd) + c;
+        assert!((direct - canonical).amax() < 1e-10, "s'' {sdd}, s' {sd}: {direct} vs {canonical}");
+    }
+}

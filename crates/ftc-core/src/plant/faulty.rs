@@ -60,6 +60,39 @@ impl<R: RobotModel<N>, const N: usize> FaultyPlant<R, N> {
         }
     }
 
+    /// The commanded torque under which the plant accelerates at `qdd` in state `x` at t: (1)
+    /// solved for tau, `(S - M L) tau = M (q'' - a_f) + C q' + G + F + tau_d`. The offline
+    /// planners' constraint (what a path costs this faulted arm); None where no torque does it
+    /// (a total loss, a singular `S - M L`).
+    pub fn commanded_torque(&self, t: f64, x: &JointState<N>, qdd: &SVector<f64, N>) -> Option<SVector<f64, N>> {
+        let u = self.uncertainty.time_inputs(t);
+        let d = self.robot.dynamics(&x.q, &x.qd);
+        let rhs = d.m * (qdd - u.acceleration) + d.bias + self.uncertainty.friction_torque(&x.q, &x.qd) + u.disturbance;
+        if u.literal_gain.iter().all(|&l| l == 0.0) {
+            // Diagonal S: one division per joint, no rounding from a factorisation.
+            let tau = rhs.component_div(&u.torque_scale);
+            return tau.iter().all(|v| v.is_finite()).then_some(tau);
+        }
+        let a = SMatrix::<f64, N, N>::from_diagonal(&u.torque_scale) - d.m * SMatrix::<f64, N, N>::from_diagonal(&u.literal_gain);
+        a.try_inverse().map(|inv| inv * rhs).filter(|tau| tau.iter().all(|v| v.is_finite()))
+    }
+
+    /// A path point's torque as the time-optimal planners write it: along q(s) with q' = q_s s'
+    /// and q'' = q_s s'' + q_ss s'^2, the commanded torque is `a s'' + b s'^2 + c` (TOPP-RA's
+    /// canonical second-order form), the faults valued at t. Exact because C q' is quadratic in
+    /// q' and (1) is affine in q'' and tau; friction is not (dry friction's sign, a viscous term
+    /// linear in s'), so a plant with friction gets None, as does a point no torque can move.
+    pub fn path_torque_terms(&self, t: f64, point: &crate::control::Reference<N>) -> Option<[SVector<f64, N>; 3]> {
+        if self.uncertainty.has_friction() {
+            return None;
+        }
+        let (zero, q) = (SVector::zeros(), point.q);
+        let c = self.commanded_torque(t, &JointState { q, qd: zero }, &zero)?;
+        let a = self.commanded_torque(t, &JointState { q, qd: zero }, &point.qd)? - c;
+        let b = self.commanded_torque(t, &JointState { q, qd: point.qd }, &point.qdd)? - c;
+        Some([a, b, c])
+    }
+
     /// Integrates one sample of `substeps` classical RK4 steps of length dt with tau held
     /// (SPEC section 3). Returns the new state and q'' at the start (the first RK4 stage),
     /// from which the loop records the true Omega.

@@ -1,0 +1,55 @@
+#!/usr/bin/env python3
+"""The time-optimal anchor beside the robustness study's time-scaled runs.
+
+    ftc robustness --group degradation --out R --no-figures
+    python -m ftc.topp R/study.json --out R/topp.json      (needs the ftc package and toppra)
+    python3 scripts/book/topp_table.py R/topp.json [--book docs/src]
+
+Rewrites block `robustness-topp` of results/robustness.md.
+"""
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from _common import book_dir, load_json, table, write
+
+PAGE = "results/robustness.md"
+ARMS = (("none", "healthy"), ("losses", "losses (j2 0.5, j3 0.35)"), ("worst", "every fault, worst phase"))
+
+
+def least(r: dict) -> str:
+    if r["time"] is not None:
+        return f"{r['time']:.2f} s"
+    where = f"not past s = {r['reachable_until']:.2f}"
+    if r["infeasible_from"] is not None:
+        where += f"; nothing fits at s = {r['infeasible_from']:.2f}"
+    return f"none ({where})"
+
+
+def ftc_runs(runs: list[dict]) -> str:
+    if not runs:
+        return "-"
+    cells = []
+    for c in runs:
+        end = "held to the end" if c["completed"] else f"diverged at {c['t_end']:.1f} s"
+        cells.append(f"{c['controller']}: path {c['path_time']:.2f} s, {end}")
+    return "; ".join(cells)
+
+
+def anchor_table(anchor: dict) -> str:
+    head = ["limit (of the peak)"] + [f"least time, {name}" for _, name in ARMS] + ["ftc's time-scaled runs (path reached of 40 s)"]
+    rows = [[f"{100 * r['limit_fraction']:.0f} %"] + [least(r[k]) for k, _ in ARMS] + [ftc_runs(r["ftc"])] for r in anchor["rows"]]
+    return table(head, rows) + f"\n\nThe path is {anchor['rows'][0]['none']['path_length']:.0f} s of the reference, from and to its own speed (s' = 1); TOPP-RA on {anchor['points_per_second']} points per second of path."
+
+
+def main(argv=None) -> None:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("anchor", type=Path, help="what `python -m ftc.topp R/study.json --out FILE` wrote")
+    p.add_argument("--book")
+    a = p.parse_args(argv)
+    write(book_dir(a.book), PAGE, "robustness-topp", anchor_table(load_json(a.anchor)))
+
+
+if __name__ == "__main__":
+    main()
