@@ -109,6 +109,7 @@ def least_time(scenario: Union[Scenario, str, Path], limits: Sequence[float], *,
       limits (None: none);
     - ``reachable_until``: how far along the path a motion from ``start_speed`` can get at all;
     - ``slowest_speed``: the optimal profile's smallest path speed (None when infeasible);
+    - ``hold_fits``: the fraction of path points where holding still (s' = s'' = 0) fits;
     - with ``profile``, ``s``, ``speed`` (s' at each point) and ``acceleration`` (s'' on each
       interval) of the optimal motion, lists (None when infeasible).
     """
@@ -143,6 +144,7 @@ def least_time(scenario: Union[Scenario, str, Path], limits: Sequence[float], *,
         "reachable_until": length if not unreachable.size else float(s[max(unreachable[0] - 1, 0)]),
         "time": None,
         "slowest_speed": None,
+        "hold_fits": float(np.mean(np.all([np.all(np.abs(t["c"]) <= limit, axis=1) for t in variants], axis=0))),
     }
     sdd, sd, _ = instance.compute_parameterization(start_speed, end_speed)
     solved = sd is not None and np.all(np.isfinite(sd)) and np.all(0.5 * (sd[1:] + sd[:-1]) > 0)
@@ -152,6 +154,13 @@ def least_time(scenario: Union[Scenario, str, Path], limits: Sequence[float], *,
     if profile:
         result.update(s=s.tolist(), speed=sd.tolist() if solved else None, acceleration=sdd.tolist() if solved else None)
     return result
+
+
+def hold_use(scenario: Scenario, limits: Sequence[float], s: float, faults: str = "worst") -> float:
+    """The largest share of its limit a joint needs to hold still at path point ``s`` on the arm
+    ``faults`` makes: above 1 no hold fits, near 1 a law has nothing left for feedback."""
+    limit = np.asarray(limits, dtype=float)
+    return float(max(np.max(np.abs(path_terms(v, [s], [_DEVELOPED])["c"][0]) / limit) for v in fault_variants(scenario, faults)))
 
 
 def study_anchor(study: Dict[str, Any], scenario: Optional[Union[Scenario, str, Path]] = None) -> Dict[str, Any]:
@@ -170,7 +179,7 @@ def study_anchor(study: Dict[str, Any], scenario: Optional[Union[Scenario, str, 
         for faults in ("none", "losses", "worst"):
             row[faults] = least_time(sc, limits, faults=faults)
         row["ftc"] = [
-            {"controller": c["controller"], "completed": c["completed"], "t_end": c["t_end"], **(c.get("scaling") or {})}
+            {"controller": c["controller"], "completed": c["completed"], "t_end": c["t_end"], **(c.get("scaling") or {}), "hold_use": hold_use(sc, limits, c["scaling"]["path_time"]) if c.get("scaling") else None}
             for c in scaled if c["limit_fraction"] == f
         ]
         rows.append(row)

@@ -93,3 +93,14 @@ def test_bad_input_is_named(paper):
     rough["plant.damping"] = [2.0, 2.0, 2.0]
     with pytest.raises(ValueError, match="friction"):
         topp.path_terms(rough, [0.0, 1.0])
+
+
+def test_the_hold_is_gravity_on_the_healthy_arm(paper):
+    robot = ftc.Robot.builtin("puma560-akb")
+    limits = np.array([5.0, 40.0, 8.0])
+    s = np.linspace(0.0, DURATION, int(topp.POINTS_PER_SECOND * DURATION) + 1)
+    gravity = np.abs(robot.gravity(topp.path_terms(paper, s)["q"]))
+    assert topp.hold_use(paper, limits, 3.0, faults="none") == pytest.approx(np.max(gravity[150] / limits), rel=1e-12)
+    fits = np.mean(np.all(gravity <= limits, axis=1))
+    assert 0.0 < fits < 1.0
+    assert topp.least_time(paper, limits, faults="none", duration=DURATION)["hold_fits"] == pytest.approx(fits, abs=1e-12)

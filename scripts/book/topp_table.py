@@ -33,13 +33,14 @@ def ftc_runs(runs: list[dict]) -> str:
     cells = []
     for c in runs:
         end = "held to the end" if c["completed"] else f"diverged at {c['t_end']:.1f} s"
-        cells.append(f"{c['controller']}: path {c['path_time']:.2f} s, {end}")
+        use = "" if c.get("hold_use") is None else f" (its hold there needs {100 * c['hold_use']:.0f} %)"
+        cells.append(f"{c['controller']}: path {c['path_time']:.2f} s{use}, {end}")
     return "; ".join(cells)
 
 
 def anchor_table(anchor: dict) -> str:
-    head = ["limit (of the peak)"] + [f"least time, {name}" for _, name in ARMS] + ["ftc's time-scaled runs (path reached of 40 s)"]
-    rows = [[f"{100 * r['limit_fraction']:.0f} %"] + [least(r[k]) for k, _ in ARMS] + [ftc_runs(r["ftc"])] for r in anchor["rows"]]
+    head = ["limit (of the peak)"] + [f"least time, {name}" for _, name in ARMS] + ["path points where a hold fits, worst phase", "ftc's time-scaled runs (path reached of 40 s; the worst-phase hold's largest share of a limit)"]
+    rows = [[f"{100 * r['limit_fraction']:.0f} %"] + [least(r[k]) for k, _ in ARMS] + [f"{100 * r['worst']['hold_fits']:.0f} %", ftc_runs(r["ftc"])] for r in anchor["rows"]]
     return table(head, rows) + f"\n\nThe path is {anchor['rows'][0]['none']['path_length']:.0f} s of the reference, from and to its own speed (s' = 1); TOPP-RA on {anchor['points_per_second']} points per second of path."
 
 
