@@ -157,3 +157,15 @@ def table_main(doc: str, page: str, block: str, make: Callable[[str, Path], str]
         print(text)
     else:
         write(book_dir(a.book), page, block, text)
+
+
+def output_table_main(doc: str, what: str, page: str, block: str, make: Callable[[dict], str], argv=None, file: Optional[str] = None) -> None:
+    """The command line of a table made from one JSON file ftc wrote: `SCRIPT PATH [--book BOOK]`,
+    PATH the file, or the output folder holding `file`; `make(loaded json)` returns the block."""
+    import argparse
+
+    p = argparse.ArgumentParser(description=doc.splitlines()[0])
+    p.add_argument("path", type=Path, help=what)
+    p.add_argument("--book")
+    a = p.parse_args(argv)
+    write(book_dir(a.book), page, block, make(load_json(a.path / file if file else a.path)))

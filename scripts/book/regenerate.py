@@ -27,6 +27,7 @@ detection-adaptive   ftc evaluate campaigns/paper-robust-adaptive.toml          
 detection-mujoco-adaptive  ftc evaluate campaigns/paper-robust-mujoco-adaptive.toml; ftc.evaluate(plant="mujoco")  detection-mujoco-adaptive
 identification-campaign  ftc evaluate campaigns/paper-identification.toml         identification-campaign
 loss-statistic       ftc evaluate campaigns/paper-robust-loss.toml                  detection-loss-statistic
+isolation            ftc evaluate campaigns/panda-isolation.toml                    detection-isolation
 """
 from __future__ import annotations
 
@@ -60,6 +61,7 @@ GENERATORS: dict[str, list[str]] = {
     "detection-adaptive": ["detection-adaptive"],
     "identification-campaign": ["identification-campaign"],
     "loss-statistic": ["detection-loss-statistic"],
+    "isolation": ["detection-isolation"],
 }
 
 
@@ -212,6 +214,11 @@ def run(group: str, o: Outputs, book: Path) -> None:
 
         out = o.get("paper-robust-loss", "evaluate", str(ROOT / "campaigns" / "paper-robust-loss.toml"))
         detection_tables.main(["--loss", str(out)] + b)
+    elif group == "isolation":
+        import isolation_table
+
+        out = o.get("panda-isolation", "evaluate", str(ROOT / "campaigns" / "panda-isolation.toml"))
+        isolation_table.main([str(out)] + b)
 
 
 def main(argv=None) -> None:

@@ -9,10 +9,7 @@ Rewrites block `robustness-topp` of results/robustness.md.
 """
 from __future__ import annotations
 
-import argparse
-from pathlib import Path
-
-from _common import book_dir, load_json, table, write
+from _common import output_table_main, table
 
 PAGE = "results/robustness.md"
 ARMS = (("none", "healthy"), ("losses", "losses (j2 0.5, j3 0.35)"), ("worst", "every fault, worst phase"))
@@ -45,11 +42,7 @@ def anchor_table(anchor: dict) -> str:
 
 
 def main(argv=None) -> None:
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("anchor", type=Path, help="what `python -m ftc.topp R/study.json --out FILE` wrote")
-    p.add_argument("--book")
-    a = p.parse_args(argv)
-    write(book_dir(a.book), PAGE, "robustness-topp", anchor_table(load_json(a.anchor)))
+    output_table_main(__doc__, "what `python -m ftc.topp R/study.json --out FILE` wrote", PAGE, "robustness-topp", anchor_table, argv)
 
 
 if __name__ == "__main__":

@@ -9,6 +9,7 @@ mod baselines;
 mod clock;
 mod closed_loop;
 mod control_laws;
+mod detection_domain;
 mod fault_kinds;
 mod healthy_bound;
 mod lanes;

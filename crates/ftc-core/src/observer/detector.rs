@@ -2,6 +2,27 @@
 //! threshold for a dwell time.
 
 use nalgebra::SVector;
+use serde::{Deserialize, Serialize};
+
+/// The quantity the online detector thresholds.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DetectionDomain {
+    /// |Omega_hat_i|, rad/s^2 (Remark 3).
+    #[default]
+    Acceleration,
+    /// |(M(q) Omega_hat)_i|, N m; the momentum observer's residual r itself. A torque fault on
+    /// one joint is M^-1 of it in Omega, spread to every joint M couples (most on light wrist
+    /// joints); the momentum observer's r stays on its joint.
+    Torque,
+}
+
+impl DetectionDomain {
+    /// The default, the paper's.
+    pub fn is_acceleration(&self) -> bool {
+        *self == DetectionDomain::Acceleration
+    }
+}
 
 /// Per joint: the first alarm at or after the true fault time, and alarms raised before it.
 #[derive(Clone, Debug, PartialEq)]

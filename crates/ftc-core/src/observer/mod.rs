@@ -17,7 +17,7 @@ use crate::robot::DynamicsTerms;
 
 pub use adaptive_gain::{AdaptiveGain, AdaptiveGainParams};
 pub use consistency::{classify, AlarmKind, ConsistencyParams, SensorConsistencyMonitor};
-pub use detector::{DetectionScore, DetectionSummary, FaultDetector};
+pub use detector::{DetectionDomain, DetectionScore, DetectionSummary, FaultDetector};
 pub use fxtsmo::{FixedTimeSlidingModeObserver, FxtsmoParams};
 pub use fxtsosmo::{Compensation, FixedTimeSuperTwistingObserver, FxtsosmoParams};
 pub use healthy_bound::{HealthyResidualBound, UncertaintySpec};

@@ -33,7 +33,7 @@ pub use status::{SafeOutput, Status, StepError};
 pub use time_scaling::{DynamicTimeScaling, ScalingState, TimeScalingMode, TimeScalingParams};
 
 use crate::control::{Controller, Reference};
-use crate::observer::{classify, AlarmKind, FaultDetector, FaultIdentifier, HealthyResidualBound, IdentifiedKind, JointIdentification, Observer, ObserverInput, SensorConsistencyMonitor};
+use crate::observer::{classify, DetectionDomain, AlarmKind, FaultDetector, FaultIdentifier, HealthyResidualBound, IdentifiedKind, JointIdentification, Observer, ObserverInput, SensorConsistencyMonitor};
 use crate::robot::{DynamicsTerms, RobotModel};
 use crate::state::{DivergenceGuard, JointState};
 use crate::trajectory::{AnyTrajectory, Trajectory};
@@ -172,6 +172,7 @@ pub struct FaultTolerantController<M, const N: usize> {
     safe_output: SafeOutput,
     healthy_bound: Option<HealthyResidualBound<M, N>>,
     adaptive_threshold: bool,
+    detection_domain: DetectionDomain,
     /// Observers start from the first measured q' after a reset.
     fresh: bool,
     diverged: Option<usize>,
@@ -218,6 +219,8 @@ pub struct OnlineParts<M, const N: usize> {
     pub healthy_bound: Option<HealthyResidualBound<M, N>>,
     /// The detectors' thresholds grow by that bound (`threshold_mode = "adaptive"`).
     pub adaptive_threshold: bool,
+    /// What the detectors' thresholds test (`detection.domain`).
+    pub detection_domain: DetectionDomain,
     /// The longest interval between two steps, in periods h, that still counts as missed
     /// samples; longer is a clock jump (`online.max_clock_gap`, [`DEFAULT_MAX_CLOCK_GAP`]).
     pub max_clock_gap: f64,
@@ -246,6 +249,7 @@ impl<M: RobotModel<N>, const N: usize> FaultTolerantController<M, N> {
             safe_output: p.safe_output,
             healthy_bound: p.healthy_bound,
             adaptive_threshold: p.adaptive_threshold,
+            detection_domain: p.detection_domain,
             fresh: true,
             diverged: None,
             last_tau: SVector::zeros(),
@@ -280,6 +284,7 @@ impl<M: RobotModel<N>, const N: usize> FaultTolerantController<M, N> {
             safe_output: self.safe_output,
             healthy_bound: self.healthy_bound.clone(),
             adaptive_threshold: self.adaptive_threshold,
+            detection_domain: self.detection_domain,
             fresh: self.fresh,
             diverged: self.diverged,
             last_tau: self.last_tau,
@@ -548,11 +553,19 @@ impl<M: RobotModel<N>, const N: usize> FaultTolerantController<M, N> {
         let accommodated = self.accommodation.is_some();
         for s in &mut self.slots {
             let estimate = s.observer.estimate();
+            let torque_domain = self.detection_domain == DetectionDomain::Torque;
             let (margin, residual_bound) = match &self.healthy_bound {
-                Some(b) => (*b.acceleration(), *b.in_unit(s.observer.residual_unit())),
+                Some(b) => (if torque_domain { *b.torque() } else { *b.acceleration() }, *b.in_unit(s.observer.residual_unit())),
                 None => (SVector::zeros(), SVector::zeros()),
             };
-            let alarm = if self.adaptive_threshold { s.detector.update_with_margin(t, &estimate, &margin) } else { s.detector.update(t, &estimate) };
+            // In torque the momentum observer's own r, not M M^-1 r, so that its alarms are
+            // those a threshold on r gives (the campaigns' grid) bit for bit.
+            let tested = match (torque_domain, s.observer.residual_unit()) {
+                (false, _) => estimate,
+                (true, "N m") => s.observer.residual(),
+                (true, _) => d.m * estimate,
+            };
+            let alarm = if self.adaptive_threshold { s.detector.update_with_margin(t, &tested, &margin) } else { s.detector.update(t, &tested) };
             let raised = *s.detector.raised();
             s.identifier.update(&d.m, &estimate, &x.qd, &tau_fed, &alarm, &raised);
             for (first, up) in s.first_alarm.iter_mut().zip(raised) {

@@ -108,6 +108,7 @@ pub fn online_block<R: RobotModel<M> + MismatchedModel, const M: usize>(scenario
         safe_output: scenario.online.bad_measurement,
         healthy_bound,
         adaptive_threshold: !scenario.detection.threshold_mode.is_fixed(),
+        detection_domain: scenario.detection.domain,
         max_clock_gap: scenario.online.max_clock_gap,
     }))
 }

@@ -60,7 +60,7 @@ impl Scenario {
             uncertainty: None,
             observers: ObserverConfig::default(),
             controllers: ControllerConfig::default(),
-            detection: DetectionConfig { threshold: vec![threshold; PAPER_JOINTS], dwell: 0.02, identification_window: default_identification_window(), identification_nuisance_window: default_identification_nuisance_window(), identification_error_probability: default_identification_error_probability(), identification_correlation_time: default_identification_correlation_time(), identification_settle: default_identification_settle(), sensor_window: default_sensor_window(), sensor_threshold: default_sensor_threshold(), threshold_mode: ThresholdMode::Fixed },
+            detection: DetectionConfig { threshold: vec![threshold; PAPER_JOINTS], dwell: 0.02, identification_window: default_identification_window(), identification_nuisance_window: default_identification_nuisance_window(), identification_error_probability: default_identification_error_probability(), identification_correlation_time: default_identification_correlation_time(), identification_settle: default_identification_settle(), sensor_window: default_sensor_window(), sensor_threshold: default_sensor_threshold(), threshold_mode: ThresholdMode::Fixed, domain: DetectionDomain::Acceleration },
             online: OnlineConfig::default(),
             // (60) leaves the PUMA 560's joint ranges on joints 2 and 3 (q2_d up to 1 rad
             // against 0.785, q3_d down to -2 rad against -0.785, AKB angles); the paper does not

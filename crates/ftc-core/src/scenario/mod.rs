@@ -22,6 +22,7 @@ pub use derive::{derived_reference, home_and_amplitude, paper_additive_terms, pe
 pub use file::{parse_checked, ScenarioDiagnostic, ScenarioTextError};
 pub use validate::{FieldError, MAX_ACTUATION_DELAY};
 pub use crate::observer::healthy_bound::{default_uncertainty_hold, UncertaintySpec};
+pub use crate::observer::DetectionDomain;
 
 /// Joints of the paper's arm (the closed-form PUMA 560).
 pub const PAPER_JOINTS: usize = 3;
@@ -191,7 +192,7 @@ pub struct ControllerConfig {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct DetectionConfig {
-    /// Per joint, rad/s^2 (Remark 3).
+    /// Per joint, in `domain`'s unit: rad/s^2 (Remark 3), or N m.
     pub threshold: Vec<f64>,
     /// How long |Omega_hat_i| must stay above the threshold, s.
     pub dwell: f64,
@@ -222,7 +223,12 @@ pub struct DetectionConfig {
     /// healthy residual at the current state from `[uncertainty]` (beyond the paper).
     #[serde(default, skip_serializing_if = "ThresholdMode::is_fixed")]
     pub threshold_mode: ThresholdMode,
+    /// What the threshold tests: `acceleration`, Omega_hat (the paper's), or `torque`, the
+    /// estimated fault torque M(q) Omega_hat (beyond the paper).
+    #[serde(default, skip_serializing_if = "DetectionDomain::is_acceleration")]
+    pub domain: DetectionDomain,
 }
+
 
 /// How the detector's threshold is set.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]

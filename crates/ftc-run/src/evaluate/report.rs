@@ -38,7 +38,7 @@ pub struct Report {
     pub calibration_target: f64,
     /// Per detector.
     pub detectors: Vec<DetectorReport>,
-    /// The base scenario's own online detector (its `[detection]` threshold on Omega_hat, its
+    /// The base scenario's own online detector (its `[detection]` threshold in its domain, its
     /// dwell), per observer and population, alarms scored from t = 0.
     pub configured_detector: Vec<Verdict>,
 }
@@ -438,7 +438,7 @@ impl Report {
     /// report.md: the tables a reader looks at first; report.json holds everything.
     pub fn markdown(&self) -> String {
         let mut m = format!("# Campaign `{}`\n\n{} runs of {} s ({} failed or stopped early); alarms scored from {} s; intervals at {} % (Clopper-Pearson for probabilities, exact Poisson for rates). A calibrated threshold at the grid's lowest value means the grid's lower end binds.\n\n", self.campaign, self.runs, self.duration, self.failed_runs, self.warmup, self.confidence * 100.0);
-        m += "## The configured detector (the scenario's threshold on Omega_hat, alarms from t = 0)\n\n| observer | population | false alarms / h | P(false alarm per run) | P(detect actuator fault) | delay median / p90 / max, s |\n|---|---|---|---|---|---|\n";
+        m += "## The configured detector (the scenario's own `[detection]`: threshold, domain and dwell; alarms from t = 0)\n\n| observer | population | false alarms / h | P(false alarm per run) | P(detect actuator fault) | delay median / p90 / max, s |\n|---|---|---|---|---|---|\n";
         for v in &self.configured_detector {
             m += &format!("| {} | {} | {} | {} | {} | {} |\n", v.observer, v.condition, ci_opt(&v.false_alarms_per_hour), ci(&v.false_alarm_per_run), ci(&v.actuator_detection), delay(&v.actuator_delay));
         }
