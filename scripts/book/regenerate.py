@@ -28,6 +28,7 @@ detection-mujoco-adaptive  ftc evaluate campaigns/paper-robust-mujoco-adaptive.t
 identification-campaign  ftc evaluate campaigns/paper-identification.toml         identification-campaign
 loss-statistic       ftc evaluate campaigns/paper-robust-loss.toml                  detection-loss-statistic
 isolation            ftc evaluate campaigns/panda-isolation.toml                    detection-isolation
+paper-sizes          ftc evaluate campaigns/paper-sizes.toml                        detection-paper-sizes
 """
 from __future__ import annotations
 
@@ -62,6 +63,7 @@ GENERATORS: dict[str, list[str]] = {
     "identification-campaign": ["identification-campaign"],
     "loss-statistic": ["detection-loss-statistic"],
     "isolation": ["detection-isolation"],
+    "paper-sizes": ["detection-paper-sizes"],
 }
 
 
@@ -219,6 +221,11 @@ def run(group: str, o: Outputs, book: Path) -> None:
 
         out = o.get("panda-isolation", "evaluate", str(ROOT / "campaigns" / "panda-isolation.toml"))
         isolation_table.main([str(out)] + b)
+    elif group == "paper-sizes":
+        import paper_sizes_table
+
+        out = o.get("paper-sizes", "evaluate", str(ROOT / "campaigns" / "paper-sizes.toml"))
+        paper_sizes_table.main([str(out)] + b)
 
 
 def main(argv=None) -> None:
