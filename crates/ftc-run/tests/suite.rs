@@ -2,5 +2,6 @@
 //! the allocation-counting tests stay apart because they install their own global allocator.
 
 mod benchmark;
+mod campaigns;
 mod robustness;
 mod tune;
