@@ -53,3 +53,28 @@ fn the_acceleration_domain_is_the_default_and_stays_out_of_scenario_files() {
     let e = Scenario::from_toml(&bad, "t.toml").unwrap_err().to_string();
     assert!(e.contains("domain") && e.contains("acceleration") && e.contains("torque"), "{e}");
 }
+
+/// With the friction declared, the adaptive threshold in torque adds the healthy bound in N m:
+/// a healthy arm with that friction alarms at a fixed 2 N m and not with the bound added.
+#[test]
+fn in_torque_the_adaptive_threshold_adds_the_bound_in_newton_metres() {
+    use ftc_core::run::BuiltRun;
+    use ftc_core::scenario::{PlantMismatch, ThresholdMode, UncertaintySpec};
+    let mut s = Scenario::paper_fault();
+    s.faults.clear();
+    s.timing.duration = 12.0;
+    s.detection.domain = DetectionDomain::Torque;
+    s.plant = Some(PlantMismatch { damping: vec![2.0; 3], frictionloss: vec![5.0; 3], ..Default::default() });
+    let spec = RunSpec { id: "healthy".into(), scenario: s.name.clone(), controller: "gfxtsmc".into(), observer: Some("fxtsosmo".into()), monitors: vec!["momentum".into()] };
+    let alarms = |s: &Scenario, observer: &str| {
+        let out = BuiltRun::akb(s, &spec).unwrap().simulate();
+        out.detection.iter().find(|(n, _)| *n == observer).unwrap().1.false_alarms.iter().sum::<u32>()
+    };
+    let mut adaptive = s.clone();
+    adaptive.uncertainty = Some(UncertaintySpec { damping: vec![2.0; 3], frictionloss: vec![5.0; 3], ..Default::default() });
+    adaptive.detection.threshold_mode = ThresholdMode::Adaptive;
+    for observer in ["fxtsosmo", "momentum"] {
+        let (fixed, bounded) = (alarms(&s, observer), alarms(&adaptive, observer));
+        assert!(fixed > 0 && bounded == 0, "{observer}: fixed {fixed}, adaptive {bounded}");
+    }
+}
