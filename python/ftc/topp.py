@@ -64,17 +64,6 @@ FAULTS = ("none", "losses", "worst", "path_time")
 _DEVELOPED = 1.0e6
 
 
-def _envelope(signal: Dict[str, Any]) -> float:
-    """The largest |offset + sum of terms| over time: the offset plus, per frequency, the merged
-    amplitude (attained for incommensurate frequencies, an upper bound otherwise)."""
-    per_frequency: Dict[float, list] = {}
-    for t in signal.get("terms", []):
-        sc = per_frequency.setdefault(float(t["omega"]), [0.0, 0.0])
-        sc[0] += float(t["sin"])
-        sc[1] += float(t["cos"])
-    return abs(float(signal.get("offset", 0.0))) + sum(math.hypot(a, b) for a, b in per_frequency.values())
-
-
 def fault_variants(scenario: Scenario, faults: str) -> list:
     """The scenarios whose constraints together are the chosen fault case: ``none`` (faults
     removed), ``losses`` (only the losses of effectiveness, fully developed), ``worst`` (every
@@ -84,13 +73,14 @@ def fault_variants(scenario: Scenario, faults: str) -> list:
         raise ValueError(f"faults: {faults!r}: expected one of {', '.join(FAULTS)}")
     if faults == "path_time":
         return [scenario]
-    kept = [dict(f) for f in scenario["faults"] if faults != "none" and (faults == "worst" or f["kind"] == "loss_of_effectiveness")]
-    additive = [i for i, f in enumerate(kept) if "signal" in f]
+    envelopes = _native.fault_envelopes(scenario)
+    kept = [(dict(f), e) for f, e in zip(scenario["faults"], envelopes) if faults != "none" and (faults == "worst" or f["kind"] == "loss_of_effectiveness")]
+    additive = [i for i, (_, e) in enumerate(kept) if e is not None]
     variants = []
     for signs in (np.array(np.meshgrid(*[[1.0, -1.0]] * len(additive))).reshape(len(additive), -1).T if additive else [()]):
-        table = [dict(f) for f in kept]
+        table = [dict(f) for f, _ in kept]
         for i, sign in zip(additive, signs):
-            table[i]["signal"] = {"offset": float(sign) * _envelope(kept[i]["signal"]), "terms": []}
+            table[i]["signal"] = {"offset": float(sign) * kept[i][1], "terms": []}
         v = scenario.copy()
         v["faults"] = table
         variants.append(v)

@@ -6,6 +6,7 @@ use std::cell::RefCell;
 use std::path::PathBuf;
 use std::time::Instant;
 
+use ftc_core::fault::FaultKind;
 use ftc_core::plant::{FaultyPlant, Plant};
 use ftc_core::robot::{Arm, ArmVisitorMut, RobotModel};
 use ftc_core::run::{AnyRun, Built, BuiltRun, GridRun, MetricsWithThresholdGrid, RecordedRun, resolve_robot};
@@ -306,6 +307,18 @@ pub fn path_torque_terms<'py>(py: Python<'py>, scenario: &Bound<'py, PyAny>, s: 
         d.set_item(key, array.into_pyarray(py))?;
     }
     Ok(d)
+}
+
+/// Per fault of the scenario, in order: the envelope of its signal (the largest |value| over
+/// time, `TrigSeries::envelope`: rad/s^2 for `additive`, N m for `additive_torque`), None for a
+/// fault without one (a loss).
+#[pyfunction]
+pub fn fault_envelopes(py: Python<'_>, scenario: &Bound<'_, PyAny>) -> PyResult<Vec<Option<f64>>> {
+    let sc = scenario_arg(py, scenario)?;
+    Ok(sc.inner.faults.iter().map(|f| match &f.kind {
+        FaultKind::Additive { signal } | FaultKind::AdditiveTorque { signal } => Some(signal.envelope()),
+        FaultKind::LossOfEffectiveness { .. } | FaultKind::LiteralTorqueProportional { .. } => None,
+    }).collect())
 }
 
 struct CampaignRun<'a, 'py> {

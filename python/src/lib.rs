@@ -73,6 +73,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(cosim::plant_mjcf, m)?)?;
     m.add_function(wrap_pyfunction!(cosim::plant_terms, m)?)?;
     m.add_function(wrap_pyfunction!(cosim::path_torque_terms, m)?)?;
+    m.add_function(wrap_pyfunction!(cosim::fault_envelopes, m)?)?;
     m.add_function(wrap_pyfunction!(paper, m)?)?;
     m.add_function(wrap_pyfunction!(bounds_json, m)?)?;
     m.add_function(wrap_pyfunction!(names, m)?)?;

@@ -55,11 +55,27 @@ impl TrigSeries {
         }
         Self { offset: self.offset, terms }
     }
+
+    /// The largest |value| over time: |offset| plus each distinct frequency's amplitude (the
+    /// length of its summed sine and cosine). Attained when the frequencies are incommensurate,
+    /// an upper bound otherwise.
+    pub fn envelope(&self) -> f64 {
+        self.offset.abs() + self.merged().terms.iter().map(|t| t.sin.hypot(t.cos)).sum::<f64>()
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_envelope_bounds_the_series_and_is_reached() {
+        let s = TrigSeries { offset: -0.5, terms: vec![TrigTerm { sin: 9.0, cos: 0.0, omega: 0.5 }, TrigTerm { sin: 0.0, cos: 20.5, omega: 0.5 }, TrigTerm { sin: 1.0, cos: 1.0, omega: 2.0f64.sqrt() }] };
+        let e = s.envelope();
+        assert_eq!(e, 0.5 + 9.0f64.hypot(20.5) + 2.0f64.sqrt());
+        let peak = (0..2_000_000).map(|k| s.eval(k as f64 * 1e-3).abs()).fold(0.0, f64::max);
+        assert!(peak <= e && peak > 0.99 * e, "{peak} of {e}");
+    }
 
     #[test]
     fn merged_series_is_the_same_function() {

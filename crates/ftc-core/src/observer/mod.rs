@@ -11,7 +11,7 @@ pub mod momentum;
 pub mod ndo;
 pub mod nuisance;
 
-use nalgebra::SVector;
+use nalgebra::{SMatrix, SVector};
 
 use crate::robot::DynamicsTerms;
 
@@ -76,10 +76,17 @@ pub trait Observer<const N: usize>: Send {
     /// The observer's residual in its own [`Observer::residual_unit`]: Omega_hat itself for
     /// the sliding-mode observers, the momentum residual r (N m) for the generalized-momentum
     /// observer, as the field thresholds it on real arms. A campaign's threshold grid tests
-    /// this; the online block's detector tests Omega_hat (rad/s^2) for every observer, so that
-    /// one `[detection] threshold` applies to all.
+    /// this; the online block's detector tests Omega_hat (rad/s^2) for every observer, or
+    /// [`Observer::fault_torque`] (N m) in the torque domain, so that one `[detection]
+    /// threshold` applies to all.
     fn residual(&self) -> SVector<f64, N> {
         self.estimate()
+    }
+
+    /// The estimated fault torque, N m, given the nominal M(q) at the sample: `M Omega_hat`;
+    /// the momentum observer's r itself (what `[detection] domain = "torque"` thresholds).
+    fn fault_torque(&self, m: &SMatrix<f64, N, N>) -> SVector<f64, N> {
+        m * self.estimate()
     }
 
     /// The unit of [`Observer::residual`].

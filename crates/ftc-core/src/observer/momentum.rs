@@ -16,7 +16,7 @@
 //! term Omega of (1) in the paper's units, so the same detector thresholds, identification and
 //! compensation apply.
 
-use nalgebra::SVector;
+use nalgebra::{SMatrix, SVector};
 use serde::{Deserialize, Serialize};
 
 use super::{Observer, ObserverInput};
@@ -100,6 +100,11 @@ impl<const N: usize> Observer<N> for GeneralizedMomentumObserver<N> {
     }
 
     fn residual(&self) -> SVector<f64, N> {
+        self.r
+    }
+
+    /// r, not M M^-1 r: a torque threshold then gives a campaign grid's alarms on r bit for bit.
+    fn fault_torque(&self, _m: &SMatrix<f64, N, N>) -> SVector<f64, N> {
         self.r
     }
 

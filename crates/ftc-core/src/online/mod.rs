@@ -33,7 +33,7 @@ pub use status::{SafeOutput, Status, StepError};
 pub use time_scaling::{DynamicTimeScaling, ScalingState, TimeScalingMode, TimeScalingParams};
 
 use crate::control::{Controller, Reference};
-use crate::observer::{classify, DetectionDomain, AlarmKind, FaultDetector, FaultIdentifier, HealthyResidualBound, IdentifiedKind, JointIdentification, Observer, ObserverInput, SensorConsistencyMonitor};
+use crate::observer::{classify, AlarmKind, DetectionDomain, FaultDetector, FaultIdentifier, HealthyResidualBound, IdentifiedKind, JointIdentification, Observer, ObserverInput, SensorConsistencyMonitor};
 use crate::robot::{DynamicsTerms, RobotModel};
 use crate::state::{DivergenceGuard, JointState};
 use crate::trajectory::{AnyTrajectory, Trajectory};
@@ -551,20 +551,14 @@ impl<M: RobotModel<N>, const N: usize> FaultTolerantController<M, N> {
             b.update(&x.q, &x.qd, &r.qdd, &tau_fed, &d);
         }
         let accommodated = self.accommodation.is_some();
+        let torque_domain = self.detection_domain == DetectionDomain::Torque;
         for s in &mut self.slots {
             let estimate = s.observer.estimate();
-            let torque_domain = self.detection_domain == DetectionDomain::Torque;
             let (margin, residual_bound) = match &self.healthy_bound {
                 Some(b) => (if torque_domain { *b.torque() } else { *b.acceleration() }, *b.in_unit(s.observer.residual_unit())),
                 None => (SVector::zeros(), SVector::zeros()),
             };
-            // In torque the momentum observer's own r, not M M^-1 r, so that its alarms are
-            // those a threshold on r gives (the campaigns' grid) bit for bit.
-            let tested = match (torque_domain, s.observer.residual_unit()) {
-                (false, _) => estimate,
-                (true, "N m") => s.observer.residual(),
-                (true, _) => d.m * estimate,
-            };
+            let tested = if torque_domain { s.observer.fault_torque(&d.m) } else { estimate };
             let alarm = if self.adaptive_threshold { s.detector.update_with_margin(t, &tested, &margin) } else { s.detector.update(t, &tested) };
             let raised = *s.detector.raised();
             s.identifier.update(&d.m, &estimate, &x.qd, &tau_fed, &alarm, &raised);

@@ -229,7 +229,6 @@ pub struct DetectionConfig {
     pub domain: DetectionDomain,
 }
 
-
 /// How the detector's threshold is set.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
