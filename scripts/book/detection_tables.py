@@ -8,6 +8,7 @@ the speed line, `ftc sweep sweeps/fault-1000.toml` run on the same machine just 
     python3 scripts/book/detection_tables.py --identification ID_DIR [--book docs/src] [--print]
     python3 scripts/book/detection_tables.py --loss LOSS_DIR [--book docs/src] [--print]
     python3 scripts/book/detection_tables.py --mujoco-adaptive FTC_DIR MUJOCO_DIR [--book docs/src] [--print]
+    python3 scripts/book/detection_tables.py --mujoco-hours MUJOCO_DIR [--book docs/src] [--print]
 
 EVALUATE_DIR holds report.json and timing.json of the campaign, SWEEP_DIR timing.json of the
 sweep. With --mujoco: the reports of campaigns/paper-robust-mujoco.toml on ftc's plant and
@@ -16,7 +17,9 @@ each observer at fixed and at adaptive thresholds. With --identification: the re
 campaigns/paper-identification.toml, for results/identification.md. With --loss: the report of
 campaigns/paper-robust-loss.toml (each observer on its residual and on its loss statistic), for
 the same page. With --mujoco-adaptive: campaigns/paper-robust-mujoco-adaptive.toml on ftc's
-plant and on MuJoCo's, fixed against adaptive. Standard library only.
+plant and on MuJoCo's, fixed against adaptive. With --mujoco-hours: campaigns/mujoco-healthy-hours.toml
+on MuJoCo's plant, the false alarms per healthy hour with enough hours to bound them below one.
+Standard library only.
 """
 from __future__ import annotations
 
@@ -152,6 +155,27 @@ def adaptive_on_plants(ftc_dir: Path, mujoco_dir: Path) -> str:
     return table(["observer", "threshold", "population", "plant", f"false alarms / h at {g(2.0)} (nearest grid value)", "P(detect), all faults, there", "held-out false alarms / h at the calibrated threshold", "AUC"], rows)
 
 
+def healthy_hours(mujoco_dir: Path) -> str:
+    """Per observer, threshold mode and population on MuJoCo's plant: the healthy hours, the
+    false alarms at the grid threshold nearest the paper's 2 and at the lowest threshold of the
+    grid that none reached, and the paper-size faults' detection at each."""
+    r = load_json(mujoco_dir / "report.json")
+    rows = []
+    for det in r["detectors"]:
+        ths = det["thresholds"]
+        k = min(range(len(ths)), key=lambda i: abs(ths[i] - 2.0))
+        for pop in det["populations"]:
+            quiet = next((i for i in range(len(ths)) if all(pop["false_alarms"][j]["events"] == 0 for j in range(i, len(ths)))), None)
+            pd = lambda i: ", ".join(f(c["roc"]["points"][i]["detection"], 2) for c in pop["classes"])
+            fa = pop["false_alarms"][k]
+            low = "none" if quiet is None else f"{g(ths[quiet])} {det['unit']}: {ci(pop['false_alarms'][quiet]['per_hour'], 3)}; {pd(quiet)}"
+            rows.append([det["observer"], det.get("threshold_mode", "fixed"), pop["condition"], f(pop["healthy_hours"], 2), f"{fa['events']}: {ci(fa['per_hour'], 3)}", pd(k), low])
+    classes = " and ".join(c["class"] for c in r["detectors"][0]["populations"][0]["classes"])
+    t = table(["observer", "threshold", "population", "healthy h", f"false alarms at {g(2.0)} (nearest grid value): count, per hour", f"P(detect) {classes} there", "lowest threshold none reached: per hour; P(detect) there"], rows)
+    te = load_json(mujoco_dir / "timing.json")
+    return t + f"\n\n{te['cases_run']} runs in {f(te['seconds'], 1)} s on MuJoCo ({te['threads']} worker processes)."
+
+
 def identification(r: dict) -> str:
     """Per actuator class and population, each observer's identification on the faulty joint:
     the share of runs with a kind decided, the share of those decided right, and for losses
@@ -197,6 +221,7 @@ def main(argv=None) -> None:
     p.add_argument("--identification", action="store_true", help="the argument is the output of paper-identification")
     p.add_argument("--loss", action="store_true", help="the argument is the output of paper-robust-loss")
     p.add_argument("--mujoco-adaptive", action="store_true", help="the two arguments are the ftc-plant and MuJoCo outputs of paper-robust-mujoco-adaptive")
+    p.add_argument("--mujoco-hours", action="store_true", help="the argument is the MuJoCo output of mujoco-healthy-hours")
     p.add_argument("--book")
     p.add_argument("--print", action="store_true")
     a = p.parse_args(argv)
@@ -209,7 +234,9 @@ def main(argv=None) -> None:
             else:
                 write(book_dir(a.book), "results/identification.md", name, text)
         return
-    if a.mujoco_adaptive:
+    if a.mujoco_hours:
+        blocks = {"detection-mujoco-hours": healthy_hours(a.evaluate)}
+    elif a.mujoco_adaptive:
         blocks = {"detection-mujoco-adaptive": adaptive_on_plants(a.evaluate, a.sweep)}
     elif a.adaptive:
         blocks = {"detection-adaptive": fixed_and_adaptive(load_json(a.evaluate / "report.json"))}

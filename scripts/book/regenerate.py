@@ -25,6 +25,7 @@ detection            ftc sweep sweeps/fault-1000.toml; ftc evaluate campaigns/pa
 detection-mujoco     ftc evaluate campaigns/paper-robust-mujoco.toml; ftc.evaluate(plant="mujoco")  detection-mujoco
 detection-adaptive   ftc evaluate campaigns/paper-robust-adaptive.toml              detection-adaptive
 detection-mujoco-adaptive  ftc evaluate campaigns/paper-robust-mujoco-adaptive.toml; ftc.evaluate(plant="mujoco")  detection-mujoco-adaptive
+detection-mujoco-hours  ftc.evaluate(campaigns/mujoco-healthy-hours.toml, plant="mujoco", plant_substeps=1)  detection-mujoco-hours
 identification-campaign  ftc evaluate campaigns/paper-identification.toml         identification-campaign
 loss-statistic       ftc evaluate campaigns/paper-robust-loss.toml                  detection-loss-statistic
 isolation            ftc evaluate campaigns/panda-isolation.toml                    detection-isolation
@@ -59,6 +60,7 @@ GENERATORS: dict[str, list[str]] = {
     "detection": ["detection-configured", "detection-calibrated", "detection-classes", "detection-speed"],
     "detection-mujoco": ["detection-mujoco"],
     "detection-mujoco-adaptive": ["detection-mujoco-adaptive"],
+    "detection-mujoco-hours": ["detection-mujoco-hours"],
     "detection-adaptive": ["detection-adaptive"],
     "identification-campaign": ["identification-campaign"],
     "loss-statistic": ["detection-loss-statistic"],
@@ -181,26 +183,31 @@ def run(group: str, o: Outputs, book: Path) -> None:
         sweep = o.get("fault-1000", "sweep", str(ROOT / "sweeps" / "fault-1000.toml"))
         campaign = o.get("paper-robust", "evaluate", str(ROOT / "campaigns" / "paper-robust.toml"))
         detection_tables.main([str(campaign), str(sweep)] + b)
-    elif group in ("detection-mujoco", "detection-mujoco-adaptive"):
+    elif group in ("detection-mujoco", "detection-mujoco-adaptive", "detection-mujoco-hours"):
         if not o.python:
             print(f"skipped: {group} (give --python PY, a Python with the ftc package, mujoco and dask)")
             return
         import detection_tables
 
-        name = "paper-robust-mujoco" if group == "detection-mujoco" else "paper-robust-mujoco-adaptive"
+        name = {"detection-mujoco": "paper-robust-mujoco", "detection-mujoco-adaptive": "paper-robust-mujoco-adaptive", "detection-mujoco-hours": "mujoco-healthy-hours"}[group]
+        # The healthy hours take MuJoCo's RK4 at one step per sample (1 ms): at the scenario's
+        # ten, about 1.8 h on 2 cores (paper-robust-mujoco ran 5 simulated s per s there).
+        substeps = 1 if group == "detection-mujoco-hours" else None
         spec = ROOT / "campaigns" / f"{name}.toml"
-        on_ftc = o.get(f"{name}-ftc", "evaluate", str(spec))
+        # The healthy hours are for MuJoCo alone (ftc's plant has its own in paper-robust-adaptive).
+        on_ftc = None if group == "detection-mujoco-hours" else o.get(f"{name}-ftc", "evaluate", str(spec))
         on_mujoco = o.tmp / f"{name}-mujoco"
         # Two worker processes: MuJoCo's runs go through Python, one per process at a time.
         script = (
             "import sys, distributed, ftc\n"
+            "substeps = None if sys.argv[3] == 'None' else int(sys.argv[3])\n"
             "with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=':0') as c, distributed.Client(c) as client:\n"
-            "    ftc.evaluate(sys.argv[1], sys.argv[2], client=client, plant='mujoco', progress=False)\n"
+            "    ftc.evaluate(sys.argv[1], sys.argv[2], client=client, plant='mujoco', plant_substeps=substeps, progress=False)\n"
         )
         print(f"running: {o.python} ftc.evaluate({spec.name}, plant='mujoco') into {on_mujoco}", flush=True)
-        subprocess.run([o.python, "-c", script, str(spec), str(on_mujoco)], check=True)
-        flag = "--mujoco" if group == "detection-mujoco" else "--mujoco-adaptive"
-        detection_tables.main([flag, str(on_ftc), str(on_mujoco)] + b)
+        subprocess.run([o.python, "-c", script, str(spec), str(on_mujoco), str(substeps)], check=True)
+        flag = {"detection-mujoco": "--mujoco", "detection-mujoco-adaptive": "--mujoco-adaptive", "detection-mujoco-hours": "--mujoco-hours"}[group]
+        detection_tables.main([flag] + ([] if on_ftc is None else [str(on_ftc)]) + [str(on_mujoco)] + b)
     elif group == "detection-adaptive":
         import detection_tables
 
