@@ -20,6 +20,7 @@ pub mod plant;
 pub mod robot;
 pub mod run;
 pub mod scenario;
+pub mod seed;
 pub mod sim;
 pub mod state;
 pub mod sweep;

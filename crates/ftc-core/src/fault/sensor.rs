@@ -65,7 +65,14 @@ enum SensorFaultRepr {
     Drift { joint: usize, onset: f64, rate: f64 },
     Scale { joint: usize, onset: f64, factor: f64 },
     Dropout { joint: usize, onset: f64, duration: f64 },
-    VelocityNoise { joint: usize, onset: f64, std: f64, duration: f64, seed: u64 },
+    VelocityNoise {
+        joint: usize,
+        onset: f64,
+        std: f64,
+        duration: f64,
+        #[serde(with = "crate::seed")]
+        seed: u64,
+    },
 }
 
 impl From<SensorFaultRepr> for SensorFault {

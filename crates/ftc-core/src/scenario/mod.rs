@@ -137,6 +137,7 @@ pub struct InitialState {
 #[serde(deny_unknown_fields)]
 pub struct SensorNoise {
     /// Seed of the run's generator.
+    #[serde(with = "crate::seed")]
     pub seed: u64,
     /// rad.
     pub position_std: Vec<f64>,
