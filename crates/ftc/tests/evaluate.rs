@@ -262,3 +262,44 @@ fn a_loss_statistic_detector_beside_the_residual_one() {
     let line = bad.lines().position(|l| l.starts_with("statistic = ")).unwrap() + 1;
     assert!(e.status.code() == Some(2) && msg.contains(&format!("{}:{line}: detectors[1].statistic", f2.display())), "{msg}");
 }
+
+#[test]
+fn a_shown_run_reruns_alone_to_the_campaigns_own_numbers() {
+    let dir = tmp("show-run");
+    let spec = write(&dir, "small.toml", SMALL);
+    let out = dir.join("out");
+    ok(&ftc(&["evaluate", spec.to_str().unwrap(), "--out", out.to_str().unwrap()], None));
+    let csv = String::from_utf8(read(&out, "runs.csv")).unwrap();
+    let head: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let col = |name: &str| head.iter().position(|h| *h == name).unwrap_or_else(|| panic!("no column {name}"));
+    // Every run, healthy and faulty, matched and under noise (the noise seed must come along,
+    // also above TOML's largest integer).
+    let mut quoted_seed = false;
+    for index in 0..12 {
+        let shown = ftc(&["evaluate", spec.to_str().unwrap(), "--show-run", &index.to_string()], None);
+        ok(&shown);
+        let text = String::from_utf8(shown.stdout).unwrap();
+        quoted_seed |= text.contains("seed = \"");
+        let file = write(&dir, &format!("run{index}.toml"), &text);
+        let rerun = dir.join(format!("rerun{index}"));
+        ok(&ftc(&["run", file.to_str().unwrap(), "--no-figures", "--out", rerun.to_str().unwrap()], None));
+        let m: serde_json::Value = serde_json::from_slice(&read(&rerun, "metrics.json")).unwrap();
+        let r = &m["runs"][0];
+        let row: Vec<&str> = csv.lines().nth(index + 1).unwrap().split(',').collect();
+        assert_eq!(row[col("case")].parse::<f64>().unwrap(), index as f64);
+        let value = |name: &str| row[col(name)].parse::<f64>().unwrap();
+        for j in 0..3 {
+            assert_eq!(value(&format!("tracking_rms_j{}_w1", j + 1)).to_bits(), r["tracking_rms"][j][0].as_f64().unwrap().to_bits(), "run {index}, joint {}", j + 1);
+            assert_eq!(value(&format!("torque_rms_j{}", j + 1)).to_bits(), r["torque_rms"][j].as_f64().unwrap().to_bits(), "run {index}, joint {}", j + 1);
+        }
+    }
+    assert!(quoted_seed, "no run drew a seed above 2^63 - 1: the test no longer covers it");
+    // Runs differ, and an index past the last run is named with the runs there are.
+    let a = ftc(&["evaluate", spec.to_str().unwrap(), "--show-run", "6"], None).stdout;
+    let b = ftc(&["evaluate", spec.to_str().unwrap(), "--show-run", "7"], None).stdout;
+    assert_ne!(a, b);
+    let bad = ftc(&["evaluate", spec.to_str().unwrap(), "--show-run", "12"], None);
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("--show-run: 12: the campaign has 12 runs, 0 to 11"), "{}", String::from_utf8_lossy(&bad.stderr));
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -12,8 +12,8 @@ use crate::progress::Bar;
 pub struct Args {
     /// The campaign file (see campaigns/).
     file: PathBuf,
-    #[arg(long)]
-    out: PathBuf,
+    #[arg(long, required_unless_present = "show_run")]
+    out: Option<PathBuf>,
     /// Complete an interrupted campaign in OUT, keeping the runs it finished.
     #[arg(long)]
     resume: bool,
@@ -23,6 +23,10 @@ pub struct Args {
     /// Join the runs.csv of these shards' output folders into OUT and write the report.
     #[arg(long, num_args = 1.., value_name = "SHARD_DIR")]
     merge: Vec<PathBuf>,
+    /// Print run INDEX's drawn scenario (motion, mismatch, noise, fault) as a scenario file, to
+    /// rerun it alone with `ftc run`; a `base_file`'s robot files stay relative to its folder.
+    #[arg(long, value_name = "INDEX", conflicts_with_all = ["out", "resume", "shard", "merge"])]
+    show_run: Option<usize>,
 }
 
 fn parse_shard(s: &str) -> Result<Shard, String> {
@@ -30,11 +34,19 @@ fn parse_shard(s: &str) -> Result<Shard, String> {
 }
 
 pub fn run(a: Args) -> Result<(), Failure> {
+    if let Some(index) = a.show_run {
+        let s = evaluate::load(&a.file).and_then(|plan| plan.run_scenario(index)).map_err(Failure::input)?;
+        print!("{}", s.to_toml());
+        return Ok(());
+    }
+    let Some(out) = a.out.as_deref() else {
+        return Err(Failure::input("--out: missing: give the folder for the campaign's outputs"));
+    };
     let done = if a.merge.is_empty() {
         let bar = Bar::new("{bar:40} {pos}/{len} runs, {per_sec}, ETA {eta}");
-        evaluate::run(evaluate::Options { file: &a.file, out: &a.out, resume: a.resume, shard: a.shard }, &bar, &ftc_figures::Plotters)
+        evaluate::run(evaluate::Options { file: &a.file, out, resume: a.resume, shard: a.shard }, &bar, &ftc_figures::Plotters)
     } else {
-        evaluate::merge(&a.file, &a.merge, &a.out, &ftc_figures::Plotters)
+        evaluate::merge(&a.file, &a.merge, out, &ftc_figures::Plotters)
     }
     .map_err(Failure::input)?;
     println!("{}", done.summary);
