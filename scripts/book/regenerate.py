@@ -29,7 +29,7 @@ detection-mujoco-hours  ftc.evaluate(campaigns/mujoco-healthy-hours.toml, plant=
 identification-campaign  ftc evaluate campaigns/paper-identification.toml         identification-campaign
 loss-statistic       ftc evaluate campaigns/paper-robust-loss.toml                  detection-loss-statistic
 isolation            ftc evaluate campaigns/panda-isolation.toml                    detection-isolation
-paper-sizes          ftc evaluate campaigns/paper-sizes.toml                        detection-paper-sizes
+paper-sizes          ftc evaluate campaigns/paper-sizes.toml; each loss run again alone  detection-paper-sizes detection-loss-margin
 """
 from __future__ import annotations
 
@@ -65,7 +65,7 @@ GENERATORS: dict[str, list[str]] = {
     "identification-campaign": ["identification-campaign"],
     "loss-statistic": ["detection-loss-statistic"],
     "isolation": ["detection-isolation"],
-    "paper-sizes": ["detection-paper-sizes"],
+    "paper-sizes": ["detection-paper-sizes", "detection-loss-margin"],
 }
 
 
@@ -231,8 +231,11 @@ def run(group: str, o: Outputs, book: Path) -> None:
     elif group == "paper-sizes":
         import paper_sizes_table
 
+        import loss_margin_table
+
         out = o.get("paper-sizes", "evaluate", str(ROOT / "campaigns" / "paper-sizes.toml"))
         paper_sizes_table.main([str(out)] + b)
+        loss_margin_table.main([o.binary, str(out)] + b)
 
 
 def main(argv=None) -> None:
