@@ -133,6 +133,11 @@ def set_key(toml_text: str, table_name: Optional[str], key: str, value: str) -> 
     raise KeyError(f"no key {key} in table {table_name}")
 
 
+def nearest(thresholds: list[float], value: float) -> int:
+    """The index of the grid threshold nearest `value`."""
+    return min(range(len(thresholds)), key=lambda i: abs(thresholds[i] - value))
+
+
 def book_dir(argv_book: Optional[str]) -> Path:
     return Path(argv_book) if argv_book else BOOK
 

@@ -26,7 +26,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from _common import book_dir, f, g, load_json, table, write
+from _common import book_dir, f, g, load_json, nearest, table, write
 
 PAGE = "results/detection.md"
 
@@ -114,7 +114,7 @@ def fixed_and_adaptive(r: dict) -> str:
                 if det is None:
                     continue
                 pop = det["populations"][p]
-                k = min(range(len(det["thresholds"])), key=lambda i: abs(det["thresholds"][i] - 2.0))
+                k = nearest(det["thresholds"], 2.0)
                 fa = pop["false_alarms"][k]
                 roc = pop["roc_all"]["points"][k]
                 c = pop["calibration"]
@@ -149,7 +149,7 @@ def adaptive_on_plants(ftc_dir: Path, mujoco_dir: Path) -> str:
     calibrated threshold's held-out false alarms per hour and AUC."""
     rows = []
     for det, pop, plant in side_by_side(ftc_dir, mujoco_dir):
-        k = min(range(len(det["thresholds"])), key=lambda i: abs(det["thresholds"][i] - 2.0))
+        k = nearest(det["thresholds"], 2.0)
         c = pop["calibration"]
         rows.append([det["observer"], det.get("threshold_mode", "fixed"), pop["condition"], plant, ci(pop["false_alarms"][k]["per_hour"], 3), f(pop["roc_all"]["points"][k]["detection"]), ci(c["held_out_per_hour"], 3), f(pop["roc_all"]["auc"])])
     return table(["observer", "threshold", "population", "plant", f"false alarms / h at {g(2.0)} (nearest grid value)", "P(detect), all faults, there", "held-out false alarms / h at the calibrated threshold", "AUC"], rows)
@@ -163,7 +163,7 @@ def healthy_hours(mujoco_dir: Path) -> str:
     rows = []
     for det in r["detectors"]:
         ths = det["thresholds"]
-        k = min(range(len(ths)), key=lambda i: abs(ths[i] - 2.0))
+        k = nearest(ths, 2.0)
         for pop in det["populations"]:
             quiet = next((i for i in range(len(ths)) if all(pop["false_alarms"][j]["events"] == 0 for j in range(i, len(ths)))), None)
             pd = lambda i: ", ".join(f(c["roc"]["points"][i]["detection"], 2) for c in pop["classes"])

@@ -17,13 +17,13 @@ from __future__ import annotations
 
 import csv
 import math
-import subprocess
+import shutil
 import tempfile
 import tomllib
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
-from _common import ROOT, ftc, load_json, table, table_main
+from _common import ROOT, ftc, load_json, nearest, table, table_main
 
 PAGE = "results/detection.md"
 CAMPAIGN = ROOT / "campaigns" / "paper-sizes.toml"
@@ -31,7 +31,8 @@ CLASS = "paper loss"
 
 
 def clopper_pearson(k: int, n: int, level: float = 0.95) -> tuple[float, float]:
-    """The exact binomial interval, by bisection on the binomial tails."""
+    """The exact binomial interval, by bisection on the binomial tails (the report's own is in
+    Rust; these counts are made here, and the scripts keep to the standard library)."""
     a = (1 - level) / 2
 
     def tail_ge(p: float) -> float:
@@ -68,7 +69,7 @@ def margin(binary: str, index: int, envelope: tuple[list[float], list[float]], w
     run = work / f"run{index}"
     run.mkdir()
     (run / "run.toml").write_text(text)
-    subprocess.run([binary, "run", str(run / "run.toml"), "--no-figures", "--out", str(run / "out")], check=True, capture_output=True)
+    ftc(binary, "run", str(run / "run.toml"), "--no-figures", "--out", str(run / "out"))
     # Only the first columns are needed: split each line no further than the last of them.
     lines = next((run / "out" / "runs").glob("*.csv")).read_text().splitlines()
     head = [h.split(" [")[0] for h in lines[0].split(",")]
@@ -82,9 +83,7 @@ def margin(binary: str, index: int, envelope: tuple[list[float], list[float]], w
         if t >= onset:
             gamma = 1 - math.exp(-rate * (t - onset)) if rate > 0 else 1.0
             best = max(best, c * gamma * abs(float(v[itau])) - (dry + viscous * abs(float(v[iqd]))))
-    for p in sorted(run.rglob("*"), reverse=True):
-        p.unlink() if p.is_file() else p.rmdir()
-    run.rmdir()
+    shutil.rmtree(run)
     return best
 
 
@@ -105,7 +104,7 @@ def loss_margin(binary: str, out: Path) -> str:
         name = d["observer"] + ("_adaptive" if d.get("threshold_mode") == "adaptive" else "")
         for p in d["populations"]:
             th = p["calibration"]["threshold"]
-            k = 1 + min(range(len(d["thresholds"])), key=lambda i: abs(d["thresholds"][i] - th))
+            k = 1 + nearest(d["thresholds"], th)
             mine = [(m, r[f"grid_detection_{name}_t{k}"] != "") for m, r in zip(margins, rows) if conditions[int(float(r["condition"]))] == p["condition"]]
             inside = [hit for m, hit in mine if m <= 0]
             outside = [hit for m, hit in mine if m > 0]

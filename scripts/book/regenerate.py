@@ -69,6 +69,18 @@ GENERATORS: dict[str, list[str]] = {
 }
 
 
+# The MuJoCo generators: campaign, detection_tables flag, MuJoCo's RK4 steps per sample (None:
+# the scenario's) and whether the same campaign runs on ftc's plant beside it. The healthy hours
+# take one step per sample (1 ms): at the scenario's ten they would take about 1.8 h on 2 cores
+# (paper-robust-mujoco ran 5 simulated s per s there); ftc's plant has its own healthy hours in
+# paper-robust-adaptive.
+MUJOCO: dict[str, tuple[str, str, int | None, bool]] = {
+    "detection-mujoco": ("paper-robust-mujoco", "--mujoco", None, True),
+    "detection-mujoco-adaptive": ("paper-robust-mujoco-adaptive", "--mujoco-adaptive", None, True),
+    "detection-mujoco-hours": ("mujoco-healthy-hours", "--mujoco-hours", 1, False),
+}
+
+
 def block_names() -> set[str]:
     return {b for bs in GENERATORS.values() for b in bs}
 
@@ -183,19 +195,15 @@ def run(group: str, o: Outputs, book: Path) -> None:
         sweep = o.get("fault-1000", "sweep", str(ROOT / "sweeps" / "fault-1000.toml"))
         campaign = o.get("paper-robust", "evaluate", str(ROOT / "campaigns" / "paper-robust.toml"))
         detection_tables.main([str(campaign), str(sweep)] + b)
-    elif group in ("detection-mujoco", "detection-mujoco-adaptive", "detection-mujoco-hours"):
+    elif group in MUJOCO:
         if not o.python:
             print(f"skipped: {group} (give --python PY, a Python with the ftc package, mujoco and dask)")
             return
         import detection_tables
 
-        name = {"detection-mujoco": "paper-robust-mujoco", "detection-mujoco-adaptive": "paper-robust-mujoco-adaptive", "detection-mujoco-hours": "mujoco-healthy-hours"}[group]
-        # The healthy hours take MuJoCo's RK4 at one step per sample (1 ms): at the scenario's
-        # ten, about 1.8 h on 2 cores (paper-robust-mujoco ran 5 simulated s per s there).
-        substeps = 1 if group == "detection-mujoco-hours" else None
+        name, flag, substeps, with_ftc = MUJOCO[group]
         spec = ROOT / "campaigns" / f"{name}.toml"
-        # The healthy hours are for MuJoCo alone (ftc's plant has its own in paper-robust-adaptive).
-        on_ftc = None if group == "detection-mujoco-hours" else o.get(f"{name}-ftc", "evaluate", str(spec))
+        on_ftc = o.get(f"{name}-ftc", "evaluate", str(spec)) if with_ftc else None
         on_mujoco = o.tmp / f"{name}-mujoco"
         # Two worker processes: MuJoCo's runs go through Python, one per process at a time.
         script = (
@@ -206,7 +214,6 @@ def run(group: str, o: Outputs, book: Path) -> None:
         )
         print(f"running: {o.python} ftc.evaluate({spec.name}, plant='mujoco') into {on_mujoco}", flush=True)
         subprocess.run([o.python, "-c", script, str(spec), str(on_mujoco), str(substeps)], check=True)
-        flag = {"detection-mujoco": "--mujoco", "detection-mujoco-adaptive": "--mujoco-adaptive", "detection-mujoco-hours": "--mujoco-hours"}[group]
         detection_tables.main([flag] + ([] if on_ftc is None else [str(on_ftc)]) + [str(on_mujoco)] + b)
     elif group == "detection-adaptive":
         import detection_tables
@@ -229,9 +236,8 @@ def run(group: str, o: Outputs, book: Path) -> None:
         out = o.get("panda-isolation", "evaluate", str(ROOT / "campaigns" / "panda-isolation.toml"))
         isolation_table.main([str(out)] + b)
     elif group == "paper-sizes":
-        import paper_sizes_table
-
         import loss_margin_table
+        import paper_sizes_table
 
         out = o.get("paper-sizes", "evaluate", str(ROOT / "campaigns" / "paper-sizes.toml"))
         paper_sizes_table.main([str(out)] + b)

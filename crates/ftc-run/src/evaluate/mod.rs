@@ -208,11 +208,6 @@ impl CampaignPlan {
         self.case_of(index).map(|(s, _)| s)
     }
 
-    /// Run `index`'s scenario, or an error that names the index and the runs there are.
-    pub fn run_scenario(&self, index: usize) -> Result<Scenario, Error> {
-        self.scenario(index).ok_or_else(|| Error::Input(format!("--show-run: {index}: the campaign has {} runs, 0 to {}", self.spec.runs(), self.spec.runs().saturating_sub(1))))
-    }
-
     /// What each run keeps.
     pub fn summary(&self) -> &MetricsWithThresholdGrid {
         &self.summary
