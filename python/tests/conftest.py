@@ -3,6 +3,7 @@ reference data folder (env FTC_REFERENCE_DIR, default ../shared/reference)."""
 
 import json
 import os
+import shutil
 import subprocess
 from pathlib import Path
 
@@ -38,7 +39,8 @@ def cli(ftc_bin):
 
 @pytest.fixture(scope="session")
 def cli_metrics(cli, tmp_path_factory):
-    """metrics.json's first run of `ftc run --scenario NAME [...] --no-figures`."""
+    """metrics.json's first run of `ftc run --scenario NAME [...] --no-figures`; the run's CSVs
+    (tens of MB) are removed once read, so a session's temporary files stay small."""
     cache = {}
 
     def get(*args):
@@ -46,6 +48,7 @@ def cli_metrics(cli, tmp_path_factory):
             out = tmp_path_factory.mktemp("cli")
             cli("run", *args, "--out", out, "--no-figures")
             cache[args] = json.loads((out / "metrics.json").read_text())["runs"][0]
+            shutil.rmtree(out)
         return cache[args]
 
     return get

@@ -1,6 +1,7 @@
 """Runs from Python give the CLI's numbers: metrics equal metrics.json, files byte for byte."""
 
 import json
+import shutil
 
 import numpy as np
 import pytest
@@ -68,6 +69,7 @@ def test_paper_writes_exactly_the_cli_files(cli, tmp_path):
     for k, r in again.items():
         assert r.metrics == runs[k].metrics
         assert np.array_equal(r["tau1"], runs[k]["tau1"])
+    shutil.rmtree(tmp_path)  # 300 MB of CSVs, kept only when the test fails
 
 
 def test_result_columns_arrow_pandas(tmp_path):
