@@ -24,6 +24,7 @@ cosim                python -m ftc.cosim --study --out C                        
 detection            ftc sweep sweeps/fault-1000.toml; ftc evaluate campaigns/paper-robust.toml   detection-configured detection-calibrated detection-classes detection-speed
 detection-mujoco     ftc evaluate campaigns/paper-robust-mujoco.toml; ftc.evaluate(plant="mujoco")  detection-mujoco
 detection-adaptive   ftc evaluate campaigns/paper-robust-adaptive.toml              detection-adaptive
+detection-floor      ftc bounds --scenario paper-fault --json; ftc dynamics (a configuration grid)  detection-fxtsosmo-floor
 detection-mujoco-adaptive  ftc evaluate campaigns/paper-robust-mujoco-adaptive.toml; ftc.evaluate(plant="mujoco")  detection-mujoco-adaptive
 detection-mujoco-hours  ftc.evaluate(campaigns/mujoco-healthy-hours.toml, plant="mujoco", plant_substeps=1)  detection-mujoco-hours
 identification-campaign  ftc evaluate campaigns/paper-identification.toml         identification-campaign
@@ -62,6 +63,7 @@ GENERATORS: dict[str, list[str]] = {
     "detection-mujoco-adaptive": ["detection-mujoco-adaptive"],
     "detection-mujoco-hours": ["detection-mujoco-hours"],
     "detection-adaptive": ["detection-adaptive"],
+    "detection-floor": ["detection-fxtsosmo-floor"],
     "identification-campaign": ["identification-campaign"],
     "loss-statistic": ["detection-loss-statistic"],
     "isolation": ["detection-isolation"],
@@ -220,6 +222,10 @@ def run(group: str, o: Outputs, book: Path) -> None:
 
         out = o.get("paper-robust-adaptive", "evaluate", str(ROOT / "campaigns" / "paper-robust-adaptive.toml"))
         detection_tables.main(["--adaptive", str(out)] + b)
+    elif group == "detection-floor":
+        import fxtsosmo_floor_table
+
+        fxtsosmo_floor_table.main([o.binary, str(o.tmp / "detection-floor")] + b)
     elif group == "identification-campaign":
         import detection_tables
 

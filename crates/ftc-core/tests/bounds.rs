@@ -235,3 +235,51 @@ fn bound_json_shape() {
     let c = &v["conditions"][1];
     assert!(c["name"].is_string() && c["holds"] == false && c["detail"].is_string());
 }
+
+/// The FxTSOSMO's xi and gain state per sample of a closed-loop run, joint by joint.
+struct GainTrace {
+    xi: Vec<[f64; 3]>,
+    start: Vec<[GainStart; 3]>,
+}
+
+impl ftc_core::sim::Recorder<3> for GainTrace {
+    fn record(&mut self, s: &ftc_core::sim::Sample<'_, 3>) {
+        let o = &s.observers.iter().find(|o| o.name() == "fxtsosmo").unwrap().observer;
+        let g = o.adaptive_gain().unwrap();
+        let e = o.estimate();
+        self.xi.push([e[0], e[1], e[2]]);
+        self.start.push(std::array::from_fn(|i| GainStart::of(g, i)));
+    }
+}
+
+/// In the paper's closed loop, with its additive fault and both losses, no stretch of the
+/// FxTSOSMO's estimate moves farther than the travel floor allows from the state it starts in.
+#[test]
+fn fxtsosmo_travel_floor_holds_in_the_paper_closed_loop() {
+    let s = Scenario::builtin("paper-fault").unwrap();
+    let spec = ftc_core::scenario::RunSpec::of(&s);
+    let mut trace = GainTrace { xi: vec![], start: vec![] };
+    ftc_core::run::BuiltRun::akb(&s, &spec).unwrap().simulate_into(&mut trace);
+    let o = &s.observers.fxtsosmo;
+    let h = s.timing.sample_period;
+    let mut tightest: f64 = 0.0;
+    for k in (0..trace.xi.len() - 1000).step_by(250) {
+        for i in 0..3 {
+            for n in [10, 50, 100, 300, 1000] {
+                let moved = (trace.xi[k + n][i] - trace.xi[k][i]).abs();
+                let most = fxtsosmo_max_travel(o, trace.start[k][i], h, n);
+                assert!(moved <= most * (1.0 + 1e-12), "joint {} from t = {} s over {n} samples: xi moved {moved}, floor allows {most}", i + 1, k as f64 * h);
+                tightest = tightest.max(moved / most);
+            }
+        }
+    }
+    // After the additive fault on joint 1 (10 s) and the losses (20 s) xi keeps the floor's pace
+    // to 99 % over 100 ms (0.9999 over 10 ms when written).
+    assert!(tightest > 0.9, "xi never came within 90 % of the floor: {tightest}");
+    // Just before that fault the gain is within `TravelTable`'s start and its rho(t0) = 5
+    // column (k 3.09-3.34, rho 1.25-1.77, |w_eq| 0.05-0.08 when written).
+    let a = &o.adaptive;
+    for g in trace.start[(10.0 / h) as usize - 1] {
+        assert!(g.w_eq.abs() <= travel::TravelTable::W_EQ && g.k <= a.nu0 + a.delta0 + a.nu1 * travel::TravelTable::W_EQ && g.rho <= 5.0, "{g:?}");
+    }
+}

@@ -19,6 +19,8 @@ struct BoundsFile<'a> {
     rates: &'a [ftc_core::bounds::JointRate],
     /// Omega(0) per joint, rad/s^2.
     omega0: &'a [f64],
+    /// The least time the FxTSOSMO's xi needs to move by each level (a detection-delay floor).
+    fxtsosmo_travel: &'a ftc_core::bounds::travel::TravelTable,
 }
 
 #[derive(Serialize)]
@@ -63,6 +65,7 @@ pub fn json_text(scenario: &Scenario) -> Result<String, Error> {
         bounds: Entries { t_o_fxtsmo: &b.t_o_fxtsmo, t_o_fxtsosmo: &b.t_o_fxtsosmo, t_r: &b.t_r, t_s: &b.t_s, t_max: &b.t_max },
         rates: &b.rates,
         omega0: &b.omega0,
+        fxtsosmo_travel: &b.fxtsosmo_travel,
     };
     serde_json::to_string_pretty(&file).map_err(|e| Error::Input(e.to_string()))
 }
@@ -97,5 +100,17 @@ pub fn text(scenario: &Scenario) -> Result<String, Error> {
     }
     let omega0: Vec<String> = b.omega0.iter().map(|v| format!("{v:.3}")).collect();
     _ = writeln!(out, "\nOmega(0) = [{}] rad/s^2 (observers start from xi(0) = 0)", omega0.join(", "));
+    travel(&mut out, &b.fxtsosmo_travel);
     Ok(out)
+}
+
+/// The FxTSOSMO's travel floor at a few of its levels (the JSON has all of them).
+fn travel(out: &mut String, t: &ftc_core::bounds::travel::TravelTable) {
+    _ = writeln!(out, "\nFxTSOSMO detection-delay floor (beyond the paper): xi' = k sign(e_o) with k by (26) moves xi by L no sooner than");
+    _ = writeln!(out, "(from k = {:.3} rad/s^3, |w_eq| = {} rad/s^3 and rho(t0); the floor holds from every state with k, |w_eq| and rho at most these)", t.k, t.w_eq);
+    let head: Vec<String> = t.rho.iter().map(|r| format!("rho(t0) = {r}")).collect();
+    _ = writeln!(out, "{:<12} {}", "L, rad/s^2", head.iter().map(|h| format!("{h:>14}")).collect::<String>());
+    for (level, times) in t.rows.iter().filter(|(l, _)| [0.05, 0.25, 0.5, 1.0, 2.0, 5.0, 10.0].iter().any(|x| (x - l).abs() < 1e-9)) {
+        _ = writeln!(out, "{level:<12} {}", times.iter().map(|v| format!("{:>14}", secs(*v))).collect::<String>());
+    }
 }

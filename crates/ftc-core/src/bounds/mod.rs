@@ -9,7 +9,8 @@
 //!   and disturbances (the rate bound L of [`lipschitz`], the state condition g >= 1).
 //!
 //! [`comparison`] simulates each phase's comparison system, to check the bounds; [`study`]
-//! holds the I/O-free parts of the closed-loop settling study.
+//! holds the I/O-free parts of the closed-loop settling study; [`travel`] bounds how fast the
+//! FxTSOSMO's estimate can move, a floor on its detection delay.
 //!
 //! A bound is only a number when every condition it rests on is shown to hold: a condition
 //! that cannot be checked from the data in advance counts as not holding, and the bound then
@@ -22,6 +23,7 @@ pub mod lipschitz;
 pub mod phases;
 pub mod scenario;
 pub mod study;
+pub mod travel;
 
 use serde::Serialize;
 
@@ -29,6 +31,7 @@ pub use lemma::{lemma1, lemma1_exact, lemma1_time, lemma1_value};
 pub use lipschitz::{joint_rates, JointRate};
 pub use phases::{fxtsmo_observer, fxtsosmo_best_k, fxtsosmo_observer, fxtsosmo_rate_limit, fxtsosmo_value, reaching_g_threshold, reaching_phase, sliding_phase, total};
 pub use scenario::{BoundsError, ScenarioBounds};
+pub use travel::{fxtsosmo_least_travel_time, fxtsosmo_max_travel, GainStart};
 
 /// One premise of a bound: whether it holds, with the numbers that decide it.
 #[derive(Clone, Debug, PartialEq, Serialize)]

@@ -7,6 +7,7 @@ use serde::Serialize;
 use super::comparison::reaching_g_error;
 use super::lipschitz::{joint_rates, JointRate};
 use super::phases::{fxtsmo_observer, fxtsosmo_best_k, fxtsosmo_observer, fxtsosmo_rate_limit, reaching_g_threshold, reaching_phase, sliding_phase, total};
+use super::travel::TravelTable;
 use super::{secs, Bound, Condition, GainError};
 use crate::scenario::{RunSpec, Scenario, ScenarioError, PAPER_JOINTS};
 
@@ -41,6 +42,9 @@ pub struct ScenarioBounds {
     pub t_s: Bound,
     /// T_max = T_o + T_r + T_s, (54) without its margin epsilon(tau), with the FxTSOSMO's T_o.
     pub t_max: Bound,
+    /// How soon the FxTSOSMO's xi can move by each level from 0.05 to 10 rad/s^2 (step 0.05):
+    /// a floor on the delay of any alarm on xi.
+    pub fxtsosmo_travel: TravelTable,
 }
 
 /// Omega at t = 0 from the plant's first acceleration (every fault profile is 0 at t = 0, so
@@ -96,7 +100,9 @@ impl ScenarioBounds {
         let t_r = reaching_phase(g, PAPER_JOINTS)?.with(g_cond).with(sat);
         let t_s = sliding_phase(g)?;
         let t_max = total(&t_o_fxtsosmo, &t_r, &t_s);
-        Ok(Self { scenario: s.name.clone(), rates, omega0: omega0.iter().copied().collect(), t_o_fxtsmo, t_o_fxtsosmo, t_r, t_s, t_max })
+        let levels: Vec<f64> = (1..=200).map(|i| i as f64 * 0.05).collect();
+        let fxtsosmo_travel = TravelTable::new(&s.observers.fxtsosmo, s.timing.sample_period, &levels);
+        Ok(Self { scenario: s.name.clone(), rates, omega0: omega0.iter().copied().collect(), t_o_fxtsmo, t_o_fxtsosmo, t_r, t_s, t_max, fxtsosmo_travel })
     }
 
     /// The FxTSMO's premise `k + eps >= |Omega|` at start-up: known to hold while Omega = 0.

@@ -91,6 +91,10 @@ impl<const N: usize> Observer<N> for FixedTimeSuperTwistingObserver<N> {
         self.gain.k
     }
 
+    fn adaptive_gain(&self) -> Option<&AdaptiveGain<N>> {
+        Some(&self.gain)
+    }
+
     fn hold_gain_growth(&mut self, joints: &[bool; N]) {
         self.gain.held = *joints;
     }

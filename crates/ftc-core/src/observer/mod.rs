@@ -66,6 +66,12 @@ pub trait Observer<const N: usize>: Send {
     /// The adaptive sliding gain k(t) of (26).
     fn gain(&self) -> SVector<f64, N>;
 
+    /// The whole state (k, rho, w_eq) of the FxTSOSMO's gain (26), from which
+    /// `bounds::travel` bounds how fast its estimate can move; None for other observers.
+    fn adaptive_gain(&self) -> Option<&AdaptiveGain<N>> {
+        None
+    }
+
     /// Joints whose adaptive gain (26) may not grow over the next `advance` (anti-windup while
     /// their torque is on a limit, see `online::AntiWindup`); cleared by passing all false.
     fn hold_gain_growth(&mut self, joints: &[bool; N]);
