@@ -11,6 +11,8 @@ onset. A loss with a negative margin never leaves a torque the model admits as f
 threshold that covers the declared uncertainty (the adaptive ones, which add more: inertia and
 delay too) cannot tell it from a healthy arm. Per detector at its calibrated threshold and
 population, the table splits the losses by the sign of the margin and counts the detected.
+A second table gives, per population, the largest margin at which the momentum observer's
+adaptive detector still misses a loss, beside the controller's torque change per sample.
 Rewrites block `detection-loss-margin` of results/detection.md. Standard library only.
 """
 from __future__ import annotations
@@ -18,6 +20,7 @@ from __future__ import annotations
 import csv
 import math
 import shutil
+import statistics
 import tempfile
 import tomllib
 from concurrent.futures import ProcessPoolExecutor
@@ -111,7 +114,33 @@ def loss_margin(binary: str, out: Path) -> str:
             lines.append([d["observer"], d.get("threshold_mode", "fixed"), p["condition"], f"{th:.3g}", share(sum(inside), len(inside)), share(sum(outside), len(outside))])
     neg = [m for m in margins if m <= 0]
     head = ["observer", "threshold", "population", "calibrated threshold", "detected, losses inside the envelope", "detected, losses outside it"]
-    return table(head, lines) + f"\n\n{len(neg)} of {len(margins)} losses never leave the declared friction envelope (the largest margin among them {max(neg):.3g} N m; the smallest outside {min(m for m in margins if m > 0):.3g} N m)."
+    return (
+        table(head, lines)
+        + f"\n\n{len(neg)} of {len(margins)} losses never leave the declared friction envelope (the largest margin among them {max(neg):.3g} N m; the smallest outside {min(m for m in margins if m > 0):.3g} N m).\n\n"
+        + missed_outside(report, spec, rows, margins, out)
+    )
+
+
+def missed_outside(report: dict, spec: dict, rows: list[dict], margins: list[float], out: Path) -> str:
+    """Per population, how far outside the envelope the momentum observer's adaptive detector
+    still misses a loss, beside the controller's sample-to-sample torque change (which the
+    declared delay's term |tau_k - tau_(k-D)| carries into every adaptive threshold)."""
+    conditions = [c["name"] for c in spec["conditions"]]
+    d = next(d for d in report["detectors"] if d["observer"] == "momentum" and d.get("threshold_mode") == "adaptive")
+    with open(out / "runs.csv", newline="") as fh:
+        every = list(csv.DictReader(fh))
+    lines = []
+    for p in d["populations"]:
+        k = 1 + nearest(d["thresholds"], p["calibration"]["threshold"])
+        mine = [(m, r[f"grid_detection_momentum_adaptive_t{k}"] != "") for m, r in zip(margins, rows) if conditions[int(float(r["condition"]))] == p["condition"]]
+        missed = [m for m, hit in mine if m > 0 and not hit]
+        edge = max(missed, default=0.0)
+        beyond = [hit for m, hit in mine if m > edge]
+        runs = [r for r in every if conditions[int(float(r["condition"]))] == p["condition"]]
+        chatter = [statistics.median(float(r[f"torque_chatter_j{j}"]) for r in runs) for j in range(1, 4)]
+        lines.append([p["condition"], f"{edge:.3g}" if missed else "none missed", share(sum(beyond), len(beyond)), " / ".join(f"{c:.3g}" for c in chatter)])
+    head = ["population", "momentum, adaptive: largest margin of a missed loss, N m", "detected beyond it", "RMS torque change per sample, median over the runs, joints 1 / 2 / 3, N m"]
+    return table(head, lines)
 
 
 def main(argv=None) -> None:
