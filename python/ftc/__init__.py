@@ -49,6 +49,7 @@ __all__ = [
     "bounds",
     "sweep",
     "evaluate",
+    "campaign_run",
     "tune",
     "benchmark",
     "names",
@@ -294,6 +295,17 @@ def evaluate(campaign: Union[str, "os.PathLike[str]"], out: Union[str, "os.PathL
         return json.loads((Path(out) / "report.json").read_text())
     _, report = _native.evaluate_to_dir(os.fspath(p), os.fspath(out), resume)
     return json.loads(report)
+
+
+def campaign_run(campaign: Union[str, "os.PathLike[str]"], index: int) -> Scenario:
+    """Run ``index`` of a detection campaign, drawn again, as a :class:`Scenario`, as
+    ``ftc evaluate CAMPAIGN --show-run INDEX`` prints it: its motion, mismatch, noise seed and
+    faults. ``ftc.run`` of it reproduces the campaign row's run bit for bit. IndexError when
+    the campaign has no such run."""
+    p = Path(campaign)
+    if not p.is_file():
+        raise FileNotFoundError(f"campaign_run: no file {p}; give a campaign file's path")
+    return _native.campaign_run(os.fspath(p), index)
 
 
 def tune(law: str, scenarios: Union[Any, Sequence[Any]] = "paper-fault", budget: int = 200, seed: int = 0, sigma0: float = 0.5, weights: Optional[Dict[str, float]] = None, out: Union[None, str, "os.PathLike[str]"] = None) -> Dict[str, Any]:

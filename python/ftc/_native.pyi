@@ -155,6 +155,9 @@ def sweep_finish(spec_text: str, base_dir: Path, out: Path, cases_run: int, seco
 def evaluate_to_dir(file: Path, out: Path, resume: bool = False) -> Tuple[str, str]:
     """``ftc evaluate FILE --out OUT``: (summary line, report.json's text)."""
 
+def campaign_run(file: Path, index: int) -> Scenario:
+    """``ftc evaluate FILE --show-run INDEX``: the campaign's run INDEX as a scenario; IndexError beyond its runs."""
+
 def tune_json(law: str, scenarios: List[Any], budget: int, seed: int, sigma0: float, weights: List[Optional[float]], out: Optional[str] = None) -> str:
     """``ftc tune``: tune.json's text (GIL released); with ``out``, the files too."""
 

@@ -84,6 +84,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(sweep::sweep_case_lines, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::sweep_finish, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::evaluate_to_dir, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::campaign_run, m)?)?;
     m.add_function(wrap_pyfunction!(tune::tune_json, m)?)?;
     m.add_function(wrap_pyfunction!(tune::benchmark_json, m)?)?;
     m.add_function(wrap_pyfunction!(cosim::campaign_lines_on, m)?)?;

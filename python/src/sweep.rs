@@ -4,14 +4,14 @@
 //! folder, `sweep_case_lines` runs a chunk on a worker and gives its partial-file lines,
 //! `sweep_finish` writes the final files, so its files equal `ftc sweep`'s byte for byte.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use ftc_core::run::SharedPrefix;
 use ftc_core::sweep::Case;
 use ftc_run::evaluate::{self, CampaignPlan};
 use ftc_run::sweep::{self, column_name, Layout, Plan, Row, SweepPlan, TableFiles};
 use ftc_run::NoProgress;
-use pyo3::exceptions::PyValueError;
+use pyo3::exceptions::{PyIndexError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
@@ -184,4 +184,15 @@ pub fn evaluate_to_dir(py: Python<'_>, file: PathBuf, out: PathBuf, resume: bool
         Ok((done.summary, report))
     })
     .map_err(err)
+}
+
+/// `ftc evaluate FILE --show-run INDEX`: run INDEX of a campaign, drawn again, as a scenario
+/// (its motion, mismatch, noise seed and faults); `ftc.run` of it gives the campaign row's run.
+#[pyfunction]
+pub fn campaign_run(file: PathBuf, index: usize) -> PyResult<crate::scenario::Scenario> {
+    let plan = evaluate::load(&file).map_err(err)?;
+    let runs = plan.spec.runs();
+    let inner = plan.scenario(index).ok_or_else(|| PyIndexError::new_err(format!("campaign_run: index {index}: the campaign has {runs} runs, 0 to {}", runs.saturating_sub(1))))?;
+    let base_dir = file.parent().map_or_else(|| PathBuf::from("."), Path::to_path_buf);
+    Ok(crate::scenario::Scenario { inner, base_dir })
 }

@@ -135,3 +135,20 @@ def test_plant_substeps_is_refused_where_it_means_nothing(tmp_path):
         with pytest.raises(ValueError, match=r"plant_substeps .*at least 1"):
             ftc.evaluate(spec, tmp_path / "b", plant="mujoco", plant_substeps=bad, progress=False)
     assert not (tmp_path / "a").exists() and not (tmp_path / "b").exists()
+
+
+def test_campaign_run_is_the_cli_show_run_and_reruns_its_row(cli, cli_out):
+    with open(cli_out / "runs.csv", newline="") as fh:
+        rows = list(csv.DictReader(fh))
+    for index in (0, 7, len(rows) - 1):
+        s = ftc.campaign_run(SMOKE, index)
+        assert s.to_toml() == cli("evaluate", SMOKE, "--show-run", index)
+        row = next(r for r in rows if int(r["case"]) == index)
+        m = ftc.run(s).metrics
+        # The row's CSV numbers are the shortest text that reads back as the same double.
+        assert m["tracking_rms"][0][0] == float(row["tracking_rms_j1_w1"]), index
+        assert m["torque_rms"][2] == float(row["torque_rms_j3"]), index
+    with pytest.raises(IndexError, match=f"the campaign has {len(rows)} runs, 0 to {len(rows) - 1}"):
+        ftc.campaign_run(SMOKE, len(rows))
+    with pytest.raises(FileNotFoundError, match="campaign_run: no file"):
+        ftc.campaign_run(ROOT / "campaigns" / "missing.toml", 0)
