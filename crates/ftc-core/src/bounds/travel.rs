@@ -88,8 +88,8 @@ pub fn fxtsosmo_least_travel_time(o: &FxtsosmoParams, start: GainStart, level: f
 }
 
 /// The floor at a list of levels from a healthy gain state, for a few values of rho(t0). The
-/// floor is nondecreasing in the start (k, rho, |w_eq|), so each column holds from every state
-/// with k, |w_eq| and rho at most the table's.
+/// travel grows with each of the start's k, rho and |w_eq| (the map is monotone), so each
+/// column's times are floors from every state with k, |w_eq| and rho at most the table's.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct TravelTable {
     /// k(t0), rad/s^3: `nu0 + delta0 + nu1 w_eq`, the top of the dead zone a healthy gain sits
