@@ -125,3 +125,28 @@ fn bounds_of_a_file_use_its_gains_and_refuse_bad_ones() {
     assert!(stderr(&o).contains("controllers.gfxtsmc.gam = 0.4: must lie in (0.5, 1)"), "{}", stderr(&o));
     std::fs::remove_dir_all(&d).ok();
 }
+
+#[test]
+fn the_fxtsosmo_travel_floor_follows_the_files_gains() {
+    use ftc_core::bounds::{fxtsosmo_least_travel_time, GainStart};
+    let d = tmp("travel");
+    let mut s = Scenario::paper_fault();
+    s.observers.fxtsosmo.adaptive.rho0 = 6.0;
+    let f = d.join("rho0.toml");
+    std::fs::write(&f, s.to_toml()).unwrap();
+    let floor_at_1 = |args: &[&str]| {
+        let o = ftc(args);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        let t = &v["fxtsosmo_travel"];
+        let row = t["rows"].as_array().unwrap().iter().find(|r| (r[0].as_f64().unwrap() - 1.0).abs() < 1e-9).expect("a row at L = 1");
+        (GainStart { k: t["k"].as_f64().unwrap(), rho: 0.0, w_eq: t["w_eq"].as_f64().unwrap() }, row[1][0].as_f64().unwrap())
+    };
+    let (start, faster) = floor_at_1(&["bounds", f.to_str().unwrap(), "--json"]);
+    let (_, paper) = floor_at_1(&["bounds", "--scenario", "paper-fault", "--json"]);
+    assert_eq!(Some(faster), fxtsosmo_least_travel_time(&s.observers.fxtsosmo, start, 1.0, s.timing.sample_period, 10.0));
+    assert!(faster < paper, "a larger rho0 lets xi move sooner: {faster} vs {paper} s");
+    let text = String::from_utf8(ftc(&["bounds", "--scenario", "paper-fault"]).stdout).unwrap();
+    assert!(text.contains("FxTSOSMO detection-delay floor") && text.contains(&format!("{paper:.3} s")), "{text}");
+    std::fs::remove_dir_all(&d).ok();
+}
