@@ -191,8 +191,7 @@ pub fn evaluate_to_dir(py: Python<'_>, file: PathBuf, out: PathBuf, resume: bool
 #[pyfunction]
 pub fn campaign_run(file: PathBuf, index: usize) -> PyResult<crate::scenario::Scenario> {
     let plan = evaluate::load(&file).map_err(err)?;
-    let runs = plan.spec.runs();
-    let inner = plan.scenario(index).ok_or_else(|| PyIndexError::new_err(format!("campaign_run: index {index}: the campaign has {runs} runs, 0 to {}", runs.saturating_sub(1))))?;
+    let inner = plan.run_scenario(index).map_err(|e| PyIndexError::new_err(format!("campaign_run: index {e}")))?;
     let base_dir = file.parent().map_or_else(|| PathBuf::from("."), Path::to_path_buf);
     Ok(crate::scenario::Scenario { inner, base_dir })
 }

@@ -78,13 +78,25 @@ pub fn fxtsosmo_max_travel(o: &FxtsosmoParams, start: GainStart, h: f64, samples
 /// from `start` (a whole number of sub-steps of `h / substeps`): no threshold `level` above
 /// xi(t0) is crossed sooner, whatever the fault. None when not within `horizon` s.
 pub fn fxtsosmo_least_travel_time(o: &FxtsosmoParams, start: GainStart, level: f64, h: f64, horizon: f64) -> Option<f64> {
+    least_travel_times(o, start, &[level], h, horizon)[0]
+}
+
+/// [`fxtsosmo_least_travel_time`] for each of `levels` (ascending) in one pass of the system.
+fn least_travel_times(o: &FxtsosmoParams, start: GainStart, levels: &[f64], h: f64, horizon: f64) -> Vec<Option<f64>> {
     let mut t = Travel::new(o, start, h);
     let steps = (horizon / t.dt).ceil() as usize;
-    (1..=steps).find(|_| {
+    let mut times = Vec::with_capacity(levels.len());
+    for n in 1..=steps {
+        if times.len() == levels.len() {
+            break;
+        }
         t.step();
-        t.x >= level
-    })
-    .map(|n| n as f64 * t.dt)
+        while times.len() < levels.len() && t.x >= levels[times.len()] {
+            times.push(Some(n as f64 * t.dt));
+        }
+    }
+    times.resize(levels.len(), None);
+    times
 }
 
 /// The floor at a list of levels from a healthy gain state, for a few values of rho(t0). The
@@ -110,12 +122,13 @@ impl TravelTable {
     /// (0.05-0.08 rad/s^3 on paper-fault just before its fault, `tests/bounds.rs`).
     pub const W_EQ: f64 = 0.1;
 
-    /// The floor of `o` sampled every `h` s at each of `levels`.
+    /// The floor of `o` sampled every `h` s at each of `levels` (ascending).
     pub fn new(o: &FxtsosmoParams, h: f64, levels: &[f64]) -> Self {
         let a = &o.adaptive;
         let w_eq = Self::W_EQ;
         let k = a.nu0 + a.delta0 + a.nu1 * w_eq;
-        let rows = levels.iter().map(|&l| (l, Self::RHO.iter().map(|&rho| fxtsosmo_least_travel_time(o, GainStart { k, rho, w_eq }, l, h, 10.0)).collect())).collect();
+        let columns: Vec<Vec<Option<f64>>> = Self::RHO.iter().map(|&rho| least_travel_times(o, GainStart { k, rho, w_eq }, levels, h, 10.0)).collect();
+        let rows = levels.iter().enumerate().map(|(i, &l)| (l, columns.iter().map(|c| c[i]).collect())).collect();
         Self { k, w_eq, rho: Self::RHO.to_vec(), rows }
     }
 }

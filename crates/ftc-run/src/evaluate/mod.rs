@@ -208,6 +208,15 @@ impl CampaignPlan {
         self.case_of(index).map(|(s, _)| s)
     }
 
+    /// Run `index`'s scenario, or which indices there are (`I: the campaign has N runs, 0 to
+    /// N-1`, for the caller to prefix with its flag or function).
+    pub fn run_scenario(&self, index: usize) -> Result<Scenario, String> {
+        self.scenario(index).ok_or_else(|| {
+            let runs = self.spec.runs();
+            format!("{index}: the campaign has {runs} runs, 0 to {}", runs.saturating_sub(1))
+        })
+    }
+
     /// What each run keeps.
     pub fn summary(&self) -> &MetricsWithThresholdGrid {
         &self.summary

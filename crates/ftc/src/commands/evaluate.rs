@@ -36,8 +36,7 @@ fn parse_shard(s: &str) -> Result<Shard, String> {
 pub fn run(a: Args) -> Result<(), Failure> {
     if let Some(index) = a.show_run {
         let plan = evaluate::load(&a.file).map_err(Failure::input)?;
-        let runs = plan.spec.runs();
-        let s = plan.scenario(index).ok_or_else(|| Failure::input(format!("--show-run: {index}: the campaign has {runs} runs, 0 to {}", runs.saturating_sub(1))))?;
+        let s = plan.run_scenario(index).map_err(|e| Failure::input(format!("--show-run: {e}")))?;
         print!("{}", s.to_toml());
         return Ok(());
     }
