@@ -135,8 +135,8 @@ def test_the_momentum_observer_is_a_monitor_with_its_residual_in_newton_metres(f
 
 def test_the_diagnosis_carries_the_bound_of_a_healthy_residual():
     """[uncertainty] declares 5 N m of dry friction per joint: the momentum residual's bound
-    (N m) holds at least that, the sliding-mode observers' bound (rad/s^2) is positive; without
-    it both are zero. The adaptive threshold (detection.threshold_mode) adds this bound."""
+    (N m) is exactly that, the sliding-mode observers' bound (rad/s^2) is positive; without it
+    both are zero. The adaptive threshold (detection.threshold_mode) adds this bound."""
     base = ftc.Scenario.builtin("paper-fault")
     base["run.monitors"] = ["fxtsmo", "momentum"]
     # Keys of absent sections (and defaults a file leaves out) are written in the text.
@@ -151,7 +151,7 @@ def test_the_diagnosis_carries_the_bound_of_a_healthy_residual():
         d = {o["name"]: o for o in c.diagnosis()}
         m, f = d["momentum"]["residual_bound"], d["fxtsosmo"]["residual_bound"]
         if has:
-            assert np.all(m >= 5.0) and np.all(f > 0.0), (m, f)
+            assert np.all(m == 5.0) and np.all(f > 0.0), (m, f)
         else:
             assert np.all(m == 0.0) and np.all(f == 0.0), (m, f)
 

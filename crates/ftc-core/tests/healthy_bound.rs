@@ -4,7 +4,7 @@
 //! `M a + b - tau` above the torque bound; at a corner of the uncertainty the torque bound is
 //! attained. Then the block in the closed loop: declared but fixed, it changes no alarm.
 
-use ftc_core::observer::HealthyResidualBound;
+use ftc_core::observer::{FilteredResidualBound, GeneralizedMomentumObserver, HealthyResidualBound, MomentumParams, NonlinearDisturbanceObserver, Observer, ObserverInput};
 use ftc_core::robot::{MismatchedModel, Puma560Akb, RigidBodyArm, RobotModel};
 use ftc_core::run::BuiltRun;
 use ftc_core::scenario::{PlantMismatch, RunSpec, Scenario, ThresholdMode, UncertaintySpec};
@@ -213,4 +213,138 @@ fn an_adaptive_threshold_needs_an_uncertainty_and_bad_bounds_are_named() {
     p.uncertainty = Some(UncertaintySpec { payload: 1.0, ..Default::default() });
     let msg = BuiltRun::akb(&p, &ctc_run()).err().unwrap().to_string();
     assert!(msg.contains("uncertainty.payload"), "{msg}");
+}
+
+/// One sample of an observer held at rest (q' = 0 throughout), fed `tau`: its residual then
+/// obeys the first-order filter of `filtered_bound` exactly, driven by `G - tau`.
+fn at_rest<O: Observer<3>>(o: &mut O, arm: &Puma560Akb, q: &SVector<f64, 3>, tau: &SVector<f64, 3>) {
+    let z = SVector::zeros();
+    let d = arm.dynamics(q, &z);
+    let (a, drift) = (d.nominal_acceleration(tau).unwrap(), arm.momentum_drift(q, &z));
+    o.advance(1e-3, &ObserverInput { q, qd: &z, tau, dynamics: &d, nominal_acceleration: &a, momentum_drift: Some(&drift) });
+}
+
+/// An arm at rest whose only model error is a plant `late` samples behind the fed torques
+/// `fed`, the bound declaring up to `declared`: each step's residual of `o` (in `unit`) and its
+/// filtered bound. The observer is fed `G - (tau_(k-late) - tau_k)`, which puts in exactly
+/// what the late plant would.
+fn late_plant<O: Observer<3>>(mut o: O, unit: &str, q: &SVector<f64, 3>, fed: &[SVector<f64, 3>], declared: usize, late: usize) -> Vec<(SVector<f64, 3>, SVector<f64, 3>)> {
+    let arm = Puma560Akb::new();
+    let (z, g) = (SVector::zeros(), arm.gravity(q));
+    let mut bound = HealthyResidualBound::new(&arm, &UncertaintySpec { actuation_delay: declared, ..Default::default() }, 1e-3).unwrap();
+    let mut filtered = FilteredResidualBound::<3>::new(50.0, 1e-3, unit, declared);
+    o.reset(&z);
+    let mut out = vec![];
+    for k in 0..fed.len() {
+        bound.update(q, &z, &z, &fed[k], &arm.dynamics(q, &z));
+        filtered.update(&bound);
+        out.push((o.residual(), *filtered.in_unit(unit)));
+        let received = if k >= late { fed[k - late] } else { SVector::zeros() };
+        at_rest(&mut o, &arm, q, &(g - (received - fed[k])));
+    }
+    out
+}
+
+fn torques() -> impl Strategy<Value = Vec<SVector<f64, 3>>> {
+    prop::collection::vec(prop::array::uniform3(-50.0..50.0f64).prop_map(SVector::from), 20..400)
+}
+
+/// Every step's |residual| under its bound; with one sample declared and had, equal to it.
+fn under_and_tight(rows: &[(SVector<f64, 3>, SVector<f64, 3>)], declared: usize, late: usize) -> Result<(), TestCaseError> {
+    for (k, (r, b)) in rows.iter().enumerate() {
+        for i in 0..3 {
+            prop_assert!(r[i].abs() <= b[i] * (1.0 + 1e-9) + 1e-9, "step {k}, joint {}: |residual| {} above {}", i + 1, r[i].abs(), b[i]);
+            if declared == 1 && late == 1 {
+                prop_assert!((r[i].abs() - b[i]).abs() <= 1e-9 * (1.0 + b[i]), "step {k}, joint {}: |residual| {} against {}", i + 1, r[i].abs(), b[i]);
+            }
+        }
+    }
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    /// The momentum residual r (N m) of an arm whose plant is 0 to D samples late stays under
+    /// the bound at every step, in the loop's order (bound, residual tested, observer
+    /// advanced); with one sample declared and had, it equals the bound: the delay's part is
+    /// the residual's own response, with its lag, gain and sign.
+    #[test]
+    fn the_delays_response_is_the_momentum_residuals_own(q in prop::array::uniform3(-2.5..2.5f64), fed in torques(), declared in 1..4usize, late in 0..4usize) {
+        let late = late.min(declared);
+        let rows = late_plant(GeneralizedMomentumObserver::<3>::new(MomentumParams { gain: 50.0 }), "N m", &SVector::from(q), &fed, declared, late);
+        under_and_tight(&rows, declared, late)?;
+    }
+
+    /// The NDO's estimate (rad/s^2) likewise, its input `M^-1 (tau_(k-d) - tau_k)`.
+    #[test]
+    fn the_delays_response_is_the_ndos_own(q in prop::array::uniform3(-2.5..2.5f64), fed in torques(), declared in 1..4usize, late in 0..4usize) {
+        let late = late.min(declared);
+        let rows = late_plant(NonlinearDisturbanceObserver::<3>::new(MomentumParams { gain: 50.0 }), "rad/s^2", &SVector::from(q), &fed, declared, late);
+        under_and_tight(&rows, declared, late)?;
+    }
+}
+
+/// A torque that flips between +A and -A every sample: the held delay term keeps |2 A|, the
+/// residual's response to it settles at `2 A c / (2 - c)` (c = K h = 0.05), 0.0513 A.
+#[test]
+fn a_chattering_torque_is_held_at_its_peak_and_filtered_to_its_response() {
+    let arm = Puma560Akb::new();
+    let (q, z) = (SVector::from([0.1, -0.4, 0.3]), SVector::zeros());
+    let n = arm.dynamics(&q, &z);
+    let mut bound = HealthyResidualBound::new(&arm, &UncertaintySpec { actuation_delay: 1, ..Default::default() }, 1e-3).unwrap();
+    let mut filtered = FilteredResidualBound::<3>::new(50.0, 1e-3, "N m", 1);
+    for k in 0..2000 {
+        let a = if k % 2 == 0 { 3.0 } else { -3.0 };
+        bound.update(&q, &z, &z, &SVector::from([a, 0.0, a / 3.0]), &n);
+        filtered.update(&bound);
+    }
+    assert!((bound.torque()[0] - 6.0).abs() < 1e-12, "held {}", bound.torque());
+    let c: f64 = 0.05;
+    let response = 2.0 * c / (2.0 - c);
+    for (i, amplitude) in [(0, 3.0), (1, 0.0), (2, 1.0)] {
+        assert!((filtered.torque()[i] - response * amplitude).abs() < 1e-9, "joint {}: {} against {}", i + 1, filtered.torque()[i], response * amplitude);
+    }
+    filtered.reset();
+    assert_eq!(filtered.torque().as_slice(), &[0.0; 3]);
+}
+
+/// Per sample after the warm-up: each slot's mean residual bound.
+struct MeanBound {
+    from: f64,
+    samples: f64,
+    sum: Vec<SVector<f64, 3>>,
+}
+
+impl ftc_core::sim::Recorder<3> for MeanBound {
+    fn record(&mut self, s: &ftc_core::sim::Sample<'_, 3>) {
+        if s.t < self.from {
+            return;
+        }
+        self.sum.resize(s.observers.len(), SVector::zeros());
+        for (sum, o) in self.sum.iter_mut().zip(s.observers) {
+            *sum += o.diagnosis().residual_bound;
+        }
+        self.samples += 1.0;
+    }
+}
+
+/// In the closed loop under measurement noise, with one sample of delay declared, the NDO's
+/// bound (rad/s^2) is below the FxTSOSMO's held `|M^-1| |tau_k - tau_(k-1)|` on every joint:
+/// the noise's torque chatter is what the hold kept.
+#[test]
+fn under_noise_the_linear_observers_bound_is_tighter_than_the_held_one() {
+    let mut s = Scenario::paper_fault();
+    s.faults.clear();
+    s.timing.duration = 6.0;
+    s.noise = Some(ftc_core::scenario::SensorNoise { position_std: vec![1e-4; 3], velocity_std: vec![1e-3; 3], seed: 7 });
+    s.uncertainty = Some(UncertaintySpec { actuation_delay: 1, ..Default::default() });
+    s.detection.threshold_mode = ThresholdMode::Adaptive;
+    let spec = RunSpec { id: "healthy".into(), scenario: s.name.clone(), controller: "gfxtsmc".into(), observer: Some("fxtsosmo".into()), monitors: vec!["ndo".into()] };
+    let mut mean = MeanBound { from: 2.0, samples: 0.0, sum: vec![] };
+    BuiltRun::akb(&s, &spec).unwrap().simulate_into(&mut mean);
+    let (held, filtered) = (mean.sum[0] / mean.samples, mean.sum[1] / mean.samples);
+    for i in 0..3 {
+        assert!(filtered[i] < 0.9 * held[i], "joint {}: filtered {} against held {}", i + 1, filtered[i], held[i]);
+    }
 }

@@ -354,7 +354,7 @@ fn an_engine_robot_runs_through_the_abi() {
 }
 
 /// The bound of a healthy residual through the ABI: zeros without `[uncertainty]`; with a
-/// declared dry friction of 5 N m per joint, the momentum residual's bound (N m) holds at least
+/// declared dry friction of 5 N m per joint, the momentum residual's bound (N m) is exactly
 /// that at every step, and the Omega_hat bound of the driving observer is positive.
 #[test]
 fn the_residual_bound_reads_through_the_abi() {
@@ -372,7 +372,7 @@ fn the_residual_bound_reads_through_the_abi() {
                 ftc_plant_state(p, q.as_mut_ptr(), qd.as_mut_ptr());
                 assert_eq!(ftc_controller_step(c, k as f64 * h, q.as_ptr(), qd.as_ptr(), tau.as_mut_ptr()), FTC_OK);
                 assert_eq!(ftc_controller_residual_bound(c, 2, b.as_mut_ptr()), FTC_OK);
-                assert!(b.iter().all(|v| if declared { *v >= 5.0 } else { *v == 0.0 }), "momentum bound {b:?} (declared: {declared})");
+                assert!(b.iter().all(|v| *v == if declared { 5.0 } else { 0.0 }), "momentum bound {b:?} at step {k} (declared: {declared})");
                 assert_eq!(ftc_controller_residual_bound(c, 0, b.as_mut_ptr()), FTC_OK);
                 assert!(b.iter().all(|v| if declared { *v > 0.0 } else { *v == 0.0 }), "Omega_hat bound {b:?} (declared: {declared})");
                 ftc_plant_step(p, tau.as_ptr(), null_mut(), null_mut());

@@ -13,14 +13,16 @@
 //! most `|tau_A(a) - tau(a)|` (`tau_X(a) = M_X a + b_X`, the model X at the same state); a
 //! point mass `m` in `[0, P]` at the tool, whose inertial parameters are linear in m, at most
 //! `|tau_P(a) - tau(a)|`; friction at most `damping |q'| + frictionloss`; an actuation delay
-//! of D samples at most `|tau_k - tau_(k-D)|`. The regressor would bound independent errors of
+//! of up to D samples at most `max_(d <= D) |tau_k - tau_(k-d)|`. The regressor would bound independent errors of
 //! every inertial parameter as well, but needs one model evaluation per parameter: the
 //! declared uncertainties are the ones a campaign's plants carry, two evaluations per sample.
 //! The bound in the acceleration residual's unit is `|M^-1| B` (entrywise absolute values).
-//! Observers follow Omega with a lag, so both bounds are held: each decays from its last
-//! peak with the time constant `hold`.
+//! The sliding-mode observers follow Omega with a lag no linear law describes, so for them
+//! both bounds are held: each decays from its last peak with the time constant `hold`. A
+//! residual that is a first-order filter of what it observes (the momentum observer, the
+//! NDO) gets the model's part held and the delay's own response instead (`filtered_bound`).
 
-use nalgebra::SVector;
+use nalgebra::{SMatrix, SVector};
 use serde::{Deserialize, Serialize};
 
 use crate::robot::{DynamicsTerms, MismatchError, MismatchedModel, RobotModel};
@@ -43,11 +45,12 @@ pub struct UncertaintySpec {
     /// Largest point mass at the tool, kg (from none up to it).
     #[serde(default)]
     pub payload: f64,
-    /// Samples of actuation delay the plant may have.
+    /// Samples of actuation delay the plant may have (any number up to it).
     #[serde(default)]
     pub actuation_delay: usize,
-    /// Time constant with which the bound decays from its last peak, s: the observers follow
-    /// Omega with a lag.
+    /// Time constant with which the bound decays from its last peak, s: the sliding-mode
+    /// observers follow Omega with a lag (for a linear observer, the delay's part is filtered
+    /// instead).
     #[serde(default = "default_uncertainty_hold")]
     pub hold: f64,
 }
@@ -70,12 +73,22 @@ pub struct HealthyResidualBound<R, const N: usize> {
     payload: Option<R>,
     damping: [f64; N],
     frictionloss: [f64; N],
-    /// The last D fed torques, oldest at `next` once the ring is full.
+    /// The last D fed torques; tau_(k-d) at `(next + D - d) % D` once the ring is full.
     past: Vec<SVector<f64, N>>,
     next: usize,
     decay: f64,
     acceleration: SVector<f64, N>,
     torque: SVector<f64, N>,
+    /// The model's part alone (inertia, payload, friction), held: a linear observer's bound
+    /// adds the delay's own response to it ([`super::FilteredResidualBound`]).
+    model_acceleration: SVector<f64, N>,
+    model_torque: SVector<f64, N>,
+    /// `tau_(k-d) - tau_k` for d = 1..D at this sample: what a plant d samples late received
+    /// beyond what the observers were fed.
+    late: Vec<SVector<f64, N>>,
+    mass: SMatrix<f64, N, N>,
+    inverse: SMatrix<f64, N, N>,
+    inverse_abs: SMatrix<f64, N, N>,
 }
 
 impl<R: RobotModel<N> + MismatchedModel, const N: usize> HealthyResidualBound<R, N> {
@@ -96,6 +109,12 @@ impl<R: RobotModel<N> + MismatchedModel, const N: usize> HealthyResidualBound<R,
             decay: (-h / u.hold).exp(),
             acceleration: SVector::zeros(),
             torque: SVector::zeros(),
+            model_acceleration: SVector::zeros(),
+            model_torque: SVector::zeros(),
+            late: vec![SVector::zeros(); u.actuation_delay],
+            mass: SMatrix::zeros(),
+            inverse: SMatrix::zeros(),
+            inverse_abs: SMatrix::zeros(),
         })
     }
 }
@@ -104,9 +123,12 @@ impl<R: RobotModel<N>, const N: usize> HealthyResidualBound<R, N> {
     /// Nothing held, no torque fed yet.
     pub fn reset(&mut self) {
         self.past.iter_mut().for_each(|t| *t = SVector::zeros());
+        self.late.iter_mut().for_each(|t| *t = SVector::zeros());
         self.next = 0;
         self.acceleration = SVector::zeros();
         self.torque = SVector::zeros();
+        self.model_acceleration = SVector::zeros();
+        self.model_torque = SVector::zeros();
     }
 
     /// The bound at a sample: measured `q`, `qd`, the acceleration `a` the arm is taken to
@@ -117,19 +139,33 @@ impl<R: RobotModel<N>, const N: usize> HealthyResidualBound<R, N> {
             let d = r.dynamics(q, qd);
             (d.m * a + d.bias - model_torque).abs()
         });
-        let mut b = corner(&self.armature) + corner(&self.payload);
+        let mut model = corner(&self.armature) + corner(&self.payload);
         for i in 0..N {
-            b[i] += self.damping[i] * qd[i].abs() + self.frictionloss[i];
+            model[i] += self.damping[i] * qd[i].abs() + self.frictionloss[i];
         }
-        if let Some(oldest) = self.past.get_mut(self.next) {
-            b += (tau - *oldest).abs();
-            *oldest = *tau;
-            self.next = (self.next + 1) % self.past.len();
+        // The plant may be any number d <= D of samples late: the worst of their differences.
+        let mut b = model;
+        let depth = self.past.len();
+        if depth > 0 {
+            let mut worst = SVector::<f64, N>::zeros();
+            for (d, late) in self.late.iter_mut().enumerate() {
+                *late = self.past[(self.next + depth - 1 - d) % depth] - tau;
+                worst = worst.sup(&late.abs());
+            }
+            b += worst;
+            self.past[self.next] = *tau;
+            self.next = (self.next + 1) % depth;
         }
-        let to_acceleration = nominal.m.try_inverse().map_or(SVector::repeat(f64::INFINITY), |inv| inv.abs() * b);
+        self.mass = nominal.m;
+        let inverse = nominal.m.try_inverse();
+        self.inverse = inverse.unwrap_or(SMatrix::repeat(f64::INFINITY));
+        self.inverse_abs = inverse.map_or(SMatrix::repeat(f64::INFINITY), |inv| inv.abs());
+        let (to_acceleration, model_acceleration) = (self.inverse_abs * b, self.inverse_abs * model);
         for i in 0..N {
             self.torque[i] = b[i].max(self.torque[i] * self.decay);
             self.acceleration[i] = to_acceleration[i].max(self.acceleration[i] * self.decay);
+            self.model_torque[i] = model[i].max(self.model_torque[i] * self.decay);
+            self.model_acceleration[i] = model_acceleration[i].max(self.model_acceleration[i] * self.decay);
         }
     }
 
@@ -141,6 +177,41 @@ impl<R: RobotModel<N>, const N: usize> HealthyResidualBound<R, N> {
     /// The bound on a healthy momentum residual, N m.
     pub fn torque(&self) -> &SVector<f64, N> {
         &self.torque
+    }
+
+    /// The model's part of [`Self::torque`] (no delay), held, N m.
+    pub fn model_torque(&self) -> &SVector<f64, N> {
+        &self.model_torque
+    }
+
+    /// The model's part of [`Self::acceleration`] (no delay), held, rad/s^2.
+    pub fn model_acceleration(&self) -> &SVector<f64, N> {
+        &self.model_acceleration
+    }
+
+    /// D, the declared `actuation_delay`.
+    pub fn actuation_delay(&self) -> usize {
+        self.past.len()
+    }
+
+    /// `tau_(k-d) - tau_k` for d = 1 ..= D at this sample, N m.
+    pub fn late_torques(&self) -> &[SVector<f64, N>] {
+        &self.late
+    }
+
+    /// M at this sample.
+    pub fn mass(&self) -> &SMatrix<f64, N, N> {
+        &self.mass
+    }
+
+    /// M^-1 at this sample (infinite where M is singular).
+    pub fn inverse(&self) -> &SMatrix<f64, N, N> {
+        &self.inverse
+    }
+
+    /// |M^-1| entrywise at this sample (infinite where M is singular).
+    pub fn inverse_abs(&self) -> &SMatrix<f64, N, N> {
+        &self.inverse_abs
     }
 
     /// The bound in `unit` (an observer's `residual_unit`).

@@ -3,6 +3,7 @@
 pub mod adaptive_gain;
 pub mod consistency;
 pub mod detector;
+pub mod filtered_bound;
 pub mod fxtsmo;
 pub mod fxtsosmo;
 pub mod healthy_bound;
@@ -20,6 +21,7 @@ pub use consistency::{classify, AlarmKind, ConsistencyParams, SensorConsistencyM
 pub use detector::{DetectionDomain, DetectionScore, DetectionSummary, FaultDetector};
 pub use fxtsmo::{FixedTimeSlidingModeObserver, FxtsmoParams};
 pub use fxtsosmo::{Compensation, FixedTimeSuperTwistingObserver, FxtsosmoParams};
+pub use filtered_bound::FilteredResidualBound;
 pub use healthy_bound::{HealthyResidualBound, UncertaintySpec};
 pub use identification::{FaultIdentifier, IdentificationParams, IdentifiedKind, JointIdentification};
 pub use momentum::{GeneralizedMomentumObserver, MomentumParams};
@@ -98,6 +100,14 @@ pub trait Observer<const N: usize>: Send {
     /// The unit of [`Observer::residual`].
     fn residual_unit(&self) -> &'static str {
         "rad/s^2"
+    }
+
+    /// K, 1/s, for a residual that follows what it observes through the first-order filter
+    /// `r_(k+1) = (1 - K h) r_k + K h x_k` (the momentum observer, the NDO): the healthy bound
+    /// passed through the same filter bounds it ([`FilteredResidualBound`]). None for the
+    /// sliding-mode observers, whose residual is no linear filter.
+    fn residual_bandwidth(&self) -> Option<f64> {
+        None
     }
 
     /// Whether [`ObserverInput::momentum_drift`] must be computed for this observer.

@@ -86,6 +86,11 @@ impl<const N: usize> Observer<N> for GeneralizedMomentumObserver<N> {
 
     fn hold_gain_growth(&mut self, _joints: &[bool; N]) {}
 
+    /// K_O: the residual is a first-order filter of tau_ext.
+    fn residual_bandwidth(&self) -> Option<f64> {
+        Some(self.p.gain)
+    }
+
     fn advance(&mut self, h: f64, input: &ObserverInput<'_, N>) {
         let p = input.dynamics.m * input.qd;
         if !self.started {

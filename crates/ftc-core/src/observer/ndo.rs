@@ -64,6 +64,11 @@ impl<const N: usize> Observer<N> for NonlinearDisturbanceObserver<N> {
 
     fn hold_gain_growth(&mut self, _joints: &[bool; N]) {}
 
+    /// L: the residual is a first-order filter of Omega.
+    fn residual_bandwidth(&self) -> Option<f64> {
+        Some(self.p.gain)
+    }
+
     fn advance(&mut self, h: f64, input: &ObserverInput<'_, N>) {
         let l = self.p.gain;
         self.omega = self.z + l * input.qd;

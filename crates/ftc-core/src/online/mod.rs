@@ -33,7 +33,7 @@ pub use status::{SafeOutput, Status, StepError};
 pub use time_scaling::{DynamicTimeScaling, ScalingState, TimeScalingMode, TimeScalingParams};
 
 use crate::control::{Controller, Reference};
-use crate::observer::{classify, AlarmKind, DetectionDomain, FaultDetector, FaultIdentifier, HealthyResidualBound, IdentifiedKind, JointIdentification, Observer, ObserverInput, SensorConsistencyMonitor};
+use crate::observer::{classify, AlarmKind, DetectionDomain, FaultDetector, FaultIdentifier, FilteredResidualBound, HealthyResidualBound, IdentifiedKind, JointIdentification, Observer, ObserverInput, SensorConsistencyMonitor};
 use crate::robot::{DynamicsTerms, RobotModel};
 use crate::state::{DivergenceGuard, JointState};
 use crate::trajectory::{AnyTrajectory, Trajectory};
@@ -94,12 +94,15 @@ pub struct ObserverSlot<const N: usize> {
     diagnosis: ObserverDiagnosis<N>,
     /// When each joint's alarm first rose since the reset.
     first_alarm: [Option<f64>; N],
+    /// The healthy bound with the delay's response through the observer's own residual
+    /// filter, for a linear observer when an uncertainty is declared (set by the block).
+    filtered_bound: Option<FilteredResidualBound<N>>,
 }
 
 impl<const N: usize> ObserverSlot<N> {
     /// A slot with no diagnosis yet.
     pub fn new(observer: Box<dyn Observer<N>>, detector: FaultDetector<N>, identifier: FaultIdentifier<N>, role: Role) -> Self {
-        Self { observer, detector, identifier, role, diagnosis: ObserverDiagnosis::default(), first_alarm: [None; N] }
+        Self { observer, detector, identifier, role, diagnosis: ObserverDiagnosis::default(), first_alarm: [None; N], filtered_bound: None }
     }
 
     /// The observer's name, e.g. `fxtsosmo`.
@@ -113,7 +116,7 @@ impl<const N: usize> ObserverSlot<N> {
     }
 
     fn fork(&self) -> Option<Self> {
-        Some(Self { observer: self.observer.fork()?, detector: self.detector.clone(), identifier: self.identifier.clone(), role: self.role, diagnosis: self.diagnosis, first_alarm: self.first_alarm })
+        Some(Self { observer: self.observer.fork()?, detector: self.detector.clone(), identifier: self.identifier.clone(), role: self.role, diagnosis: self.diagnosis, first_alarm: self.first_alarm, filtered_bound: self.filtered_bound.clone() })
     }
 }
 
@@ -228,8 +231,13 @@ pub struct OnlineParts<M, const N: usize> {
 
 impl<M: RobotModel<N>, const N: usize> FaultTolerantController<M, N> {
     /// The block from its parts, reset; observers start from the first measured q'.
-    pub fn new(p: OnlineParts<M, N>) -> Self {
+    pub fn new(mut p: OnlineParts<M, N>) -> Self {
         let driver = p.observers.iter().position(|s| s.role == Role::Driver);
+        if let Some(b) = &p.healthy_bound {
+            for s in &mut p.observers {
+                s.filtered_bound = s.observer.residual_bandwidth().map(|k| FilteredResidualBound::new(k, p.sample_period, s.observer.residual_unit(), b.actuation_delay()));
+            }
+        }
         let reference = p.trajectory.at(0.0);
         Self {
             nominal: p.nominal,
@@ -400,6 +408,9 @@ impl<M: RobotModel<N>, const N: usize> FaultTolerantController<M, N> {
             s.detector.reset();
             s.identifier.reset();
             s.diagnosis = ObserverDiagnosis::default();
+            if let Some(f) = &mut s.filtered_bound {
+                f.reset();
+            }
         }
     }
 
@@ -554,9 +565,14 @@ impl<M: RobotModel<N>, const N: usize> FaultTolerantController<M, N> {
         let torque_domain = self.detection_domain == DetectionDomain::Torque;
         for s in &mut self.slots {
             let estimate = s.observer.estimate();
-            let (margin, residual_bound) = match &self.healthy_bound {
-                Some(b) => (if torque_domain { *b.torque() } else { *b.acceleration() }, *b.in_unit(s.observer.residual_unit())),
-                None => (SVector::zeros(), SVector::zeros()),
+            let unit = s.observer.residual_unit();
+            let (margin, residual_bound) = match (&self.healthy_bound, &mut s.filtered_bound) {
+                (Some(b), Some(f)) => {
+                    f.update(b);
+                    (if torque_domain { *f.torque() } else { *f.acceleration() }, *f.in_unit(unit))
+                }
+                (Some(b), None) => (if torque_domain { *b.torque() } else { *b.acceleration() }, *b.in_unit(unit)),
+                _ => (SVector::zeros(), SVector::zeros()),
             };
             let tested = if torque_domain { s.observer.fault_torque(&d.m) } else { estimate };
             let alarm = if self.adaptive_threshold { s.detector.update_with_margin(t, &tested, &margin) } else { s.detector.update(t, &tested) };
