@@ -6,8 +6,9 @@ use ftc_core::observer::FaultDetector;
 use nalgebra::SVector;
 use proptest::prelude::*;
 
-/// One detector per threshold, run over the same samples and scored by hand.
-fn by_detectors(thresholds: &[f64], dwell: f64, onsets: [Option<f64>; 2], samples: &[(f64, [f64; 2])]) -> Vec<ThresholdOutcome> {
+/// One detector per threshold, run over the same samples and scored by hand: an alarm raised
+/// before `scored_from` is not scored.
+fn by_detectors(thresholds: &[f64], dwell: f64, onsets: [Option<f64>; 2], scored_from: f64, samples: &[(f64, [f64; 2])]) -> Vec<ThresholdOutcome> {
     let first_onset = onsets.iter().flatten().copied().fold(f64::INFINITY, f64::min);
     thresholds
         .iter()
@@ -16,7 +17,7 @@ fn by_detectors(thresholds: &[f64], dwell: f64, onsets: [Option<f64>; 2], sample
             let mut o = ThresholdOutcome::default();
             for (t, r) in samples {
                 d.update(*t, &SVector::from(*r));
-                for j in (0..2).filter(|&j| d.raised()[j]) {
+                for j in (0..2).filter(|&j| d.raised()[j] && *t >= scored_from) {
                     if *t < first_onset {
                         o.false_alarms += 1;
                         continue;
@@ -35,8 +36,8 @@ fn by_detectors(thresholds: &[f64], dwell: f64, onsets: [Option<f64>; 2], sample
         .collect()
 }
 
-fn by_grid(thresholds: &[f64], dwell: f64, onsets: [Option<f64>; 2], samples: &[(f64, [f64; 2])]) -> Vec<ThresholdOutcome> {
-    let mut g = ThresholdGridRecorder::<2>::new(vec![GridDetector { slot: 0, thresholds: thresholds.to_vec(), statistic: GridStatistic::Residual }], dwell, onsets);
+fn by_grid(thresholds: &[f64], dwell: f64, onsets: [Option<f64>; 2], scored_from: f64, samples: &[(f64, [f64; 2])]) -> Vec<ThresholdOutcome> {
+    let mut g = ThresholdGridRecorder::<2>::new(vec![GridDetector { slot: 0, thresholds: thresholds.to_vec(), statistic: GridStatistic::Residual }], dwell, onsets, scored_from);
     for (t, r) in samples {
         g.update(0, *t, r);
     }
@@ -74,7 +75,7 @@ proptest! {
         let samples: Vec<(f64, [f64; 2], [f64; 2])> = raw.iter().enumerate().map(|(k, &(a, b, ba, bb))| (k as f64 * h, [a, b], [ba, bb])).collect();
         let dwell = dwell_samples as f64 * h;
         // No fault: every raise is a false alarm, counted per threshold.
-        let mut g = ThresholdGridRecorder::<2>::new(vec![GridDetector { slot: 0, thresholds: thresholds.clone(), statistic: GridStatistic::ResidualOverBound }], dwell, [None, None]);
+        let mut g = ThresholdGridRecorder::<2>::new(vec![GridDetector { slot: 0, thresholds: thresholds.clone(), statistic: GridStatistic::ResidualOverBound }], dwell, [None, None], 0.0);
         for (t, r, b) in &samples {
             g.update_with_bound(0, *t, r, b);
         }
@@ -92,6 +93,7 @@ proptest! {
         dwell_samples in 0usize..6,
         onset0 in prop::option::of(0usize..400),
         onset1 in prop::option::of(0usize..400),
+        scored_from in prop::option::of(0usize..400),
     ) {
         thresholds.sort_by(f64::total_cmp);
         thresholds.dedup();
@@ -104,7 +106,8 @@ proptest! {
         }).collect();
         let onsets = [onset0.map(|k| k as f64 * h), onset1.map(|k| k as f64 * h)];
         let dwell = dwell_samples as f64 * h;
-        prop_assert_eq!(by_grid(&thresholds, dwell, onsets, &samples), by_detectors(&thresholds, dwell, onsets, &samples));
+        let from = scored_from.map_or(0.0, |k| k as f64 * h);
+        prop_assert_eq!(by_grid(&thresholds, dwell, onsets, from, &samples), by_detectors(&thresholds, dwell, onsets, from, &samples));
     }
 }
 
@@ -118,7 +121,17 @@ fn a_held_residual_alarms_below_it_after_the_dwell() {
     for s in samples.iter_mut().skip(50) {
         s.1[1] = 1.5;
     }
-    let out = by_grid(&[1.0, 2.0], 0.02, [None, Some(0.04)], &samples);
+    let out = by_grid(&[1.0, 2.0], 0.02, [None, Some(0.04)], 0.0, &samples);
     assert_eq!(out[0], ThresholdOutcome { false_alarms: 0, detection: Some(0.07), first_joint: Some(2), first_time: Some(0.07) });
     assert_eq!(out[1], ThresholdOutcome::default());
+}
+
+/// An alarm raised in the warm-up is not scored, however long it lasts; one raised after it
+/// is: a residual of 1.5 from 10 ms on alarms at 30 ms, and again after a dip at 60 ms.
+#[test]
+fn an_alarm_raised_before_the_warmup_ends_is_not_scored() {
+    let h = 1e-3;
+    let samples: Vec<(f64, [f64; 2])> = (0..100).map(|k| (k as f64 * h, [if (10..60).contains(&k) || k >= 61 { 1.5 } else { 0.0 }, 0.0])).collect();
+    let count = |from: f64| by_grid(&[1.0], 0.02, [None, None], from, &samples)[0].false_alarms;
+    assert_eq!((count(0.0), count(0.03), count(0.031), count(0.09)), (2, 2, 1, 0));
 }

@@ -237,6 +237,36 @@ fn an_adaptive_detector_beside_the_fixed_one_on_the_same_runs() {
 /// names the statistic and its unit, the columns and figures carry the `_loss` label, and the
 /// two detectors' outcomes are not copies of each other. A loss statistic with an adaptive
 /// threshold is refused with its line.
+/// Alarms raised in the warm-up are not scored: under +20 % motor inertia the paper's initial
+/// error (0.1 rad) drives a healthy arm's momentum residual far above its level after the
+/// transient. Scored from 0.3 s, no run has more false alarms than scored from 0 s at any
+/// threshold, and some runs that alarm at 0.72 N m and above do so only in the transient.
+#[test]
+fn alarms_in_the_warmup_are_not_scored() {
+    let d = tmp("warmup");
+    let base = SMALL.replace("name = \"noise\"\nnoise = { position_std = [1e-4, 1e-4, 1e-4], velocity_std = [1e-3, 1e-3, 1e-3] }", "name = \"inertia\"\nplant = { armature_error = 0.2 }");
+    let healthy_alarms = |warmup: &str| {
+        let file = write(&d, &format!("w{warmup}.toml"), &base.replace("warmup = 0.3", &format!("warmup = {warmup}")));
+        let out = d.join(format!("out{warmup}"));
+        ok(&ftc(&["evaluate", file.to_str().unwrap(), "--out", out.to_str().unwrap()], None));
+        let csv = String::from_utf8(read(&out, "runs.csv")).unwrap();
+        let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+        let col = |name: &str| header.iter().position(|h| *h == name).unwrap_or_else(|| panic!("no column {name}"));
+        let (condition, class) = (col("condition"), col("class"));
+        let alarms: Vec<usize> = (1..=8).map(|k| col(&format!("grid_false_alarms_momentum_t{k}"))).collect();
+        let rows: Vec<Vec<f64>> = csv.lines().skip(1).map(|l| l.split(',').collect::<Vec<_>>()).filter(|r| r[condition] == "1.0" && r[class] == "0.0").map(|r| alarms.iter().map(|&c| r[c].parse::<f64>().unwrap()).collect()).collect();
+        rows
+    };
+    let (from_zero, from_warmup) = (healthy_alarms("0.0"), healthy_alarms("0.3"));
+    assert_eq!(from_zero.len(), 3, "half the healthy runs are under inertia");
+    for (z, w) in from_zero.iter().zip(&from_warmup) {
+        assert!(z.iter().zip(w).all(|(z, w)| w <= z), "scored from 0 s: {z:?}, from 0.3 s: {w:?}");
+    }
+    // When written, two of the three alarm only in the transient at 0.72 N m and above.
+    let transient_only = from_zero.iter().zip(&from_warmup).filter(|(z, w)| z[2] > 0.0 && w[2..].iter().all(|&a| a == 0.0)).count();
+    assert!(transient_only >= 2, "scored from 0 s: {from_zero:?}, from 0.3 s: {from_warmup:?}");
+}
+
 #[test]
 fn a_loss_statistic_detector_beside_the_residual_one() {
     let d = tmp("loss-statistic");

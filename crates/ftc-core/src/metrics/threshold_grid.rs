@@ -59,6 +59,8 @@ pub struct ThresholdGridRecorder<const N: usize> {
     dwell: f64,
     onsets: [Option<f64>; N],
     first_onset: f64,
+    /// Alarms raised before this time are not scored (a campaign's `warmup`), s.
+    scored_from: f64,
     /// Per detector and joint: thresholds exceeded (m) and alarmed (a) after the last sample.
     exceeded: Vec<[usize; N]>,
     alarmed: Vec<[usize; N]>,
@@ -70,12 +72,13 @@ pub struct ThresholdGridRecorder<const N: usize> {
 
 impl<const N: usize> ThresholdGridRecorder<N> {
     /// Nothing recorded; alarms scored against the true onsets per joint (None: never faulty)
-    /// with the detector's dwell, s.
-    pub fn new(detectors: Vec<GridDetector>, dwell: f64, onsets: [Option<f64>; N]) -> Self {
+    /// with the detector's dwell, s. An alarm raised before `scored_from` (s) is not scored,
+    /// however long it lasts: the start-up transient's.
+    pub fn new(detectors: Vec<GridDetector>, dwell: f64, onsets: [Option<f64>; N], scored_from: f64) -> Self {
         let since_len: usize = detectors.iter().map(|d| d.thresholds.len() * N).sum();
         let outcomes = detectors.iter().map(|d| vec![ThresholdOutcome::default(); d.thresholds.len()]).collect();
         let first_onset = onsets.iter().flatten().copied().fold(f64::INFINITY, f64::min);
-        Self { exceeded: vec![[0; N]; detectors.len()], alarmed: vec![[0; N]; detectors.len()], since: vec![0.0; since_len], detectors, dwell, onsets, first_onset, outcomes }
+        Self { exceeded: vec![[0; N]; detectors.len()], alarmed: vec![[0; N]; detectors.len()], since: vec![0.0; since_len], detectors, dwell, onsets, first_onset, scored_from, outcomes }
     }
 
     /// Per detector (in the order given) and threshold, what it did so far.
@@ -101,6 +104,9 @@ impl<const N: usize> ThresholdGridRecorder<N> {
             // The same comparison as FaultDetector's, so that both raise at the same sample.
             let a = since[..m].partition_point(|&s| t - s >= self.dwell - 1e-12);
             for k in kept..a {
+                if t < self.scored_from {
+                    continue;
+                }
                 let o = &mut self.outcomes[d][k];
                 if t < self.first_onset {
                     o.false_alarms += 1;

@@ -43,6 +43,8 @@ impl Summary for Metrics {
 pub struct MetricsWithThresholdGrid {
     /// The detectors, in order.
     pub detectors: Vec<GridSpec>,
+    /// Alarms raised before this time are not scored (the campaign's `warmup`), s.
+    pub scored_from: f64,
 }
 
 /// One detector of a [`MetricsWithThresholdGrid`].
@@ -89,7 +91,7 @@ impl Summary for MetricsWithThresholdGrid {
                 *slot = Some(slot.map_or(onset, |v: f64| v.min(onset)));
             }
         }
-        (Metrics.start(scenario, online, samples), ThresholdGridRecorder::new(detectors, scenario.detection.dwell, onsets))
+        (Metrics.start(scenario, online, samples), ThresholdGridRecorder::new(detectors, scenario.detection.dwell, onsets, self.scored_from))
     }
 
     fn finish<const N: usize>(&self, recorder: Self::Recorder<N>, spec: &RunSpec, scenario: &Scenario, outcome: &Outcome<N>) -> GridRun {

@@ -97,7 +97,7 @@ pub fn load_text(text: &str, label: &str, dir: &Path) -> Result<CampaignPlan, Er
             DetectorStatistic::Residual => slots.iter().find(|(name, _)| *name == d.observer).map_or("", |(_, unit)| *unit),
         })
         .collect();
-    let summary = MetricsWithThresholdGrid { detectors: spec.detectors.iter().map(|d| GridSpec { observer: d.observer.clone(), thresholds: d.values(), statistic: d.grid_statistic() }).collect() };
+    let summary = MetricsWithThresholdGrid { detectors: spec.detectors.iter().map(|d| GridSpec { observer: d.observer.clone(), thresholds: d.values(), statistic: d.grid_statistic() }).collect(), scored_from: spec.warmup };
     let observers: Vec<String> = run.observer.iter().chain(&run.monitors).cloned().collect();
     let standard = Layout::new(LABELS.iter().map(|s| s.to_string()).collect(), base.dof(), 1, observers.clone());
     let mut layout = standard.clone();
