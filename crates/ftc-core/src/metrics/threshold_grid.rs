@@ -103,10 +103,9 @@ impl<const N: usize> ThresholdGridRecorder<N> {
             let kept = self.alarmed[d][j].min(m);
             // The same comparison as FaultDetector's, so that both raise at the same sample.
             let a = since[..m].partition_point(|&s| t - s >= self.dwell - 1e-12);
-            for k in kept..a {
-                if t < self.scored_from {
-                    continue;
-                }
+            // An alarm raised in the warm-up is not scored (its state is kept all the same).
+            let scored = if t < self.scored_from { kept..kept } else { kept..a };
+            for k in scored {
                 let o = &mut self.outcomes[d][k];
                 if t < self.first_onset {
                     o.false_alarms += 1;

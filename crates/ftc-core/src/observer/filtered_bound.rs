@@ -21,6 +21,7 @@
 
 use nalgebra::SVector;
 
+use super::healthy_bound::{in_unit, is_torque_unit};
 use super::HealthyResidualBound;
 use crate::robot::RobotModel;
 
@@ -50,7 +51,7 @@ impl<const N: usize> FilteredResidualBound<N> {
     /// `delay` samples late (the uncertainty's `actuation_delay`).
     pub fn new(k: f64, h: f64, unit: &str, delay: usize) -> Self {
         let late = vec![LateResponse { pending: [SVector::zeros(); 2], filtered: SVector::zeros() }; delay];
-        Self { step: k * h, torque_residual: unit == "N m", late, torque: SVector::zeros(), acceleration: SVector::zeros() }
+        Self { step: k * h, torque_residual: is_torque_unit(unit), late, torque: SVector::zeros(), acceleration: SVector::zeros() }
     }
 
     /// No delay's response: the observer restarts at r = 0.
@@ -74,7 +75,7 @@ impl<const N: usize> FilteredResidualBound<N> {
         }
         if self.torque_residual {
             self.torque = bound.model_torque() + worst;
-            self.acceleration = bound.model_acceleration() + bound.inverse_abs() * worst;
+            self.acceleration = bound.model_acceleration() + bound.inverse().abs() * worst;
         } else {
             self.acceleration = bound.model_acceleration() + worst;
             self.torque = bound.model_torque() + bound.mass().abs() * worst;
@@ -93,10 +94,6 @@ impl<const N: usize> FilteredResidualBound<N> {
 
     /// The bound in `unit` (the observer's `residual_unit`).
     pub fn in_unit(&self, unit: &str) -> &SVector<f64, N> {
-        if unit == "N m" {
-            &self.torque
-        } else {
-            &self.acceleration
-        }
+        in_unit(unit, &self.torque, &self.acceleration)
     }
 }

@@ -88,7 +88,6 @@ pub struct HealthyResidualBound<R, const N: usize> {
     late: Vec<SVector<f64, N>>,
     mass: SMatrix<f64, N, N>,
     inverse: SMatrix<f64, N, N>,
-    inverse_abs: SMatrix<f64, N, N>,
 }
 
 impl<R: RobotModel<N> + MismatchedModel, const N: usize> HealthyResidualBound<R, N> {
@@ -114,7 +113,6 @@ impl<R: RobotModel<N> + MismatchedModel, const N: usize> HealthyResidualBound<R,
             late: vec![SVector::zeros(); u.actuation_delay],
             mass: SMatrix::zeros(),
             inverse: SMatrix::zeros(),
-            inverse_abs: SMatrix::zeros(),
         })
     }
 }
@@ -157,10 +155,9 @@ impl<R: RobotModel<N>, const N: usize> HealthyResidualBound<R, N> {
             self.next = (self.next + 1) % depth;
         }
         self.mass = nominal.m;
-        let inverse = nominal.m.try_inverse();
-        self.inverse = inverse.unwrap_or(SMatrix::repeat(f64::INFINITY));
-        self.inverse_abs = inverse.map_or(SMatrix::repeat(f64::INFINITY), |inv| inv.abs());
-        let (to_acceleration, model_acceleration) = (self.inverse_abs * b, self.inverse_abs * model);
+        self.inverse = nominal.m.try_inverse().unwrap_or(SMatrix::repeat(f64::INFINITY));
+        let inverse_abs = self.inverse.abs();
+        let (to_acceleration, model_acceleration) = (inverse_abs * b, inverse_abs * model);
         for i in 0..N {
             self.torque[i] = b[i].max(self.torque[i] * self.decay);
             self.acceleration[i] = to_acceleration[i].max(self.acceleration[i] * self.decay);
@@ -209,17 +206,23 @@ impl<R: RobotModel<N>, const N: usize> HealthyResidualBound<R, N> {
         &self.inverse
     }
 
-    /// |M^-1| entrywise at this sample (infinite where M is singular).
-    pub fn inverse_abs(&self) -> &SMatrix<f64, N, N> {
-        &self.inverse_abs
-    }
-
     /// The bound in `unit` (an observer's `residual_unit`).
     pub fn in_unit(&self, unit: &str) -> &SVector<f64, N> {
-        if unit == "N m" {
-            &self.torque
-        } else {
-            &self.acceleration
-        }
+        in_unit(unit, &self.torque, &self.acceleration)
+    }
+}
+
+/// Whether an observer's `residual_unit` is a torque (the momentum residual) rather than an
+/// acceleration.
+pub(super) fn is_torque_unit(unit: &str) -> bool {
+    unit == "N m"
+}
+
+/// The torque or the acceleration bound, whichever `unit` is.
+pub(super) fn in_unit<'a, const N: usize>(unit: &str, torque: &'a SVector<f64, N>, acceleration: &'a SVector<f64, N>) -> &'a SVector<f64, N> {
+    if is_torque_unit(unit) {
+        torque
+    } else {
+        acceleration
     }
 }
