@@ -107,6 +107,28 @@ fn identification_names_the_paper_faults_and_sizes_the_losses_within_two_seconds
     }
 }
 
+/// A 0.377 loss on joint 3, held still while joints 1 and 2 move (run 1545 of
+/// `campaigns/paper-identification.toml`), watched by the momentum observer. Its loss fit is
+/// nearly exact over the window on the steady torque; weighed by that fit's own in-window
+/// variance, each next small prediction error counted heavily against the loss and the test
+/// decided "additive" (so it did before the test compared summed prediction errors).
+#[test]
+fn a_loss_on_a_joint_at_rest_is_not_read_as_additive() {
+    use ftc_core::fault::{Fault, FaultKind, TimeProfile};
+    use ftc_core::scenario::TrajectorySpec;
+    use ftc_core::trajectory::HarmonicJoint;
+    let mut s = Scenario::paper_fault();
+    let joint = |cos_amp: f64, phase: f64, offset: f64| HarmonicJoint { cos_amp, sin_amp: 0.0, phase, offset };
+    s.trajectory = TrajectorySpec::Harmonic { omega: 0.6283185307179586, joints: vec![joint(0.9718208436568632, 0.6352990941851948, -1.0), joint(0.7353981633974482, 3.493531940776301, 0.0), joint(0.0, 3.91928460148879, -1.0)] };
+    s.faults = vec![Fault { joint: 3, profile: TimeProfile { onset: 6.840463089185334, rate: 0.0, ramp: Some(0.0) }, kind: FaultKind::LossOfEffectiveness { c: 0.3770596147954135 } }];
+    let mut run = spec("fault-gfxtsmc");
+    run.monitors = vec!["momentum".into()];
+    let result = BuiltRun::akb(&s, &run).unwrap().simulate();
+    let id = &metrics::compute(&run, &s, &result).identification["momentum"];
+    assert_eq!(id.kind[2], Some(IdentifiedKind::Loss), "{id:?}");
+    assert!((id.loss[2].unwrap() - 0.377).abs() < 0.01, "{id:?}");
+}
+
 /// The loss statistic on `paper-fault` (the driving FxTSOSMO): from 2 s after the losses at
 /// 20 s, joints 2 and 3 read a loss (positive beta) more than ten standard errors from none at
 /// every sample. It is a score, not a calibrated test: on the healthy arm before 10 s it reaches
