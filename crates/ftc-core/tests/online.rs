@@ -107,26 +107,50 @@ fn identification_names_the_paper_faults_and_sizes_the_losses_within_two_seconds
     }
 }
 
-/// A 0.377 loss on joint 3, held still while joints 1 and 2 move (run 1545 of
-/// `campaigns/paper-identification.toml`), watched by the momentum observer. Its loss fit is
-/// nearly exact over the window on the steady torque; weighed by that fit's own in-window
-/// variance, each next small prediction error counted heavily against the loss and the test
-/// decided "additive" (so it did before the test compared summed prediction errors).
-#[test]
-fn a_loss_on_a_joint_at_rest_is_not_read_as_additive() {
+/// The identification, per observer, of a loss `c` on `joint` (1-based) at `onset` in
+/// `paper-fault` under the harmonic reference with these per-joint (cos_amp, phase), and
+/// optionally measurement noise: a run drawn by `campaigns/paper-identification.toml`.
+fn identify_a_drawn_loss(joints: [(f64, f64); 3], joint: usize, onset: f64, c: f64, noise: Option<u64>) -> std::collections::BTreeMap<String, metrics::IdentificationMetrics> {
     use ftc_core::fault::{Fault, FaultKind, TimeProfile};
-    use ftc_core::scenario::TrajectorySpec;
+    use ftc_core::scenario::{SensorNoise, TrajectorySpec};
     use ftc_core::trajectory::HarmonicJoint;
     let mut s = Scenario::paper_fault();
-    let joint = |cos_amp: f64, phase: f64, offset: f64| HarmonicJoint { cos_amp, sin_amp: 0.0, phase, offset };
-    s.trajectory = TrajectorySpec::Harmonic { omega: 0.6283185307179586, joints: vec![joint(0.9718208436568632, 0.6352990941851948, -1.0), joint(0.7353981633974482, 3.493531940776301, 0.0), joint(0.0, 3.91928460148879, -1.0)] };
-    s.faults = vec![Fault { joint: 3, profile: TimeProfile { onset: 6.840463089185334, rate: 0.0, ramp: Some(0.0) }, kind: FaultKind::LossOfEffectiveness { c: 0.3770596147954135 } }];
+    let offsets = [-1.0, 0.0, -1.0];
+    let joints = joints.iter().zip(offsets).map(|(&(cos_amp, phase), offset)| HarmonicJoint { cos_amp, sin_amp: 0.0, phase, offset }).collect();
+    s.trajectory = TrajectorySpec::Harmonic { omega: 0.6283185307179586, joints };
+    s.faults = vec![Fault { joint, profile: TimeProfile { onset, rate: 0.0, ramp: Some(0.0) }, kind: FaultKind::LossOfEffectiveness { c } }];
+    s.noise = noise.map(|seed| SensorNoise { seed, position_std: vec![1e-4; 3], velocity_std: vec![1e-3; 3] });
     let mut run = spec("fault-gfxtsmc");
-    run.monitors = vec!["momentum".into()];
+    run.monitors = vec!["fxtsmo".into(), "momentum".into()];
     let result = BuiltRun::akb(&s, &run).unwrap().simulate();
-    let id = &metrics::compute(&run, &s, &result).identification["momentum"];
+    metrics::compute(&run, &s, &result).identification
+}
+
+/// A 0.377 loss on joint 3, held still while joints 1 and 2 move (run 1545 of
+/// `paper-identification`), watched by the momentum observer. Its loss fit is nearly exact
+/// over the window on the steady torque; weighed by that fit's own in-window variance, each
+/// next small prediction error counted heavily against the loss and the test decided
+/// "additive" (so it did before the test compared summed prediction errors).
+#[test]
+fn a_loss_on_a_joint_at_rest_is_not_read_as_additive() {
+    let joints = [(0.9718208436568632, 0.6352990941851948), (0.7353981633974482, 3.493531940776301), (0.0, 3.91928460148879)];
+    let id = &identify_a_drawn_loss(joints, 3, 6.840463089185334, 0.3770596147954135, None)["momentum"];
     assert_eq!(id.kind[2], Some(IdentifiedKind::Loss), "{id:?}");
     assert!((id.loss[2].unwrap() - 0.377).abs() < 0.01, "{id:?}");
+}
+
+/// A 0.634 loss on joint 2 under measurement noise (run 1569 of `paper-identification`):
+/// the torque's chatter, which the loss scales and the observers smooth, counted against the
+/// loss model, and every observer decided "additive" until y and z passed the same low-pass.
+#[test]
+fn a_loss_under_measurement_noise_is_not_read_as_additive() {
+    let joints = [(0.9889341259100427, 3.8805426621007575), (0.7353981633974482, 4.866065487815362), (0.0, 3.3775816647857297)];
+    let ids = identify_a_drawn_loss(joints, 2, 6.783998536118515, 0.63440988579947, Some(15735311974527693752));
+    for obs in ["fxtsosmo", "fxtsmo", "momentum"] {
+        let id = &ids[obs];
+        assert_eq!(id.kind[1], Some(IdentifiedKind::Loss), "{obs}: {id:?}");
+        assert!((id.loss[1].unwrap() - 0.634).abs() < 0.02, "{obs}: {id:?}");
+    }
 }
 
 /// The loss statistic on `paper-fault` (the driving FxTSOSMO): from 2 s after the losses at

@@ -49,6 +49,11 @@
 //! over its window (a loss on a steady torque) would otherwise pay for its next small
 //! prediction error with the inverse of that tiny variance, and lose to the additive model
 //! whose looser fit forgives it.
+//! Both fits and the test see y and z through the same first-order low-pass, one correlation
+//! time long, restarted with the window: the residual is the observer's smoothed view of the
+//! fault and z is not, so under measurement noise the torque's chatter, which a loss scales
+//! and the observer smooths, counted against the loss model (losses right in 7-14 % of the
+//! decided noisy runs of `paper-identification` without it, 42-57 % with it).
 //! The error probabilities hold for independent Gaussian errors; those of an observer's
 //! residual are neither, so they are a design value, not a measured rate.
 //! Under compensation the loss model's errors are the observer's own, amplified by the loop
@@ -220,6 +225,9 @@ struct Joint {
     /// The sequential test's evidence and its log-likelihood ratio.
     evidence: Evidence,
     llr: f64,
+    /// y and z through the low-pass of time constant `correlation_time`, restarted with the
+    /// window (None: at the next sample).
+    smoothed: Option<(f64, f64)>,
     state: JointIdentification,
 }
 
@@ -246,7 +254,7 @@ impl<const N: usize> FaultIdentifier<N> {
     /// observer's estimate.
     pub fn new(p: &IdentificationParams, h: f64, compensated: bool) -> Self {
         let samples = (p.window / h).max(1.0);
-        let fresh = Joint { started: false, running: Sums::default(), since: 0, window: Sums::default(), nuisance: NuisanceFit::new(p.nuisance_window, h), evidence: Evidence::default(), llr: 0.0, state: JointIdentification::default() };
+        let fresh = Joint { started: false, running: Sums::default(), since: 0, window: Sums::default(), nuisance: NuisanceFit::new(p.nuisance_window, h), evidence: Evidence::default(), llr: 0.0, smoothed: None, state: JointIdentification::default() };
         Self {
             decay: (-1.0 / samples).exp(),
             min_weight: (0.05 * samples).max(2.0),
@@ -288,7 +296,7 @@ impl<const N: usize> FaultIdentifier<N> {
     pub fn update(&mut self, m: &SMatrix<f64, N, N>, estimate: &SVector<f64, N>, qd: &SVector<f64, N>, tau: &SVector<f64, N>, alarm: &[bool; N], raised: &[bool; N]) {
         for (j, _) in self.joints.iter_mut().zip(raised).filter(|(j, &up)| up && !j.started) {
             j.started = true;
-            j.window = Sums::default();
+            (j.window, j.smoothed) = (Sums::default(), None);
             (j.evidence, j.llr) = (Evidence::default(), 0.0);
             j.nuisance.hold();
         }
@@ -328,8 +336,18 @@ impl<const N: usize> FaultIdentifier<N> {
             let z = if self.compensated { tau[i] + y } else { tau[i] };
             j.since += 1;
             if j.since == self.settle_samples {
-                j.window = Sums::default();
+                (j.window, j.smoothed) = (Sums::default(), None);
             }
+            // The residual is the observer's smoothed view of the fault, z is not: the torque's
+            // chatter, which a loss scales and the observer smooths, would count against the
+            // loss model. Both pass the same low-pass, one correlation time long, restarted
+            // with the window so that no sample from before a restart leaks into it.
+            let a = self.evidence_weight.min(1.0);
+            let (y, z) = match j.smoothed {
+                Some((ys, zs)) => (ys + a * (y - ys), zs + a * (z - zs)),
+                None => (y, z),
+            };
+            j.smoothed = Some((y, z));
             let testing = j.state.kind.is_none() && j.since > self.settle_samples && alarm[i] && j.window.w >= self.min_weight;
             let before = if testing { j.window.fit() } else { None };
             j.window.add(self.decay, z, y);
@@ -358,7 +376,7 @@ impl<const N: usize> FaultIdentifier<N> {
         }
         if decided_additive {
             for j in self.joints.iter_mut().filter(|j| j.started && j.state.kind.is_none()) {
-                j.window = Sums::default();
+                (j.window, j.smoothed) = (Sums::default(), None);
                 (j.evidence, j.llr) = (Evidence::default(), 0.0);
             }
         }
