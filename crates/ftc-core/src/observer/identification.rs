@@ -61,8 +61,8 @@
 //! additive fault's residual carries eps once. Both are counted in y, the quantity both models
 //! predict; counting the loss model's in the fault torque instead (`y + theta tau`, its error
 //! divided by 1 + beta) drops the Jacobian 1 / (1 - theta) of that change of variable, and
-//! was measured to call additive ramps and sines losses (right in 51-67 % of the decided runs,
-//! 91-94 % as it is).
+//! was measured to call additive ramps and sines losses (ramps right in 59-67 % of the decided
+//! runs, sines in 51-89 %, against 91-95 % in the same trial without it).
 //! Uncertainty of the loss: the standard error of beta, `sqrt(s^2 / sum z^2)`, carried to
 //! theta by the delta method; it understates the real one for the same reason.
 
