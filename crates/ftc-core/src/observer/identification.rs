@@ -204,9 +204,6 @@ impl Evidence {
     /// of unknown variance per model, over `w * weight` independent samples.
     #[inline]
     fn llr(&self, weight: f64, floor: f64) -> f64 {
-        if self.w == 0.0 {
-            return 0.0;
-        }
         let v = 0.5 * self.w * weight * ((self.add / self.w).max(floor) / (self.loss / self.w).max(floor)).ln();
         if v.is_finite() { v } else { 0.0 }
     }
@@ -229,6 +226,14 @@ struct Joint {
     /// window (None: at the next sample).
     smoothed: Option<(f64, f64)>,
     state: JointIdentification,
+}
+
+impl Joint {
+    /// A new window: the fits, their smoothing and the test's evidence start over.
+    fn restart(&mut self) {
+        (self.window, self.smoothed) = (Sums::default(), None);
+        (self.evidence, self.llr) = (Evidence::default(), 0.0);
+    }
 }
 
 /// Fault identifier of all joints; no allocation, O(N^2) per sample.
@@ -296,8 +301,7 @@ impl<const N: usize> FaultIdentifier<N> {
     pub fn update(&mut self, m: &SMatrix<f64, N, N>, estimate: &SVector<f64, N>, qd: &SVector<f64, N>, tau: &SVector<f64, N>, alarm: &[bool; N], raised: &[bool; N]) {
         for (j, _) in self.joints.iter_mut().zip(raised).filter(|(j, &up)| up && !j.started) {
             j.started = true;
-            (j.window, j.smoothed) = (Sums::default(), None);
-            (j.evidence, j.llr) = (Evidence::default(), 0.0);
+            j.restart();
             j.nuisance.hold();
         }
         let additive: [bool; N] = std::array::from_fn(|j| self.joints[j].state.kind == Some(IdentifiedKind::Additive));
@@ -336,7 +340,7 @@ impl<const N: usize> FaultIdentifier<N> {
             let z = if self.compensated { tau[i] + y } else { tau[i] };
             j.since += 1;
             if j.since == self.settle_samples {
-                (j.window, j.smoothed) = (Sums::default(), None);
+                j.restart();
             }
             // The residual is the observer's smoothed view of the fault, z is not: the torque's
             // chatter, which a loss scales and the observer smooths, would count against the
@@ -376,8 +380,7 @@ impl<const N: usize> FaultIdentifier<N> {
         }
         if decided_additive {
             for j in self.joints.iter_mut().filter(|j| j.started && j.state.kind.is_none()) {
-                (j.window, j.smoothed) = (Sums::default(), None);
-                (j.evidence, j.llr) = (Evidence::default(), 0.0);
+                j.restart();
             }
         }
     }
